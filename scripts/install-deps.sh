@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs segheap's build and test dependencies from Debian's packages. Idempotent:
+# packages already present are skipped, so it is cheap to run before every build.
+set -euo pipefail
+packages=(
+  cmake g++ make pkg-config
+  libopencv-dev          # segmentation, morphology, image I/O (core/imgproc/imgcodecs used)
+  libgsl-dev             # random-mixture baseline draws
+  libtomlplusplus-dev    # colour profiles, scenario files
+  libcli11-dev           # command line
+  nlohmann-json3-dev     # result.json, sidecars
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libomp-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "install-deps: installing ${missing[*]}"
+  sudo_cmd=()
+  [[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+  "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,17 @@
+add_library(segheap_analysis
+  colour_profile.cpp
+  segmentation.cpp
+  auto_profile.cpp
+  lighting.cpp
+  image_io.cpp
+  calibration.cpp
+  heap_mask.cpp
+  concentration_stats.cpp
+  square_bins.cpp
+  random_mixture.cpp
+  repose.cpp
+  pipeline.cpp)
+target_include_directories(segheap_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(segheap_analysis
+  PUBLIC segheap_core opencv_core opencv_imgproc
+  PRIVATE opencv_imgcodecs GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -1,0 +1,15 @@
+// Reading images with checks, so that a truncated or foreign file is an error, not a
+// silently half-grey picture.
+#pragma once
+#include <filesystem>
+#include <opencv2/core.hpp>
+
+namespace analysis {
+
+// Reads a colour image (8-bit BGR). Throws core::InputError naming the file when it is
+// missing, empty, truncated (JPEG without its end marker, PNG without IEND) or not an image.
+cv::Mat3b load_colour_image(const std::filesystem::path& file);
+// Reads an 8-bit single-channel image (a binary mask, say) with the same checks.
+cv::Mat1b load_grey_image(const std::filesystem::path& file);
+
+}  // namespace analysis

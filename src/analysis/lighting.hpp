@@ -1,0 +1,18 @@
+// Corrections for uneven lighting before classification.
+#pragma once
+#include <opencv2/core.hpp>
+
+namespace analysis {
+
+// Grey-world white balance over the ROI: scales B, G, R so their means are equal.
+cv::Mat3b white_balance_grey_world(const cv::Mat3b& bgr, const cv::Mat1b& roi);
+// Flat-field with a reference image of the empty box / a white card under the same light:
+// out = in × mean(flat) / flat, per channel (flat is resized to the image if needed).
+cv::Mat3b flat_field(const cv::Mat3b& bgr, const cv::Mat3b& flat);
+// Flat-field estimated from the image itself: the lightness (CIELAB L) is divided by its
+// own large-scale trend (a Gaussian blur with sigma = 1/8 of the ROI's larger side, over
+// particle pixels only), which removes light gradients much wider than the bins while
+// keeping each pixel's chroma.
+cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi);
+
+}  // namespace analysis

@@ -1,0 +1,192 @@
+#include "analysis/pipeline.hpp"
+
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "analysis/auto_profile.hpp"
+#include "analysis/heap_mask.hpp"
+#include "analysis/image_io.hpp"
+#include "analysis/labels.hpp"
+#include "analysis/lighting.hpp"
+#include "core/assets.hpp"
+#include "core/error.hpp"
+
+namespace analysis {
+namespace {
+
+// Builds a label image from one binary mask per species (pixels > 127 belong to it).
+cv::Mat1b labels_from_masks(const AnalyseOptions& o, ColourProfile& profile) {
+  cv::Mat1b labels;
+  profile = ColourProfile{};
+  profile.name = "species masks";
+  for (std::size_t i = 0; i < o.species_masks.size(); ++i) {
+    const auto& [name, file] = o.species_masks[i];
+    const cv::Mat1b m = load_grey_image(file);
+    if (labels.empty()) labels = cv::Mat1b(m.size(), kBackground);
+    if (m.size() != labels.size())
+      throw core::InputError(file.string(), "mask size differs from the first mask's");
+    for (int y = 0; y < m.rows; ++y) {
+      const auto* mp = m.ptr<std::uint8_t>(y);
+      auto* lp = labels.ptr<std::uint8_t>(y);
+      for (int x = 0; x < m.cols; ++x)
+        if (mp[x] > 127 && lp[x] == kBackground) lp[x] = static_cast<std::uint8_t>(i);
+    }
+    SpeciesColours s;
+    s.name = name;
+    // a nominal colour per species for the overlay only
+    static const Rgb palette[] = {{230, 215, 180}, {40, 90, 190}, {60, 160, 80}, {200, 60, 50}};
+    s.colours.push_back(palette[i % 4]);
+    profile.species.push_back(s);
+  }
+  profile.validate("--species-masks");
+  return labels;
+}
+
+ColourProfile choose_profile(const AnalyseOptions& o, const Calibrated& c, const Sidecar* sidecar,
+                             std::string& source) {
+  if (o.profile == "auto") {
+    AutoProfileOptions ao;
+    ao.species = o.auto_species;
+    ao.seed = o.baseline.seed;
+    ao.diameter_mm = o.diameter_mm.value_or(0.0);
+    source = "auto (k-means in CIELAB, seed " + std::to_string(ao.seed) + ")";
+    return auto_profile(c.image, c.roi, ao);
+  }
+  if (!o.profile.empty()) {
+    source = o.profile;
+    return ColourProfile::load(o.profile);
+  }
+  if (sidecar) {
+    source = "sidecar";
+    return sidecar->profile;
+  }
+  const auto file = core::asset("profiles/bp-taed.toml");
+  source = file.string();
+  return ColourProfile::load(file);
+}
+
+// Particles per used bin: the covered area over the mixture's mean projected particle
+// area, N_k = A_k Σ_i P_i / a_i with a_i = π d_i² / 4 and P_i the overall area fractions.
+std::vector<double> particles_per_bin(const BinSizeResult& b, const ColourProfile& profile, double mm_per_px) {
+  double per_mm2 = 0;
+  for (std::size_t i = 0; i < profile.species.size(); ++i) {
+    const double d = profile.species[i].diameter_mm;
+    if (!(d > 0)) return {};
+    per_mm2 += b.stats.species[i].fraction / (M_PI * d * d / 4.0);
+  }
+  std::vector<double> n;
+  for (std::size_t k : b.stats.used) n.push_back(double(b.counts[k].heap_px) * mm_per_px * mm_per_px * per_mm2);
+  return n;
+}
+
+void surface_and_repose(AnalysisResult& r) {
+  const auto& cal = r.calibration;
+  std::vector<double> xs, hs;
+  double left = 1e300, right = -1e300;
+  for (int x = 0; x < r.heap.cols; ++x) {
+    int top_roi = -1, top_heap = -1;
+    for (int y = 0; y < r.heap.rows; ++y) {
+      if (top_roi < 0 && r.roi(y, x)) top_roi = y;
+      if (r.heap(y, x)) {
+        top_heap = y;
+        break;
+      }
+    }
+    if (top_roi < 0) continue;
+    const double x_mm = (x + 0.5 - cal.origin_px.x) * cal.mm_per_px;
+    left = std::min(left, x_mm);
+    right = std::max(right, x_mm);
+    xs.push_back(x_mm);
+    hs.push_back(top_heap < 0 ? std::nan("") : (cal.origin_px.y - top_heap) * cal.mm_per_px);
+  }
+  if (!xs.empty()) r.repose = angle_of_repose(xs, hs, left, right);
+}
+
+}  // namespace
+
+BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& bo) {
+  if (!(bin_mm > 0)) throw core::InputError("--bin-mm", "must be > 0");
+  BinSizeResult b;
+  b.bin_mm = bin_mm;
+  b.grid.bin_px = bin_mm / r.calibration.mm_per_px;
+  b.grid.origin_px = r.calibration.origin_px;
+  if (b.grid.bin_px < 2)
+    throw core::InputError("--bin-mm", "a " + std::to_string(bin_mm) + " mm bin is under 2 pixels at this scale");
+  std::vector<std::string> names;
+  for (const auto& s : r.profile.species) names.push_back(s.name);
+  b.counts = count_bins(r.labels, r.heap, b.grid, names.size());
+  b.stats = bin_statistics(b.counts, names, min_coverage);
+  b.particles = particles_per_bin(b, r.profile, r.calibration.mm_per_px);
+  if (!b.particles.empty()) {
+    std::vector<double> p;
+    for (const auto& s : b.stats.species) p.push_back(s.fraction);
+    b.baseline = random_mixture_baseline(b.particles, p, names, bo);
+  }
+  return b;
+}
+
+AnalysisResult analyse(AnalyseOptions o) {
+  AnalysisResult r;
+  r.input = o.species_masks.empty() ? o.image.string() : o.species_masks.front().second.string();
+  std::optional<Sidecar> sidecar;
+  cv::Mat3b input;
+  cv::Mat1b mask_labels;
+  if (o.species_masks.empty()) {
+    input = load_colour_image(o.image);
+    if (o.use_sidecar) sidecar = find_sidecar(o.image);
+  } else {
+    mask_labels = labels_from_masks(o, r.profile);
+    input = cv::Mat3b(mask_labels.size(), cv::Vec3b(0, 0, 0));
+  }
+  r.input_size = input.size();
+  if (sidecar) o.calibration.sidecar = &*sidecar;
+  Calibrated c = calibrate(input, o.calibration);
+  r.calibration = c.calibration;
+  r.roi = c.roi;
+
+  if (o.species_masks.empty()) {
+    if (o.flat_field == FlatField::Reference) {
+      cv::Mat3b flat = load_colour_image(o.flat_field_image);
+      if (c.calibration.homography) {
+        cv::Mat3b warped;
+        cv::warpPerspective(flat, warped, cv::Mat(*c.calibration.homography), c.image.size());
+        flat = warped;
+      }
+      c.image = flat_field(c.image, flat);
+    } else if (o.flat_field == FlatField::Auto) {
+      c.image = flat_field_auto(c.image, c.roi);
+    }
+    if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
+    r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
+    r.labels = ColourClassifier(r.profile).classify(c.image, c.roi);
+  } else {
+    r.profile_source = "--species-masks";
+    r.labels = warp_like(mask_labels, r.calibration, c.image.size());
+    r.labels.setTo(kOutsideRoi, c.roi == 0);
+  }
+  if (o.diameter_mm) {
+    if (!(*o.diameter_mm > 0)) throw core::InputError("--diameter-mm", "must be > 0");
+    for (auto& s : r.profile.species) s.diameter_mm = *o.diameter_mm;
+  }
+  r.image = c.image;
+  r.label_counts = count_labels(r.labels, r.profile.species.size());
+
+  double d_mm = 0;
+  int known = 0;
+  for (const auto& s : r.profile.species)
+    if (s.diameter_mm > 0) d_mm += s.diameter_mm, ++known;
+  const double particle_mm = known ? d_mm / known : 1.0;  // closing radius only; 1 mm if unknown
+  r.heap = heap_mask(r.labels, r.roi, particle_mm / r.calibration.mm_per_px);
+  r.heap_px = cv::countNonZero(r.heap);
+  if (r.heap_px == 0)
+    throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
+
+  r.main = bin_at(r, o.bin_mm, o.min_coverage, o.baseline);
+  if (!r.main.baseline)
+    r.baseline_note = "no random-mixture baseline: the profile gives no particle diameter (set diameter_mm or --diameter-mm)";
+  for (double b : o.bin_sweep_mm) r.sweep.push_back(bin_at(r, b, o.min_coverage, o.baseline));
+  surface_and_repose(r);
+  return r;
+}
+
+}  // namespace analysis

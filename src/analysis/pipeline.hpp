@@ -1,0 +1,71 @@
+// `segheap analyse` as a library call: image in, calibrated bins, CoV and baseline out.
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "analysis/calibration.hpp"
+#include "analysis/colour_profile.hpp"
+#include "analysis/random_mixture.hpp"
+#include "analysis/repose.hpp"
+#include "analysis/segmentation.hpp"
+#include "analysis/square_bins.hpp"
+
+namespace analysis {
+
+enum class FlatField { None, Auto, Reference };
+
+struct AnalyseOptions {
+  std::filesystem::path image;
+  // pre-segmented input instead of colours: (species name, binary mask file) pairs
+  std::vector<std::pair<std::string, std::filesystem::path>> species_masks;
+  CalibrationRequest calibration;  // its sidecar pointer is filled in by analyse()
+  bool use_sidecar = true;
+  std::string profile;             // file, "auto", or empty: sidecar, else assets/profiles/bp-taed.toml
+  int auto_species = 2;
+  std::optional<double> diameter_mm;  // overrides the profile's particle diameters
+  bool white_balance = false;
+  FlatField flat_field = FlatField::None;
+  std::filesystem::path flat_field_image;
+  double bin_mm = 10.0;
+  double min_coverage = 0.9;
+  std::vector<double> bin_sweep_mm;
+  BaselineOptions baseline;
+};
+
+struct BinSizeResult {
+  double bin_mm = 0;
+  BinGrid grid;
+  std::vector<BinCounts> counts;       // every bin the heap touches
+  BinStatistics stats;
+  std::vector<double> particles;       // N_k estimate per used bin (empty: no baseline)
+  std::optional<Baseline> baseline;
+};
+
+struct AnalysisResult {
+  std::string input;
+  cv::Size input_size;
+  Calibration calibration;
+  ColourProfile profile;
+  std::string profile_source;
+  LabelCounts label_counts;            // inside the ROI
+  std::int64_t heap_px = 0;
+  std::string baseline_note;           // why there is no baseline, when there is none
+  BinSizeResult main;                  // at bin_mm
+  std::vector<BinSizeResult> sweep;    // at each bin_sweep_mm size
+  Repose repose;
+  // images, for the report
+  cv::Mat3b image;                     // analysed (rectified, corrected) image
+  cv::Mat1b labels, heap, roi;
+};
+
+AnalysisResult analyse(AnalyseOptions options);
+
+// Re-bins an analysed image at another bin size (used for the sweep, and by tests).
+BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& baseline);
+
+}  // namespace analysis

@@ -1,0 +1,39 @@
+// Colour segmentation: every pixel becomes a species, background or unclassified.
+#pragma once
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "analysis/colour_profile.hpp"
+
+namespace analysis {
+
+// Nearest reference colour in CIELAB (optionally down-weighting lightness), through a
+// 128³ look-up table over sRGB: each pixel costs one table read. The table quantises sRGB
+// to 7 bits per channel, i.e. colours are classified by the centre of their 2×2×2 cell
+// (at most ~1.5 CIELAB units away), which is far below any sensible rejection distance.
+class ColourClassifier {
+ public:
+  explicit ColourClassifier(const ColourProfile& profile);
+  std::uint8_t classify(std::uint8_t b, std::uint8_t g, std::uint8_t r) const {
+    return lut_[(static_cast<std::size_t>(r >> 1) << 14) | (static_cast<std::size_t>(g >> 1) << 7) | (b >> 1)];
+  }
+  // bgr: CV_8UC3; roi: CV_8U mask (non-zero = analysed) or empty for all pixels.
+  cv::Mat1b classify(const cv::Mat3b& bgr, const cv::Mat1b& roi) const;
+
+ private:
+  std::vector<std::uint8_t> lut_;
+};
+
+// CIELAB (L 0..100) of an sRGB colour, D65, as OpenCV computes it.
+cv::Vec3f rgb_to_lab(const Rgb& c);
+
+struct LabelCounts {
+  std::vector<std::int64_t> species_px;  // (n_species)
+  std::int64_t background_px = 0;
+  std::int64_t unclassified_px = 0;
+  std::int64_t roi_px = 0;
+};
+LabelCounts count_labels(const cv::Mat1b& labels, std::size_t n_species);
+
+}  // namespace analysis

@@ -1,0 +1,14 @@
+// Each subcommand registers its options on the app and returns the action to run.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace cli {
+
+using Action = std::function<int()>;
+
+Action add_analyse(CLI::App& app);
+Action add_sample(CLI::App& app);
+Action add_demo(CLI::App& app);
+
+}  // namespace cli

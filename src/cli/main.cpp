@@ -1,0 +1,54 @@
+// segheap's command line: parse, call the libraries, map errors to exit codes (DESIGN.md):
+// 0 success, 2 bad input, 3 the run failed, 1 anything else.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <map>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"segheap " SEGHEAP_VERSION
+               " — shape-driven segregation in binary powder heaps.\n"
+               "Analyse heap photos (CoV of each species' concentration over square bins, with a\n"
+               "random-mixture baseline), and make test images whose answer is known."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", SEGHEAP_VERSION);
+  app.footer("Run 'segheap COMMAND --help' for a command's options. Exit codes: 0 ok, 2 bad input, 3 run failed, 1 other.");
+  std::map<CLI::App*, cli::Action> actions;
+  auto reg = [&](cli::Action (*add)(CLI::App&)) {
+    const auto before = app.get_subcommands({});
+    cli::Action a = add(app);
+    for (auto* sub : app.get_subcommands({}))
+      if (std::find(before.begin(), before.end(), sub) == before.end()) actions[sub] = std::move(a);
+  };
+  reg(&cli::add_analyse);
+  reg(&cli::add_demo);
+  reg(&cli::add_sample);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "segheap: " << e.what() << " (see 'segheap --help')\n";
+    return 2;
+  }
+  try {
+    for (auto* sub : app.get_subcommands())
+      if (actions.count(sub)) return actions[sub]();
+    return 1;
+  } catch (const core::InputError& e) {
+    std::cerr << "segheap: error: " << e.what() << "\n";
+    return 2;
+  } catch (const core::RunError& e) {
+    std::cerr << "segheap: run failed: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "segheap: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

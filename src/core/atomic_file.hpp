@@ -1,0 +1,38 @@
+// Writing outputs so that a failure never leaves half a file or half a result set.
+#pragma once
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace core {
+
+// Writes `content` to a temporary file beside `path`, then renames it over `path`.
+void write_file_atomic(const std::filesystem::path& path, const std::string& content);
+
+// Collects an output set in a hidden staging folder inside `out_dir`; commit() moves every
+// file into place (each move a rename), so readers see either the old set or the new one
+// file by file, never a truncated file. An uncommitted staging folder is removed on
+// destruction, so an error mid-way leaves nothing behind.
+class StagedOutput {
+ public:
+  explicit StagedOutput(std::filesystem::path out_dir);
+  ~StagedOutput();
+  StagedOutput(const StagedOutput&) = delete;
+  StagedOutput& operator=(const StagedOutput&) = delete;
+
+  // Path inside the staging folder for an output named `name` (a plain file name).
+  std::filesystem::path path(const std::string& name);
+  void write(const std::string& name, const std::string& content);
+  // Moves the staged files into out_dir; returns their final paths in creation order.
+  std::vector<std::filesystem::path> commit();
+
+ private:
+  std::filesystem::path out_dir_;
+  std::filesystem::path staging_;
+  std::vector<std::string> names_;
+  bool created_out_dir_ = false;
+  bool committed_ = false;
+};
+
+}  // namespace core

@@ -1,0 +1,52 @@
+#include "core/text.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "core/error.hpp"
+
+namespace core {
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::string cur;
+  for (char c : s) {
+    if (c == sep) {
+      parts.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  parts.push_back(cur);
+  return parts;
+}
+
+double parse_double(const std::string& text, const std::string& where) {
+  std::string t = text;
+  while (!t.empty() && t.front() == ' ') t.erase(t.begin());
+  while (!t.empty() && t.back() == ' ') t.pop_back();
+  char* end = nullptr;
+  double v = std::strtod(t.c_str(), &end);
+  if (t.empty() || end != t.c_str() + t.size() || !std::isfinite(v))
+    throw InputError(where, "'" + text + "' is not a number");
+  return v;
+}
+
+std::vector<double> parse_doubles(const std::string& text, const std::string& where,
+                                  std::size_t expected) {
+  std::vector<double> v;
+  for (const auto& part : split(text, ',')) v.push_back(parse_double(part, where));
+  if (expected && v.size() != expected)
+    throw InputError(where, "expected " + std::to_string(expected) + " comma-separated numbers, got '" +
+                                text + "'");
+  return v;
+}
+
+std::vector<std::vector<double>> parse_points(const std::string& text, const std::string& where) {
+  std::vector<std::vector<double>> pts;
+  for (const auto& part : split(text, ';')) pts.push_back(parse_doubles(part, where, 2));
+  return pts;
+}
+
+}  // namespace core

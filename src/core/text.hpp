@@ -1,0 +1,17 @@
+// Small parsing helpers for option values ("1.5,2", "x,y;x,y") with errors that name the option.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace core {
+
+std::vector<std::string> split(const std::string& s, char sep);
+// Parses a number; throws InputError(where, ...) naming the text that is not one.
+double parse_double(const std::string& text, const std::string& where);
+// "a,b,c" -> {a, b, c}; `expected` > 0 requires that many values.
+std::vector<double> parse_doubles(const std::string& text, const std::string& where,
+                                  std::size_t expected = 0);
+// "x,y;x,y;..." -> points as {x, y} pairs.
+std::vector<std::vector<double>> parse_points(const std::string& text, const std::string& where);
+
+}  // namespace core

@@ -1,0 +1,7 @@
+add_library(segheap_report
+  analysis_report.cpp
+  concentration_map.cpp)
+target_include_directories(segheap_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(segheap_report
+  PUBLIC segheap_analysis
+  PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)

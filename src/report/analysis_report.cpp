@@ -1,0 +1,185 @@
+#include "report/analysis_report.hpp"
+
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "report/concentration_map.hpp"
+
+namespace report {
+namespace {
+
+using nlohmann::json;
+
+json baseline_json(const analysis::BinSizeResult& b) {
+  if (!b.baseline) return nullptr;
+  json j = {{"realisations", b.baseline->realisations},
+            {"seed", b.baseline->seed},
+            {"draw", analysis::to_string(b.baseline->draw)},
+            {"generator", b.baseline->generator}};
+  double n = 0;
+  for (double v : b.particles) n += v;
+  j["mean_particles_per_bin"] = b.particles.empty() ? 0.0 : n / double(b.particles.size());
+  for (const auto& s : b.baseline->species) j["species"].push_back({{"name", s.name}, {"cov", s.cov}, {"cov_sd", s.cov_sd}});
+  return j;
+}
+
+json species_json(const analysis::BinSizeResult& b) {
+  json arr = json::array();
+  for (const auto& s : b.stats.species)
+    arr.push_back({{"name", s.name}, {"fraction", s.fraction}, {"mean", s.mean}, {"std", s.std}, {"cov", s.cov}});
+  return arr;
+}
+
+json flank_json(const std::optional<analysis::FlankFit>& f) {
+  if (!f) return nullptr;
+  return {{"angle_deg", f->angle_deg}, {"r2", f->r2}, {"points", f->points}, {"from_mm", f->from_mm}, {"to_mm", f->to_mm}};
+}
+
+std::string png(const cv::Mat& img) {
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(".png", img, buf)) throw core::RunError("PNG encoding failed");
+  return {buf.begin(), buf.end()};
+}
+
+std::string file_safe(std::string s) {
+  for (auto& c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return s;
+}
+
+}  // namespace
+
+std::string result_json(const analysis::AnalysisResult& r) {
+  const auto& cal = r.calibration;
+  json j;
+  j["tool"] = "segheap analyse";
+  j["version"] = SEGHEAP_VERSION;
+  j["input"] = r.input;
+  j["image_px"] = {r.input_size.width, r.input_size.height};
+  j["calibration"] = {{"method", cal.method},
+                      {"mm_per_px", cal.mm_per_px},
+                      {"origin_px", {cal.origin_px.x, cal.origin_px.y}},
+                      {"roi", cal.roi_description}};
+  if (cal.box_mm) j["calibration"]["box_mm"] = {cal.box_mm->width, cal.box_mm->height};
+  j["profile"] = {{"source", r.profile_source}, {"name", r.profile.name},
+                  {"rejection_distance", r.profile.rejection_distance}};
+  const auto& lc = r.label_counts;
+  const double roi = double(std::max<std::int64_t>(lc.roi_px, 1));
+  j["pixels"] = {{"roi", lc.roi_px},
+                 {"heap", r.heap_px},
+                 {"background", lc.background_px},
+                 {"unclassified", lc.unclassified_px},
+                 {"unclassified_fraction", lc.unclassified_px / roi}};
+  for (std::size_t i = 0; i < lc.species_px.size(); ++i) j["pixels"]["species"][r.profile.species[i].name] = lc.species_px[i];
+  j["bin_mm"] = r.main.bin_mm;
+  j["min_coverage"] = r.main.stats.min_coverage;
+  j["bins_used"] = r.main.stats.used.size();
+  j["bins_touched"] = r.main.counts.size();
+  j["species"] = species_json(r.main);
+  j["baseline"] = baseline_json(r.main);
+  if (!r.baseline_note.empty()) j["baseline_note"] = r.baseline_note;
+  j["angle_of_repose"] = {{"left", flank_json(r.repose.left)},
+                          {"right", flank_json(r.repose.right)},
+                          {"peak_x_mm", r.repose.peak_x_mm},
+                          {"peak_height_mm", r.repose.peak_height_mm},
+                          {"method", "line fit to the heap mask's top edge, 15-80 % of the way from each wall to the peak"}};
+  for (const auto& s : r.sweep)
+    j["bin_sweep"].push_back({{"bin_mm", s.bin_mm}, {"bins_used", s.stats.used.size()}, {"species", species_json(s)},
+                              {"baseline", baseline_json(s)}});
+  return j.dump(2) + "\n";
+}
+
+std::string bins_csv(const analysis::AnalysisResult& r) {
+  const auto& m = r.main;
+  std::ostringstream o;
+  o << "col,row,x0_mm,z0_mm,bin_mm,coverage,used,heap_px,unclassified_px";
+  for (const auto& s : r.profile.species) o << "," << s.name << "_px";
+  for (const auto& s : r.profile.species) o << "," << s.name << "_fraction";
+  o << ",particles\n";
+  std::size_t u = 0;
+  for (std::size_t k = 0; k < m.counts.size(); ++k) {
+    const auto& b = m.counts[k];
+    const bool used = u < m.stats.used.size() && m.stats.used[u] == k;
+    std::int64_t sum = 0;
+    for (auto v : b.species_px) sum += v;
+    o << b.col << "," << b.row << "," << b.col * m.bin_mm << "," << b.row * m.bin_mm << "," << m.bin_mm << ","
+      << b.coverage() << "," << (used ? 1 : 0) << "," << b.heap_px << "," << b.unclassified_px;
+    for (auto v : b.species_px) o << "," << v;
+    for (auto v : b.species_px) o << "," << (sum ? double(v) / double(sum) : 0.0);
+    o << ",";
+    if (used && !m.particles.empty()) o << m.particles[u];
+    o << "\n";
+    if (used) ++u;
+  }
+  return o.str();
+}
+
+std::string sweep_csv(const analysis::AnalysisResult& r) {
+  std::ostringstream o;
+  o << "bin_mm,bins_used,species,fraction,cov,baseline_cov,baseline_cov_sd\n";
+  for (const auto& s : r.sweep)
+    for (std::size_t i = 0; i < s.stats.species.size(); ++i) {
+      o << s.bin_mm << "," << s.stats.used.size() << "," << s.stats.species[i].name << "," << s.stats.species[i].fraction
+        << "," << s.stats.species[i].cov << ",";
+      if (s.baseline) o << s.baseline->species[i].cov << "," << s.baseline->species[i].cov_sd;
+      else o << ",";
+      o << "\n";
+    }
+  return o.str();
+}
+
+std::string summary_text(const analysis::AnalysisResult& r) {
+  const auto& m = r.main;
+  std::ostringstream o;
+  char line[256];
+  o << "segheap analyse  " << r.input << "\n";
+  std::snprintf(line, sizeof line, "  calibration  %s, %.4g mm/px, ROI: %s\n", r.calibration.method.c_str(),
+                r.calibration.mm_per_px, r.calibration.roi_description.c_str());
+  o << line;
+  std::snprintf(line, sizeof line, "  profile      %s   unclassified %.1f %% of ROI\n", r.profile_source.c_str(),
+                100.0 * r.label_counts.unclassified_px / double(std::max<std::int64_t>(r.label_counts.roi_px, 1)));
+  o << line;
+  std::snprintf(line, sizeof line, "  bins         %g mm, %zu used of %zu touched (coverage >= %g)\n", m.bin_mm,
+                m.stats.used.size(), m.counts.size(), m.stats.min_coverage);
+  o << line;
+  o << "  species      fraction   mean     CoV     random-mixture CoV\n";
+  for (std::size_t i = 0; i < m.stats.species.size(); ++i) {
+    const auto& s = m.stats.species[i];
+    std::string base = "-";
+    if (m.baseline) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.3f ± %.3f", m.baseline->species[i].cov, m.baseline->species[i].cov_sd);
+      base = b;
+    }
+    std::snprintf(line, sizeof line, "  %-12s %7.3f  %7.3f  %7.3f   %s\n", s.name.c_str(), s.fraction, s.mean, s.cov,
+                  base.c_str());
+    o << line;
+  }
+  if (!r.baseline_note.empty()) o << "  " << r.baseline_note << "\n";
+  auto angle = [](const std::optional<analysis::FlankFit>& f) {
+    char b[32];
+    if (!f) return std::string("-");
+    std::snprintf(b, sizeof b, "%.1f°", f->angle_deg);
+    return std::string(b);
+  };
+  o << "  repose       left " << angle(r.repose.left) << ", right " << angle(r.repose.right) << "\n";
+  return o.str();
+}
+
+std::vector<std::filesystem::path> write_analysis(const analysis::AnalysisResult& r, const std::filesystem::path& out_dir) {
+  core::StagedOutput out(out_dir);
+  out.write("result.json", result_json(r));
+  out.write("bins.csv", bins_csv(r));
+  if (!r.sweep.empty()) out.write("sweep.csv", sweep_csv(r));
+  out.write("overlay.png", png(classification_overlay(r)));
+  for (std::size_t i = 0; i < r.profile.species.size(); ++i)
+    out.write("map_" + file_safe(r.profile.species[i].name) + ".png", png(concentration_map(r, i)));
+  if (r.profile.name == "auto") out.write("profile.toml", r.profile.to_toml());
+  return out.commit();
+}
+
+}  // namespace report

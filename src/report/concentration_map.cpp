@@ -1,0 +1,108 @@
+#include "report/concentration_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <opencv2/imgproc.hpp>
+
+#include "analysis/labels.hpp"
+
+namespace report {
+namespace {
+
+cv::Vec3b bgr(const analysis::Rgb& c) { return {c[2], c[1], c[0]}; }
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+}  // namespace
+
+cv::Mat3b classification_overlay(const analysis::AnalysisResult& r, int max_side) {
+  const double scale = std::min(1.0, double(max_side) / std::max(r.labels.cols, r.labels.rows));
+  cv::Mat1b labels = r.labels, heap = r.heap;
+  cv::Mat3b img = r.image;
+  if (scale < 1.0) {
+    cv::resize(r.labels, labels, cv::Size(), scale, scale, cv::INTER_NEAREST);
+    cv::resize(r.heap, heap, labels.size(), 0, 0, cv::INTER_NEAREST);
+    cv::resize(r.image, img, labels.size(), 0, 0, cv::INTER_AREA);
+  }
+  cv::Mat3b out(labels.size());
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const std::uint8_t l = labels(y, x);
+      if (analysis::is_species(l)) out(y, x) = bgr(r.profile.species[l].colours.front());
+      else if (l == analysis::kUnclassified) out(y, x) = {255, 0, 255};
+      else if (l == analysis::kBackground) out(y, x) = {30, 30, 30};
+      else out(y, x) = img(y, x) * 0.35;  // outside the ROI: the photo, dimmed
+    }
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(heap, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(out, contours, -1, cv::Scalar(0, 230, 255), std::max(1, out.cols / 600));
+  for (std::size_t k : r.main.stats.used) {
+    const auto& b = r.main.counts[k];
+    const cv::Rect2d rc = r.main.grid.rect_px(b.col, b.row);
+    cv::rectangle(out, cv::Point(int(rc.x * scale), int(rc.y * scale)),
+                  cv::Point(int((rc.x + rc.width) * scale), int((rc.y + rc.height) * scale)), cv::Scalar(255, 255, 255), 1);
+  }
+  return out;
+}
+
+cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t species) {
+  const auto& m = r.main;
+  int c0 = 1 << 30, c1 = -(1 << 30), r0 = 1 << 30, r1 = -(1 << 30);
+  for (const auto& b : m.counts) c0 = std::min(c0, b.col), c1 = std::max(c1, b.col), r0 = std::min(r0, b.row), r1 = std::max(r1, b.row);
+  const int ncols = c1 - c0 + 1, nrows = r1 - r0 + 1;
+  const int cell = std::clamp(900 / std::max(ncols, nrows), 12, 60);
+  const int left = 70, bottom = 50, top = 50, right = 130;
+  cv::Mat3b out(top + nrows * cell + bottom, left + ncols * cell + right, cv::Vec3b(255, 255, 255));
+  cv::Mat1b scale_in(1, 256);
+  for (int i = 0; i < 256; ++i) scale_in(0, i) = static_cast<std::uint8_t>(i);
+  cv::Mat3b lut;
+  cv::applyColorMap(scale_in, lut, cv::COLORMAP_VIRIDIS);
+  auto colour_of = [&](double f) { return lut(0, std::clamp(int(std::lround(f * 255)), 0, 255)); };
+  // used bins in colour, heap-touched but unused bins hatched grey
+  std::vector<char> used(m.counts.size(), 0);
+  for (std::size_t j = 0; j < m.stats.used.size(); ++j) used[m.stats.used[j]] = 1;
+  std::size_t j = 0;
+  for (std::size_t k = 0; k < m.counts.size(); ++k) {
+    const auto& b = m.counts[k];
+    const cv::Rect rc(left + (b.col - c0) * cell, top + (r1 - b.row) * cell, cell, cell);
+    if (used[k]) {
+      cv::rectangle(out, rc, cv::Scalar(colour_of(m.stats.fraction[species][j++])), cv::FILLED);
+    } else {
+      cv::rectangle(out, rc, cv::Scalar(225, 225, 225), cv::FILLED);
+    }
+    cv::rectangle(out, rc, cv::Scalar(120, 120, 120), 1);
+  }
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  const auto& s = m.stats.species[species];
+  cv::putText(out, r.profile.species[species].name + " fraction per " + fmt("%g", m.bin_mm) + " mm bin   CoV " +
+                       fmt("%.3f", s.cov) + "  (" + std::to_string(m.stats.used.size()) + " bins)",
+              {10, 30}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  // axes: bin edges in mm from the box's bottom-left corner
+  const int tick_every = std::max(1, ncols / 8);
+  for (int c = c0; c <= c1 + 1; c += tick_every)
+    cv::putText(out, fmt("%g", c * m.bin_mm), {left + (c - c0) * cell - 8, top + nrows * cell + 18}, font, 0.4,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  for (int rr = r0; rr <= r1 + 1; rr += std::max(1, nrows / 8))
+    cv::putText(out, fmt("%g", rr * m.bin_mm), {left - 40, top + (r1 + 1 - rr) * cell + 4}, font, 0.4,
+                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(out, "x (mm)", {left + ncols * cell / 2 - 20, top + nrows * cell + 40}, font, 0.45, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  cv::putText(out, "z (mm)", {5, top - 8}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  // colour bar
+  const int bx = left + ncols * cell + 30, bh = nrows * cell;
+  for (int y = 0; y < bh; ++y)
+    cv::line(out, {bx, top + y}, {bx + 20, top + y}, cv::Scalar(colour_of(1.0 - double(y) / bh)), 1);
+  cv::rectangle(out, cv::Rect(bx, top, 20, bh), cv::Scalar(0, 0, 0), 1);
+  for (int t = 0; t <= 4; ++t)
+    cv::putText(out, fmt("%.2f", t / 4.0), {bx + 26, top + bh - t * bh / 4 + 4}, font, 0.4, cv::Scalar(0, 0, 0), 1,
+                cv::LINE_AA);
+  cv::putText(out, "C", {bx + 4, top - 8}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  return out;
+}
+
+}  // namespace report

@@ -1,2 +1,31 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# one executable per suite; each gtest case becomes a CTest test with the suite's label
+function(segheap_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE segheap_report segheap_synth GTest::gtest_main nlohmann_json::nlohmann_json
+                                        opencv_imgcodecs)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+segheap_test(unit_analysis unit
+  unit/test_colour_profile.cpp
+  unit/test_segmentation.cpp
+  unit/test_square_bins.cpp
+  unit/test_calibration.cpp
+  unit/test_random_mixture.cpp
+  unit/test_repose.cpp
+  unit/test_atomic_file.cpp)
+
+segheap_test(pipeline_analyse pipeline
+  pipeline/test_exact_images.cpp
+  pipeline/test_samples.cpp
+  pipeline/test_real_photos.cpp)
+
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_bad_input.sh $<TARGET_FILE:segheap>)
+set_tests_properties(cli_bad_input PROPERTIES LABELS pipeline)
+add_test(NAME cli_help_and_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_examples.sh $<TARGET_FILE:segheap>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_help_and_examples PROPERTIES LABELS pipeline)

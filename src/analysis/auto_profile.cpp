@@ -14,7 +14,7 @@ std::string colour_name(const cv::Vec3f& lab) {
   const double L = lab[0], chroma = std::hypot(lab[1], lab[2]);
   double hue = std::atan2(lab[2], lab[1]) * 180.0 / M_PI;
   if (hue < 0) hue += 360;
-  if (chroma < 12) return L > 70 ? "white" : L < 30 ? "black" : "grey";
+  if (chroma < 12) return L > 60 ? "white" : L < 30 ? "black" : "grey";
   if (chroma < 28 && L > 65 && hue > 50 && hue < 110) return "beige";
   if (hue < 25 || hue >= 345) return "red";
   if (hue < 65) return L > 60 && chroma < 45 ? "beige" : "orange";

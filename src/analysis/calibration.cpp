@@ -1,5 +1,6 @@
 #include "analysis/calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -28,15 +29,28 @@ std::vector<cv::Point2d> transform(const std::vector<cv::Point2d>& pts, const cv
   return out;
 }
 
+// Pixels whose centre lies inside the polygon (even-odd rule), by scanline: exact, unlike
+// cv::fillPoly, which also takes the pixels the boundary touches (a bias of half a pixel all round).
 cv::Mat1b polygon_mask(cv::Size size, const std::vector<cv::Point2d>& poly) {
   cv::Mat1b mask(size, 0);
-  std::vector<cv::Point> pts;
-  // fillPoly works in whole pixels; sub-pixel shift keeps fractional corners honest
-  constexpr int shift = 4;
-  for (const auto& p : poly)
-    pts.emplace_back(static_cast<int>(std::lround((p.x - 0.5) * (1 << shift))),
-                     static_cast<int>(std::lround((p.y - 0.5) * (1 << shift))));
-  cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(255), cv::LINE_8, shift);
+  std::vector<double> xs;
+  const std::size_t n = poly.size();
+  for (int y = 0; y < size.height; ++y) {
+    const double yc = y + 0.5;
+    xs.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      const cv::Point2d a = poly[i], b = poly[(i + 1) % n];
+      if ((a.y <= yc) != (b.y <= yc)) xs.push_back(a.x + (yc - a.y) / (b.y - a.y) * (b.x - a.x));
+    }
+    std::sort(xs.begin(), xs.end());
+    auto* row = mask.ptr<std::uint8_t>(y);
+    for (std::size_t k = 0; k + 1 < xs.size(); k += 2) {
+      // centres x + 0.5 in [xs[k], xs[k+1])
+      const int x0 = std::max(0, static_cast<int>(std::ceil(xs[k] - 0.5)));
+      const int x1 = std::min(size.width, static_cast<int>(std::ceil(xs[k + 1] - 0.5)));
+      for (int x = x0; x < x1; ++x) row[x] = 255;
+    }
+  }
   return mask;
 }
 

@@ -14,7 +14,8 @@
 namespace analysis {
 namespace {
 
-// Builds a label image from one binary mask per species (pixels > 127 belong to it).
+// Builds a label image from one binary mask per species (pixels > 127 belong to it, or
+// pixels <= 127 when the masks mark their objects in black). Where masks overlap the first wins.
 cv::Mat1b labels_from_masks(const AnalyseOptions& o, ColourProfile& profile) {
   cv::Mat1b labels;
   profile = ColourProfile{};
@@ -29,7 +30,7 @@ cv::Mat1b labels_from_masks(const AnalyseOptions& o, ColourProfile& profile) {
       const auto* mp = m.ptr<std::uint8_t>(y);
       auto* lp = labels.ptr<std::uint8_t>(y);
       for (int x = 0; x < m.cols; ++x)
-        if (mp[x] > 127 && lp[x] == kBackground) lp[x] = static_cast<std::uint8_t>(i);
+        if ((mp[x] > 127) == o.mask_foreground_white && lp[x] == kBackground) lp[x] = static_cast<std::uint8_t>(i);
     }
     SpeciesColours s;
     s.name = name;

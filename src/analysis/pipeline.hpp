@@ -23,6 +23,7 @@ struct AnalyseOptions {
   std::filesystem::path image;
   // pre-segmented input instead of colours: (species name, binary mask file) pairs
   std::vector<std::pair<std::string, std::filesystem::path>> species_masks;
+  bool mask_foreground_white = true;  // false: the species is the black pixels (ImageJ inverted LUT)
   CalibrationRequest calibration;  // its sidecar pointer is filled in by analyse()
   bool use_sidecar = true;
   std::string profile;             // file, "auto", or empty: sidecar, else assets/profiles/bp-taed.toml

@@ -18,6 +18,7 @@ struct AnalyseArgs {
   int realisations = 100, auto_species = 2;
   unsigned long seed = 1;
   bool white_balance = false, no_sidecar = false;
+  std::string mask_foreground = "white";
 };
 
 analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
@@ -49,6 +50,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
     c.box_mm = cv::Size2d(v[0], v[1]);
   }
   if (!a.roi.empty()) c.roi = analysis::parse_roi(a.roi);
+  o.mask_foreground_white = a.mask_foreground == "white";
   o.use_sidecar = !a.no_sidecar;
   o.profile = a.profile;
   o.auto_species = a.auto_species;
@@ -98,6 +100,9 @@ Action add_analyse(CLI::App& app) {
       ->check(CLI::IsMember({"binomial", "normal"}))
       ->capture_default_str();
   cmd->add_option("--species-masks", args->species_masks, "NAME=FILE,NAME=FILE: pre-segmented binary masks instead of colours");
+  cmd->add_option("--mask-foreground", args->mask_foreground, "white or black: which pixels of a species mask are the species")
+      ->check(CLI::IsMember({"white", "black"}))
+      ->capture_default_str();
   return [args, cmd] {
     const auto options = to_options(*args, *cmd);
     const auto result = analysis::analyse(options);

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Bad input to `segheap analyse`: each case must exit 2, print one line on stderr naming the
+# culprit, and leave no output folder behind.
+set -u
+segheap=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+# a real image to corrupt
+"$segheap" sample heap --preset clean --px-per-mm 3 --out "$work/good.png" >/dev/null || { echo "cannot make sample"; exit 1; }
+: >"$work/empty.jpg"
+head -c 5000 "$work/good.png" >"$work/truncated.png"
+echo "this is not an image" >"$work/text.png"
+printf '\xff\xd8\xff\xe0garbage' >"$work/truncated.jpg"
+printf '[[species]]\nname = "A"\ncolour = [1, 2, 3]\nhue = 4\n' >"$work/badkey.toml"
+
+expect() {  # expect NAME PATTERN ARGS...
+  local name=$1 pattern=$2
+  shift 2
+  local out="$work/out-$name"
+  "$segheap" analyse "$@" --out "$out" >"$work/stdout" 2>"$work/stderr"
+  local rc=$?
+  local lines
+  lines=$(wc -l <"$work/stderr")
+  if [[ $rc -ne 2 ]]; then echo "FAIL $name: exit $rc, expected 2"; fail=1; fi
+  if [[ $lines -ne 1 ]]; then echo "FAIL $name: $lines stderr lines, expected 1"; cat "$work/stderr"; fail=1; fi
+  if ! grep -q -- "$pattern" "$work/stderr"; then echo "FAIL $name: stderr lacks '$pattern':"; cat "$work/stderr"; fail=1; fi
+  if [[ -e $out ]]; then echo "FAIL $name: left $out behind"; fail=1; fi
+  [[ $fail -eq 0 ]] && echo "ok   $name: $(cat "$work/stderr")"
+}
+
+expect missing     "no such file"          "$work/nope.jpg" --mm-per-px 0.1
+expect empty       "is empty"              "$work/empty.jpg" --mm-per-px 0.1
+expect truncated   "truncated PNG"         "$work/truncated.png" --mm-per-px 0.1
+expect trunc-jpeg  "truncated JPEG"        "$work/truncated.jpg" --mm-per-px 0.1
+expect not-image   "not an image"          "$work/text.png" --mm-per-px 0.1
+expect bad-key     "badkey.toml:4: species\[0\].hue"    "$work/good.png" --mm-per-px 0.33 --profile "$work/badkey.toml"
+expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10
+corners=$(python3 -c 'import json,sys; print(";".join("%.2f,%.2f" % tuple(c) for c in json.load(open(sys.argv[1]))["corners_px"]))' "$work/good.truth.json")
+expect no-bins     "--min-coverage"        "$work/good.png" --corners "$corners" --box-mm 191,200 --bin-mm 150
+expect no-cal      "no calibration"        "$work/good.png"
+expect bad-number  "--box-mm"              "$work/good.png" --corners "0,10;10,10;10,0;0,0" --box-mm 10,abc
+expect bad-option  "--bin-mm"              "$work/good.png" --mm-per-px 0.33 --bin-mm x
+exit $fail

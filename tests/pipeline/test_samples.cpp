@@ -1,0 +1,73 @@
+// The shipped sample photos (sample_images/) analysed against their ground truth.
+#include <cmath>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "analysis/pipeline.hpp"
+
+using namespace analysis;
+
+namespace {
+
+struct SampleCheck {
+  double worst_bin_error = 0;
+  double matched_share = 0;
+  std::vector<double> cov, truth_cov;
+  Repose repose;
+  double truth_angle = 0;
+};
+
+SampleCheck check(const std::string& name) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
+  std::ifstream in(dir / (name + ".truth.json"));
+  const auto truth = nlohmann::json::parse(in);
+  AnalyseOptions o;
+  o.image = dir / (name + ".jpg");
+  std::vector<cv::Point2d> corners;
+  for (const auto& c : truth["corners_px"]) corners.emplace_back(c[0].get<double>(), c[1].get<double>());
+  o.calibration.corners = corners;
+  o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
+  const auto r = analyse(o);
+  std::map<std::pair<int, int>, double> measured;
+  for (std::size_t u = 0; u < r.main.stats.used.size(); ++u) {
+    const auto& b = r.main.counts[r.main.stats.used[u]];
+    measured[{b.col, b.row}] = r.main.stats.fraction[1][u];
+  }
+  SampleCheck c;
+  int matched = 0;
+  for (const auto& b : truth["bins"]) {
+    auto it = measured.find({b["col"].get<int>(), b["row"].get<int>()});
+    if (it == measured.end()) continue;
+    ++matched;
+    c.worst_bin_error = std::max(c.worst_bin_error, std::abs(it->second - b["fractions"][1].get<double>()));
+  }
+  c.matched_share = double(matched) / double(truth["bins"].size());
+  for (std::size_t i = 0; i < 2; ++i) {
+    c.cov.push_back(r.main.stats.species[i].cov);
+    c.truth_cov.push_back(truth["species"][i]["cov"].get<double>());
+  }
+  c.repose = r.repose;
+  c.truth_angle = truth["angle_of_repose_deg"].get<double>();
+  return c;
+}
+
+}  // namespace
+
+class Samples : public ::testing::TestWithParam<std::string> {};
+
+// Photo faults (light gradient, shading, noise, JPEG chroma subsampling, resampling) cost
+// a few percent per bin; the bounds below are what the pipeline must hold on all samples.
+TEST_P(Samples, BinsAndCovMatchTheTruth) {
+  const auto c = check(GetParam());
+  EXPECT_GE(c.matched_share, 0.97);
+  EXPECT_LT(c.worst_bin_error, 0.05);
+  for (std::size_t i = 0; i < 2; ++i) EXPECT_NEAR(c.cov[i], c.truth_cov[i], 0.12 * c.truth_cov[i]) << "species " << i;
+  ASSERT_TRUE(c.repose.left && c.repose.right);
+  EXPECT_NEAR(c.repose.left->angle_deg, c.truth_angle, 1.5);
+  EXPECT_NEAR(c.repose.right->angle_deg, c.truth_angle, 1.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(SampleImages, Samples,
+                         ::testing::Values("heap-uneven-light", "heap-perspective", "heap-layered", "heap-mixed"));

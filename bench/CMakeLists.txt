@@ -1,0 +1,4 @@
+# Benchmarks: separate executables, never part of the test run.
+add_executable(bench_analyse bench_analyse.cpp)
+target_link_libraries(bench_analyse PRIVATE segheap_report segheap_synth benchmark::benchmark opencv_imgcodecs opencv_imgproc)
+set_target_properties(bench_analyse PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -17,6 +17,7 @@ segheap_test(unit_analysis unit
   unit/test_calibration.cpp
   unit/test_random_mixture.cpp
   unit/test_repose.cpp
+  unit/test_lighting.cpp
   unit/test_atomic_file.cpp)
 
 segheap_test(pipeline_analyse pipeline

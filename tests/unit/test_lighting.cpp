@@ -1,0 +1,48 @@
+#include <gtest/gtest.h>
+
+#include "analysis/lighting.hpp"
+
+using namespace analysis;
+
+namespace {
+// a two-colour checker under a light that falls off left to right by `gradient`
+cv::Mat3b lit_checker(double gradient, cv::Mat3b* flat = nullptr) {
+  cv::Mat3b img(120, 160);
+  if (flat) flat->create(120, 160);
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) {
+      const double g = 1 - gradient * x / double(img.cols);
+      const cv::Vec3b c = ((x / 8 + y / 8) % 2) ? cv::Vec3b(200, 100, 40) : cv::Vec3b(190, 220, 230);
+      img(y, x) = cv::Vec3b(cv::saturate_cast<uchar>(c[0] * g), cv::saturate_cast<uchar>(c[1] * g),
+                            cv::saturate_cast<uchar>(c[2] * g));
+      if (flat) (*flat)(y, x) = cv::Vec3b::all(cv::saturate_cast<uchar>(220 * g));
+    }
+  return img;
+}
+double left_right_ratio(const cv::Mat3b& img) {
+  const double l = cv::mean(img(cv::Rect(0, 0, 32, img.rows)))[1];
+  const double r = cv::mean(img(cv::Rect(img.cols - 32, 0, 32, img.rows)))[1];
+  return r / l;
+}
+}  // namespace
+
+TEST(Lighting, FlatFieldReferenceRemovesTheGradient) {
+  cv::Mat3b flat;
+  const cv::Mat3b img = lit_checker(0.4, &flat);
+  EXPECT_LT(left_right_ratio(img), 0.75);
+  EXPECT_NEAR(left_right_ratio(flat_field(img, flat)), 1.0, 0.03);
+}
+
+TEST(Lighting, AutoFlatFieldReducesTheGradient) {
+  const cv::Mat3b img = lit_checker(0.4);
+  const double before = left_right_ratio(img);
+  const double after = left_right_ratio(flat_field_auto(img, cv::Mat1b(img.size(), 255)));
+  EXPECT_GT(after, before + 0.5 * (1 - before));  // at least half the fall-off is gone
+}
+
+TEST(Lighting, GreyWorldEqualisesChannelMeans) {
+  cv::Mat3b img(50, 50, cv::Vec3b(80, 120, 160));
+  const cv::Scalar m = cv::mean(white_balance_grey_world(img, cv::Mat1b(img.size(), 255)));
+  EXPECT_NEAR(m[0], m[1], 1.0);
+  EXPECT_NEAR(m[1], m[2], 1.0);
+}

@@ -56,7 +56,7 @@ cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t speci
   for (const auto& b : m.counts) c0 = std::min(c0, b.col), c1 = std::max(c1, b.col), r0 = std::min(r0, b.row), r1 = std::max(r1, b.row);
   const int ncols = c1 - c0 + 1, nrows = r1 - r0 + 1;
   const int cell = std::clamp(900 / std::max(ncols, nrows), 12, 60);
-  const int left = 70, bottom = 50, top = 50, right = 130;
+  const int left = 70, bottom = 50, top = 70, right = 130;
   cv::Mat3b out(top + nrows * cell + bottom, left + ncols * cell + right, cv::Vec3b(255, 255, 255));
   cv::Mat1b scale_in(1, 256);
   for (int i = 0; i < 256; ++i) scale_in(0, i) = static_cast<std::uint8_t>(i);
@@ -81,7 +81,7 @@ cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t speci
   const auto& s = m.stats.species[species];
   cv::putText(out, r.profile.species[species].name + " fraction per " + fmt("%g", m.bin_mm) + " mm bin   CoV " +
                        fmt("%.3f", s.cov) + "  (" + std::to_string(m.stats.used.size()) + " bins)",
-              {10, 30}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+              {10, 26}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   // axes: bin edges in mm from the box's bottom-left corner
   const int tick_every = std::max(1, ncols / 8);
   for (int c = c0; c <= c1 + 1; c += tick_every)
@@ -92,7 +92,7 @@ cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t speci
                 cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   cv::putText(out, "x (mm)", {left + ncols * cell / 2 - 20, top + nrows * cell + 40}, font, 0.45, cv::Scalar(0, 0, 0), 1,
               cv::LINE_AA);
-  cv::putText(out, "z (mm)", {5, top - 8}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(out, "z (mm)", {5, top - 14}, font, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   // colour bar
   const int bx = left + ncols * cell + 30, bh = nrows * cell;
   for (int y = 0; y < bh; ++y)

@@ -16,11 +16,16 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
 
 add_compile_definitions(SEGHEAP_VERSION="${PROJECT_VERSION}"
                         SEGHEAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_subdirectory(src/core)
+add_subdirectory(src/geometry)
+add_subdirectory(src/dem)
+add_subdirectory(src/scenario)
+add_subdirectory(src/snapshot)
 add_subdirectory(src/analysis)
 add_subdirectory(src/synth)
 add_subdirectory(src/report)

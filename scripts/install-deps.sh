@@ -6,6 +6,7 @@ packages=(
   cmake g++ make pkg-config
   libopencv-dev          # segmentation, morphology, image I/O (core/imgproc/imgcodecs used)
   libgsl-dev             # random-mixture baseline draws
+  libeigen3-dev          # DEM vectors, quaternions, clump inertia
   libtomlplusplus-dev    # colour profiles, scenario files
   libcli11-dev           # command line
   nlohmann-json3-dev     # result.json, sidecars

@@ -10,5 +10,7 @@ using Action = std::function<int()>;
 Action add_analyse(CLI::App& app);
 Action add_sample(CLI::App& app);
 Action add_demo(CLI::App& app);
+Action add_simulate(CLI::App& app);
+Action add_shape(CLI::App& app);
 
 }  // namespace cli

@@ -11,7 +11,7 @@ int main(int argc, char** argv) {
   CLI::App app{"segheap " SEGHEAP_VERSION
                " — shape-driven segregation in binary powder heaps.\n"
                "Analyse heap photos (CoV of each species' concentration over square bins, with a\n"
-               "random-mixture baseline), and make test images whose answer is known."};
+               "random-mixture baseline), run the DEM engine, and make test images whose answer is known."};
   app.require_subcommand(1);
   app.set_version_flag("--version", SEGHEAP_VERSION);
   app.footer("Run 'segheap COMMAND --help' for a command's options. Exit codes: 0 ok, 2 bad input, 3 run failed, 1 other.");
@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   reg(&cli::add_analyse);
   reg(&cli::add_demo);
   reg(&cli::add_sample);
+  reg(&cli::add_simulate);
+  reg(&cli::add_shape);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

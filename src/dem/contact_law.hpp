@@ -1,0 +1,96 @@
+// Hertz-Mindlin (no slip) with rolling friction, as EDEM and LIGGGHTS define it
+// (../shared/reference/validation.md). One small evaluator; the loops over sphere pairs and
+// sphere-wall contacts call it with the same inputs.
+//
+// Two deliberate choices (validation.md explains why they matter):
+// - The total normal force may turn slightly attractive at the very end of a contact
+//   (LIGGGHTS's `limitForce off`): only then does the damping reproduce the input
+//   restitution exactly.
+// - The Coulomb limit and the rolling-friction torque use the ELASTIC normal force. The
+//   damping impulse integrates to zero over a contact (its coefficient depends on overlap
+//   only), so friction impulses then equal rigid-body impact theory's μ·J_n exactly.
+#pragma once
+#include <cmath>
+
+#include "dem/model.hpp"
+#include "dem/state.hpp"
+
+namespace dem {
+
+struct ContactInput {
+  Vec3 normal;          // unit, from j towards i
+  double overlap = 0;   // > 0
+  double r_star = 0;    // effective radius (R_j -> ∞ for a wall)
+  double m_star = 0;    // effective mass (m_j -> ∞ for a wall)
+  Vec3 v_rel;           // velocity of i's surface minus j's at the contact point
+  Vec3 w_rel;           // angular velocity of i minus j
+  double i_roll = 0;    // effective rolling inertia (Iwashita & Oda): epsd damping
+  double i_cap = 0;     // (1/I_i + 1/I_j)^-1: cdt may not reverse the relative spin in a step
+  double dt = 0;
+};
+
+struct ContactOutput {
+  Vec3 force;           // on i, at the contact point
+  Vec3 rolling_torque;  // on i (j receives the opposite)
+  double normal_force = 0;
+};
+
+inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+  constexpr double k_damp = 1.8257418583505538;  // 2 sqrt(5/6)
+  ContactOutput out;
+  const Vec3& n = in.normal;
+  const double sqrt_rd = std::sqrt(in.r_star * in.overlap);
+  const double kn = 2.0 * law.e_star * sqrt_rd;                  // S_n
+  const double fn_elastic = (2.0 / 3.0) * kn * in.overlap;       // 4/3 E* sqrt(R*) δ^3/2
+  const double vn = in.v_rel.dot(n);
+  const double cn = -k_damp * law.beta * std::sqrt(kn * in.m_star);
+  const double fn = fn_elastic - cn * vn;
+  out.normal_force = fn_elastic;
+
+  // tangential spring: history rotated into the current contact plane, length kept
+  const Vec3 vt = in.v_rel - vn * n;
+  const double old_len = h.tangential.norm();
+  h.tangential -= n * n.dot(h.tangential);
+  const double new_len = h.tangential.norm();
+  if (new_len > 0) h.tangential *= old_len / new_len;
+  h.tangential += vt * in.dt;
+  const double kt = 8.0 * law.g_star * sqrt_rd;                  // S_t
+  const double ct = -k_damp * law.beta * std::sqrt(kt * in.m_star);
+  Vec3 ft = -kt * h.tangential - ct * vt;
+  const double ft_max = law.sliding_friction * fn_elastic;
+  const double ft_len = ft.norm();
+  if (ft_len > ft_max) {
+    // sliding: the force sits on the Coulomb limit and the spring holds exactly that
+    ft *= ft_max / ft_len;
+    h.tangential = kt > 0 ? Vec3(-ft / kt) : Vec3::Zero();
+  }
+  out.force = fn * n + ft;
+
+  // rolling resistance, on the relative rotation with its twist about the normal removed
+  out.rolling_torque.setZero();
+  if (law.rolling_model == RollingModel::None || law.rolling_friction <= 0) return out;
+  const Vec3 w_roll = in.w_rel - n * n.dot(in.w_rel);
+  const double torque_max = law.rolling_friction * in.r_star * fn_elastic;
+  if (law.rolling_model == RollingModel::Cdt) {
+    const double w_len = w_roll.norm();
+    if (w_len > 0) {
+      const double t = std::min(torque_max, in.i_cap * w_len / in.dt);
+      out.rolling_torque = -t / w_len * w_roll;
+    }
+  } else {  // epsd: elastic-plastic spring-dashpot
+    const double kr = 2.25 * kn * law.rolling_friction * law.rolling_friction * in.r_star * in.r_star;
+    h.rolling -= n * n.dot(h.rolling);
+    h.rolling -= kr * w_roll * in.dt;
+    const double len = h.rolling.norm();
+    if (len > torque_max) {
+      h.rolling *= torque_max / len;  // fully mobilised: no damping
+      out.rolling_torque = h.rolling;
+    } else {
+      const double cr = law.rolling_damping * 2.0 * std::sqrt(in.i_roll * kr);
+      out.rolling_torque = h.rolling - cr * w_roll;
+    }
+  }
+  return out;
+}
+
+}  // namespace dem

@@ -1,0 +1,96 @@
+// The compiled, immutable description of a DEM run (cf. MuJoCo's mjModel): everything the
+// step needs that never changes while it runs. Built once by scenario::compile().
+#pragma once
+#include <Eigen/Dense>
+#include <string>
+#include <vector>
+
+namespace dem {
+
+using Vec3 = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;
+
+enum class RollingModel { None, Cdt, Epsd };
+const char* to_string(RollingModel m);
+
+struct Material {
+  std::string name;
+  double density = 0;        // kg/m³
+  double shear_modulus = 0;  // Pa
+  double poisson_ratio = 0;
+  double youngs_modulus() const { return 2 * shear_modulus * (1 + poisson_ratio); }
+};
+
+// One unordered material pair's interaction, with the Hertz-Mindlin constants
+// pre-converted (validation.md): the contact loop does no material look-ups.
+struct PairLaw {
+  double restitution = 0, sliding_friction = 0, rolling_friction = 0;
+  RollingModel rolling_model = RollingModel::None;
+  double rolling_damping = 0.3;  // epsd viscous damping ratio
+  double e_star = 0;             // 1/E* = (1-ν_i²)/E_i + (1-ν_j²)/E_j
+  double g_star = 0;             // 1/G* = 2(2-ν_i)(1+ν_i)/E_i + 2(2-ν_j)(1+ν_j)/E_j
+  double beta = 0;               // ln e / sqrt(ln² e + π²)
+};
+
+// A rigid body shape: spheres in the principal frame (centre of mass at the origin).
+struct Shape {
+  std::string name;
+  int material = 0;
+  std::vector<Vec3> offsets;  // (n_spheres) template-frame sphere centres, m
+  std::vector<double> radii;  // (n_spheres) m
+  double volume = 0;          // of the union of the spheres
+  double mass = 0;
+  Vec3 inertia;               // principal moments, kg m²
+  double bounding_radius = 0; // from the centre of mass to the farthest sphere surface
+  Quat written_frame = Quat::Identity();  // principal frame -> the frame the spheres were written in
+  Vec3 written_com = Vec3::Zero();        // centre of mass in the written frame
+};
+
+struct PlaneWall {           // infinite; bodies live on the side `normal` points to
+  Vec3 point, normal;
+  int material = 0;
+};
+
+struct RectWall {            // a finite rectangle (a box face): contact with its closest point
+  Vec3 centre, u, v;         // u, v: unit in-plane axes
+  double half_u = 0, half_v = 0;
+  Vec3 normal;               // u × v
+  int material = 0;
+};
+
+struct InitialBody {
+  int shape = 0;
+  Vec3 position, velocity, angular_velocity;
+  Quat orientation = Quat::Identity();
+};
+
+struct Model {
+  std::string source;                 // scenario file
+  std::vector<Material> materials;
+  std::vector<PairLaw> pair_laws;     // (n_materials x n_materials), symmetric
+  std::vector<Shape> shapes;
+  std::vector<PlaneWall> planes;
+  std::vector<RectWall> rects;
+  std::vector<InitialBody> bodies;
+  Vec3 gravity{0, 0, -9.81};
+  Vec3 domain_min, domain_max;
+  double time_step = 0, rayleigh_time = 0, duration = 0;
+  bool time_step_auto = true;
+  double rayleigh_fraction = 0.2;
+  double skin = 0;                    // neighbour-list skin, m
+  unsigned long seed = 1;
+  int threads = 0;
+  std::string output_directory = "out/run";
+  double snapshot_every = 0;          // s simulated (0 = final only)
+  double checkpoint_every = 0;        // s wall clock (0 = none)
+  std::vector<std::string> warnings;  // found while compiling (a time step near the limit, ...)
+
+  const PairLaw& law(int mat_a, int mat_b) const { return pair_laws[mat_a * materials.size() + mat_b]; }
+};
+
+// Rayleigh time of a sphere: π R sqrt(ρ/G) / (0.1631 ν + 0.8766).
+double rayleigh_time(double radius, const Material& m);
+// Fills e_star, g_star, beta of a law from its two materials.
+void convert_pair_law(PairLaw& law, const Material& a, const Material& b);
+
+}  // namespace dem

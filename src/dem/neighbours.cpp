@@ -1,0 +1,148 @@
+#include "dem/neighbours.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dem {
+namespace {
+
+struct Grid {
+  Vec3 origin;
+  double cell = 0;
+  int nx = 1, ny = 1, nz = 1;
+  int index(const Vec3& p) const {
+    const int i = std::clamp(int((p.x() - origin.x()) / cell), 0, nx - 1);
+    const int j = std::clamp(int((p.y() - origin.y()) / cell), 0, ny - 1);
+    const int k = std::clamp(int((p.z() - origin.z()) / cell), 0, nz - 1);
+    return (k * ny + j) * nx + i;
+  }
+};
+
+Grid make_grid(const Model& model, const State& s) {
+  double rmax = 0;
+  for (std::size_t i = 0; i < s.n_spheres(); ++i) rmax = std::max(rmax, s.sphere_radius[i]);
+  Grid g;
+  g.origin = model.domain_min;
+  const Vec3 size = model.domain_max - model.domain_min;
+  g.cell = 2 * rmax + model.skin;
+  // keep the grid to at most ~8M cells; a coarser grid is slower but still correct
+  while ((size / g.cell).prod() > 8e6) g.cell *= 1.25;
+  g.nx = std::max(1, int(std::ceil(size.x() / g.cell)));
+  g.ny = std::max(1, int(std::ceil(size.y() / g.cell)));
+  g.nz = std::max(1, int(std::ceil(size.z() / g.cell)));
+  return g;
+}
+
+}  // namespace
+
+bool needs_rebuild(const Model& model, const State& s) {
+  const auto& nl = s.neighbours;
+  if (nl.position_at_build.size() != s.n_spheres() || nl.start.size() != s.n_spheres() + 1) return true;
+  const double limit2 = 0.25 * model.skin * model.skin;
+  bool rebuild = false;
+#pragma omp parallel for schedule(static) reduction(|| : rebuild)
+  for (std::int64_t i = 0; i < std::int64_t(s.n_spheres()); ++i)
+    if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) rebuild = true;
+  return rebuild;
+}
+
+void rebuild_neighbours(const Model& model, State& s) {
+  auto& nl = s.neighbours;
+  const auto n = static_cast<std::int32_t>(s.n_spheres());
+  const Grid g = make_grid(model, s);
+  const std::size_t cells = std::size_t(g.nx) * g.ny * g.nz;
+
+  // counting sort of the live spheres into cells
+  nl.cell_start.assign(cells + 1, 0);
+  nl.sphere_cell.resize(n);
+  for (std::int32_t i = 0; i < n; ++i) {
+    nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? g.index(s.sphere_position[i]) : -1;
+    if (nl.sphere_cell[i] >= 0) ++nl.cell_start[nl.sphere_cell[i] + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) nl.cell_start[c + 1] += nl.cell_start[c];
+  nl.cell_sphere.resize(nl.cell_start[cells]);
+  {
+    std::vector<std::int32_t> fill(nl.cell_start.begin(), nl.cell_start.end() - 1);
+    for (std::int32_t i = 0; i < n; ++i)
+      if (nl.sphere_cell[i] >= 0) nl.cell_sphere[fill[nl.sphere_cell[i]]++] = i;
+  }
+
+  // candidate partners j > i within r_i + r_j + skin, other bodies only; two passes
+  // (count, fill) so each sphere writes its own slice and the list is the same for any
+  // thread count
+  auto for_each_partner = [&](std::int32_t i, auto&& emit) {
+    if (nl.sphere_cell[i] < 0) return;
+    const Vec3& p = s.sphere_position[i];
+    const int c = nl.sphere_cell[i];
+    const int ci = c % g.nx, cj = (c / g.nx) % g.ny, ck = c / (g.nx * g.ny);
+    for (int dk = -1; dk <= 1; ++dk)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const int x = ci + di, y = cj + dj, z = ck + dk;
+          if (x < 0 || y < 0 || z < 0 || x >= g.nx || y >= g.ny || z >= g.nz) continue;
+          const int cc = (z * g.ny + y) * g.nx + x;
+          for (std::int32_t q = nl.cell_start[cc]; q < nl.cell_start[cc + 1]; ++q) {
+            const std::int32_t j = nl.cell_sphere[q];
+            if (j <= i || s.sphere_body[j] == s.sphere_body[i]) continue;
+            const double reach = s.sphere_radius[i] + s.sphere_radius[j] + model.skin;
+            if ((s.sphere_position[j] - p).squaredNorm() < reach * reach) emit(j);
+          }
+        }
+  };
+  std::vector<std::int32_t> count(n + 1, 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int32_t i = 0; i < n; ++i) {
+    std::int32_t k = 0;
+    for_each_partner(i, [&](std::int32_t) { ++k; });
+    count[i + 1] = k;
+  }
+  for (std::int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
+  std::vector<std::int32_t> partner(count[n]);
+  std::vector<ContactHistory> history(count[n]);
+  std::vector<char> touching(count[n], 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::int32_t i = 0; i < n; ++i) {
+    std::int32_t k = count[i];
+    for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
+    std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
+    // carry over the history of pairs that were already listed (both lists sorted by j)
+    if (nl.start.size() == std::size_t(n) + 1) {
+      std::int32_t o = nl.start[i];
+      const std::int32_t o_end = nl.start[i + 1];
+      for (std::int32_t p = count[i]; p < count[i + 1]; ++p) {
+        while (o < o_end && nl.partner[o] < partner[p]) ++o;
+        if (o < o_end && nl.partner[o] == partner[p]) {
+          history[p] = nl.history[o];
+          touching[p] = nl.touching[o];
+        }
+      }
+    }
+  }
+  nl.start = std::move(count);
+  nl.partner = std::move(partner);
+  nl.history = std::move(history);
+  nl.touching = std::move(touching);
+  const std::size_t pairs = nl.partner.size();
+  nl.force.resize(pairs);
+  nl.torque_i.resize(pairs);
+  nl.torque_j.resize(pairs);
+
+  // gather lists: every sphere's pairs, as i first (in order), then as j (in pair order)
+  nl.gather_start.assign(n + 1, 0);
+  for (std::int32_t i = 0; i < n; ++i) nl.gather_start[i + 1] += nl.start[i + 1] - nl.start[i];
+  for (std::size_t p = 0; p < pairs; ++p) ++nl.gather_start[nl.partner[p] + 1];
+  for (std::int32_t i = 0; i < n; ++i) nl.gather_start[i + 1] += nl.gather_start[i];
+  nl.gather.resize(nl.gather_start[n]);
+  std::vector<std::int32_t> fill(nl.gather_start.begin(), nl.gather_start.end() - 1);
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[fill[i]++] = p + 1;
+  for (std::int32_t i = 0; i < n; ++i)
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[fill[nl.partner[p]]++] = -(p + 1);
+
+  nl.position_at_build = s.sphere_position;
+  const std::size_t walls = model.planes.size() + model.rects.size();
+  if (nl.wall_history.size() != std::size_t(n) * walls) nl.wall_history.resize(std::size_t(n) * walls);
+  ++nl.builds;
+}
+
+}  // namespace dem

@@ -1,0 +1,66 @@
+#include "dem/state.hpp"
+
+namespace dem {
+
+std::size_t State::n_alive() const {
+  std::size_t n = 0;
+  for (char a : alive) n += a != 0;
+  return n;
+}
+
+Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t b) {
+  const Shape& shape = model.shapes[s.body_shape[b]];
+  const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+  const Vec3 body_l = r.transpose() * s.angular_momentum[b];
+  return r * body_l.cwiseQuotient(shape.inertia);
+}
+
+void add_body(const Model& model, State& s, const InitialBody& init, std::int64_t id) {
+  const Shape& shape = model.shapes[init.shape];
+  if (s.first_sphere.empty()) s.first_sphere.push_back(0);
+  const auto b = static_cast<std::int32_t>(s.position.size());
+  s.body_id.push_back(id);
+  s.body_shape.push_back(init.shape);
+  s.alive.push_back(1);
+  s.position.push_back(init.position);
+  s.velocity.push_back(init.velocity);
+  s.orientation.push_back(init.orientation.normalized());
+  const Eigen::Matrix3d r = s.orientation.back().toRotationMatrix();
+  s.angular_momentum.push_back(r * shape.inertia.cwiseProduct(r.transpose() * init.angular_velocity));
+  s.angular_velocity.push_back(init.angular_velocity);
+  s.force.push_back(Vec3::Zero());
+  s.torque.push_back(Vec3::Zero());
+  for (std::size_t k = 0; k < shape.radii.size(); ++k) {
+    s.sphere_body.push_back(b);
+    s.sphere_index.push_back(static_cast<std::int32_t>(k));
+    s.sphere_radius.push_back(shape.radii[k]);
+    s.sphere_material.push_back(shape.material);
+    s.sphere_position.push_back(init.position + r * shape.offsets[k]);
+    s.sphere_force.push_back(Vec3::Zero());
+    s.sphere_torque.push_back(Vec3::Zero());
+  }
+  s.first_sphere.push_back(static_cast<std::int32_t>(s.sphere_body.size()));
+}
+
+State initial_state(const Model& model) {
+  State s;
+  s.first_sphere.push_back(0);
+  std::int64_t id = 1;
+  for (const auto& b : model.bodies) add_body(model, s, b, id++);
+  return s;
+}
+
+double kinetic_energy(const Model& model, const State& s) {
+  double e = 0;
+  for (std::size_t b = 0; b < s.n_bodies(); ++b) {
+    if (!s.alive[b]) continue;
+    const Shape& shape = model.shapes[s.body_shape[b]];
+    e += 0.5 * shape.mass * s.velocity[b].squaredNorm();
+    const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+    const Vec3 l = r.transpose() * s.angular_momentum[b];
+    e += 0.5 * l.cwiseQuotient(shape.inertia).dot(l);
+  }
+  return e;
+}
+
+}  // namespace dem

@@ -1,0 +1,74 @@
+// The mutable state of a run (cf. MuJoCo's mjData): bodies and their spheres as
+// structure-of-arrays, contact history, counters. Sized once; the step allocates nothing
+// once its buffers have reached their working size.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "dem/model.hpp"
+
+namespace dem {
+
+// Pairwise contact memory, keyed by the sphere pair (i < j) or (sphere, wall).
+struct ContactHistory {
+  Vec3 tangential = Vec3::Zero();  // accumulated tangential displacement δ_t
+  Vec3 rolling = Vec3::Zero();     // epsd rolling-spring torque
+};
+
+struct NeighbourList {
+  // half list in CSR form: for sphere i, partners j > i at pair[start[i] .. start[i+1])
+  std::vector<std::int32_t> start;     // (n_spheres + 1)
+  std::vector<std::int32_t> partner;   // (n_pairs)
+  std::vector<ContactHistory> history; // (n_pairs)
+  std::vector<char> touching;          // (n_pairs) in contact at the last force evaluation
+  // per-pair results, gathered per sphere in a fixed order (deterministic for any threads)
+  std::vector<Vec3> force;             // (n_pairs) on i (j gets -force)
+  std::vector<Vec3> torque_i, torque_j;// (n_pairs)
+  // gather lists: for sphere s, the pairs it belongs to, signed (+p+1 as i, -(p+1) as j)
+  std::vector<std::int32_t> gather_start, gather;
+  // wall contacts: per sphere, one history slot per wall (few walls), kept every step
+  std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
+  std::vector<Vec3> position_at_build;       // (n_spheres)
+  std::int64_t builds = 0;
+  // cell-grid work arrays
+  std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell;
+};
+
+struct State {
+  double time = 0;
+  std::int64_t steps = 0;
+  // bodies (n_bodies)
+  std::vector<std::int64_t> body_id;
+  std::vector<int> body_shape;
+  std::vector<char> alive;
+  std::vector<Vec3> position, velocity;
+  std::vector<Quat> orientation;       // body frame -> world
+  std::vector<Vec3> angular_momentum;  // world frame
+  std::vector<Vec3> angular_velocity;  // world frame, derived from the momentum
+  std::vector<Vec3> force, torque;     // world frame accumulators
+  std::vector<std::int32_t> first_sphere;  // (n_bodies + 1) spheres of body b: [first[b], first[b+1])
+  // spheres (n_spheres)
+  std::vector<std::int32_t> sphere_body;
+  std::vector<std::int32_t> sphere_index;  // index within its shape's template
+  std::vector<double> sphere_radius;
+  std::vector<int> sphere_material;
+  std::vector<Vec3> sphere_position;       // world
+  std::vector<Vec3> sphere_force, sphere_torque;
+  NeighbourList neighbours;
+  std::int64_t bodies_lost = 0;
+
+  std::size_t n_bodies() const { return position.size(); }
+  std::size_t n_spheres() const { return sphere_body.size(); }
+  std::size_t n_alive() const;
+};
+
+// Creates the state of the model's initial bodies.
+State initial_state(const Model& model);
+// Adds one body (used for the initial bodies; factories later).
+void add_body(const Model& model, State& state, const InitialBody& body, std::int64_t id);
+// World angular velocity of body b from its angular momentum.
+Vec3 angular_velocity_of(const Model& model, const State& state, std::size_t b);
+// Kinetic energy (translational + rotational) of the live bodies.
+double kinetic_energy(const Model& model, const State& state);
+
+}  // namespace dem

@@ -1,0 +1,270 @@
+#include "dem/step.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "dem/contact_law.hpp"
+#include "dem/neighbours.hpp"
+
+namespace dem {
+namespace {
+
+constexpr double kUnstableOverlap = 0.05;
+
+double scalar_inertia(const Shape& s) { return s.inertia.minCoeff(); }
+
+// Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
+// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes.
+void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
+  Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
+  auto rotate_about = [&](int axis, double h) {
+    const double angle = h * pi[axis] / inertia[axis];
+    Vec3 a = Vec3::Zero();
+    a[axis] = 1;
+    const Eigen::AngleAxisd r(angle, a);
+    pi = r.inverse() * pi;
+    q = q * Quat(r);
+  };
+  rotate_about(0, dt / 2);
+  rotate_about(1, dt / 2);
+  rotate_about(2, dt);
+  rotate_about(1, dt / 2);
+  rotate_about(0, dt / 2);
+  q.normalize();
+}
+
+// Closest point of a rectangle wall to p.
+Vec3 closest_on_rect(const RectWall& w, const Vec3& p) {
+  const Vec3 d = p - w.centre;
+  const double a = std::clamp(d.dot(w.u), -w.half_u, w.half_u);
+  const double b = std::clamp(d.dot(w.v), -w.half_v, w.half_v);
+  return w.centre + a * w.u + b * w.v;
+}
+
+}  // namespace
+
+StepDiagnostics compute_forces(const Model& model, State& s) {
+  auto& nl = s.neighbours;
+  if (needs_rebuild(model, s)) rebuild_neighbours(model, s);
+  const std::int64_t n = static_cast<std::int64_t>(s.n_spheres());
+  const double dt = model.time_step;
+  const std::size_t n_walls = model.planes.size() + model.rects.size();
+  const std::int64_t pairs = static_cast<std::int64_t>(nl.partner.size());
+  double worst = 0;
+  std::int64_t worst_sphere = -1;
+  int contacts = 0;
+
+  // sphere pairs: each pair computed once, results kept per pair
+#pragma omp parallel
+  {
+    double my_worst = 0;
+    std::int64_t my_sphere = -1;
+    int my_contacts = 0;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      const std::int32_t bi = s.sphere_body[i];
+      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
+        const std::int32_t j = nl.partner[p];
+        const std::int32_t bj = s.sphere_body[j];
+        const Vec3 d = s.sphere_position[i] - s.sphere_position[j];
+        const double dist = d.norm();
+        const double ri = s.sphere_radius[i], rj = s.sphere_radius[j];
+        const double overlap = ri + rj - dist;
+        if (overlap <= 0 || !s.alive[bi] || !s.alive[bj]) {
+          nl.touching[p] = 0;
+          nl.history[p] = ContactHistory{};
+          nl.force[p].setZero();
+          nl.torque_i[p].setZero();
+          nl.torque_j[p].setZero();
+          continue;
+        }
+        ++my_contacts;
+        nl.touching[p] = 1;
+        const double ratio = overlap / std::min(ri, rj);
+        if (ratio > my_worst || std::isnan(ratio)) my_worst = std::isnan(ratio) ? 1e9 : ratio, my_sphere = i;
+        const Shape& si = model.shapes[s.body_shape[bi]];
+        const Shape& sj = model.shapes[s.body_shape[bj]];
+        ContactInput in;
+        in.normal = d / dist;
+        in.overlap = overlap;
+        in.r_star = ri * rj / (ri + rj);
+        in.m_star = si.mass * sj.mass / (si.mass + sj.mass);
+        const Vec3 contact = s.sphere_position[i] - in.normal * (ri - overlap / 2);
+        const Vec3 arm_i = contact - s.position[bi], arm_j = contact - s.position[bj];
+        in.v_rel = s.velocity[bi] + s.angular_velocity[bi].cross(arm_i) - s.velocity[bj] -
+                   s.angular_velocity[bj].cross(arm_j);
+        in.w_rel = s.angular_velocity[bi] - s.angular_velocity[bj];
+        const double ii = scalar_inertia(si), ij = scalar_inertia(sj);
+        in.i_roll = 1.0 / (1.0 / (ii + si.mass * ri * ri) + 1.0 / (ij + sj.mass * rj * rj));
+        in.i_cap = 1.0 / (1.0 / ii + 1.0 / ij);
+        in.dt = dt;
+        const auto out = hertz_mindlin(model.law(s.sphere_material[i], s.sphere_material[j]), in, nl.history[p]);
+        nl.force[p] = out.force;
+        // torques about the spheres' own centres; the body sum adds the lever arms
+        const Vec3 ci = contact - s.sphere_position[i], cj = contact - s.sphere_position[j];
+        nl.torque_i[p] = ci.cross(out.force) + out.rolling_torque;
+        nl.torque_j[p] = cj.cross(-out.force) - out.rolling_torque;
+      }
+    }
+#pragma omp critical
+    {
+      contacts += my_contacts;
+      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
+        worst = my_worst;
+        worst_sphere = my_sphere;
+      }
+    }
+  }
+  (void)pairs;
+
+  // gather per sphere in a fixed order, then walls
+#pragma omp parallel
+  {
+    double my_worst = 0;
+    std::int64_t my_sphere = -1;
+    int my_contacts = 0;
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
+        const std::int32_t code = nl.gather[g];
+        if (code > 0) {
+          f += nl.force[code - 1];
+          t += nl.torque_i[code - 1];
+        } else {
+          f -= nl.force[-code - 1];
+          t += nl.torque_j[-code - 1];
+        }
+      }
+      const std::int32_t b = s.sphere_body[i];
+      if (s.alive[b] && n_walls) {
+        const Shape& sh = model.shapes[s.body_shape[b]];
+        const double r = s.sphere_radius[i];
+        for (std::size_t w = 0; w < n_walls; ++w) {
+          ContactHistory& h = nl.wall_history[std::size_t(i) * n_walls + w];
+          Vec3 normal;
+          double overlap;
+          int material;
+          if (w < model.planes.size()) {
+            const PlaneWall& pw = model.planes[w];
+            overlap = r - (s.sphere_position[i] - pw.point).dot(pw.normal);
+            normal = pw.normal;
+            material = pw.material;
+          } else {
+            const RectWall& rw = model.rects[w - model.planes.size()];
+            const Vec3 d = s.sphere_position[i] - closest_on_rect(rw, s.sphere_position[i]);
+            const double dist = d.norm();
+            overlap = r - dist;
+            normal = dist > 0 ? Vec3(d / dist) : rw.normal;
+            material = rw.material;
+          }
+          if (overlap <= 0) {
+            h = ContactHistory{};
+            continue;
+          }
+          ++my_contacts;
+          if (overlap / r > my_worst) my_worst = overlap / r, my_sphere = i;
+          ContactInput in;
+          in.normal = normal;
+          in.overlap = overlap;
+          in.r_star = r;
+          in.m_star = sh.mass;
+          const Vec3 contact = s.sphere_position[i] - normal * (r - overlap / 2);
+          in.v_rel = s.velocity[b] + s.angular_velocity[b].cross(contact - s.position[b]);
+          in.w_rel = s.angular_velocity[b];
+          in.i_roll = scalar_inertia(sh) + sh.mass * r * r;
+          in.i_cap = scalar_inertia(sh);
+          in.dt = dt;
+          const auto out = hertz_mindlin(model.law(s.sphere_material[i], material), in, h);
+          f += out.force;
+          t += (contact - s.sphere_position[i]).cross(out.force) + out.rolling_torque;
+        }
+      }
+      s.sphere_force[i] = f;
+      s.sphere_torque[i] = t;
+    }
+#pragma omp critical
+    {
+      contacts += my_contacts;
+      if (my_worst > worst) worst = my_worst, worst_sphere = my_sphere;
+    }
+  }
+
+  // bodies: sum their spheres' forces; torque about the centre of mass
+  const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+      f += s.sphere_force[i];
+      t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
+    }
+    s.force[b] = f;
+    s.torque[b] = t;
+  }
+  StepDiagnostics diag;
+  diag.max_overlap_ratio = worst;
+  diag.worst_body = worst_sphere >= 0 ? s.body_id[s.sphere_body[worst_sphere]] : -1;
+  diag.contacts = contacts;
+  return diag;
+}
+
+StepDiagnostics step(const Model& model, State& s) {
+  const double dt = model.time_step, half = dt / 2;
+  const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
+  // first half kick and drift
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    if (!s.alive[b]) continue;
+    const Shape& sh = model.shapes[s.body_shape[b]];
+    s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
+    s.angular_momentum[b] += s.torque[b] * half;
+    s.position[b] += s.velocity[b] * dt;
+    free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
+    s.angular_velocity[b] = angular_velocity_of(model, s, b);
+    const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i)
+      s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
+  }
+  // bodies that left the domain are removed (and counted); a NaN is an unstable run
+  for (std::int64_t b = 0; b < nb; ++b) {
+    if (!s.alive[b]) continue;
+    const Vec3& p = s.position[b];
+    if (!p.allFinite() || !s.velocity[b].allFinite()) {
+      std::ostringstream m;
+      m << "body " << s.body_id[b] << " has a non-finite position or velocity at t = " << s.time + dt
+        << " s; likely cause: the time step (" << dt << " s) is too large for the contact stiffness";
+      throw core::RunError(m.str());
+    }
+    if ((p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any()) {
+      s.alive[b] = 0;
+      ++s.bodies_lost;
+      s.velocity[b].setZero();
+      s.angular_momentum[b].setZero();
+      s.angular_velocity[b].setZero();
+    }
+  }
+  const StepDiagnostics diag = compute_forces(model, s);
+  // second half kick
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    if (!s.alive[b]) continue;
+    const Shape& sh = model.shapes[s.body_shape[b]];
+    s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
+    s.angular_momentum[b] += s.torque[b] * half;
+    s.angular_velocity[b] = angular_velocity_of(model, s, b);
+  }
+  s.time += dt;
+  ++s.steps;
+  if (diag.max_overlap_ratio > kUnstableOverlap) {
+    std::ostringstream m;
+    m << "body " << diag.worst_body << " overlaps a neighbour or wall by " << 100 * diag.max_overlap_ratio
+      << " % of its radius at t = " << s.time << " s; likely cause: bodies inserted overlapping, or a time step ("
+      << dt << " s) or impact speed too large for the stiffness";
+    throw core::RunError(m.str());
+  }
+  return diag;
+}
+
+}  // namespace dem

@@ -1,0 +1,32 @@
+// Mass properties of a clump: the UNION of overlapping spheres (a plain sum of sphere
+// volumes over-counts the overlaps by 5-45 %, see reference/osmesa-and-clumps.md).
+#pragma once
+#include <Eigen/Dense>
+#include <vector>
+
+namespace geometry {
+
+struct Sphere {
+  Eigen::Vector3d centre;
+  double radius = 0;
+};
+
+struct UnionMassProperties {
+  double volume = 0;                  // m³
+  Eigen::Vector3d centre_of_mass;     // in the input frame
+  Eigen::Vector3d principal_inertia;  // per unit density (m⁵), ascending
+  Eigen::Matrix3d axes;               // columns: principal axes in the input frame (right-handed)
+  Eigen::Vector3d extents;            // extent along each principal axis (m)
+  double cell = 0;                    // voxel edge used (0: exact, a single sphere)
+};
+
+// Voxel integration on a grid fine enough that the smallest sphere spans >= 24 cells in
+// radius (capped at 400 cells along the longest side); volume within ~0.2 % and the centre
+// of mass within a fraction of a cell. A single sphere is computed exactly.
+UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres);
+
+// The clump re-expressed in its principal frame: centres moved so the centre of mass is at
+// the origin and rotated onto the principal axes (as EDEM and LIGGGHTS expect).
+std::vector<Sphere> to_principal_frame(const std::vector<Sphere>& spheres, const UnionMassProperties& props);
+
+}  // namespace geometry

@@ -1,0 +1,63 @@
+#include "scenario/shape_file.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "scenario/toml_reader.hpp"
+
+namespace scenario {
+
+ShapeFile load_shape_file(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  if (!std::filesystem::exists(path)) throw core::InputError(file, "no such shape file");
+  toml::table root;
+  try {
+    root = toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw core::InputError(file + ":" + std::to_string(e.source().begin.line), std::string(e.description()));
+  }
+  TableReader r(root, file, "");
+  ShapeFile s;
+  s.name = r.text("name", path.stem().string());
+  s.material = r.text("material", "");
+  s.spheres = r.spheres("spheres");
+  r.node("description");  // free text, allowed
+  r.reject_unknown();
+  return s;
+}
+
+std::string shape_report(const ShapeFile& shape, double density) {
+  const auto p = geometry::union_mass_properties(shape.spheres);
+  double sum_volume = 0;
+  for (const auto& s : shape.spheres) sum_volume += 4.0 / 3.0 * M_PI * std::pow(s.radius, 3);
+  const double d_eq = std::cbrt(6 * p.volume / M_PI);
+  Eigen::Vector3d ext = p.extents;
+  std::sort(ext.data(), ext.data() + 3);  // S <= I <= L
+  std::ostringstream o;
+  char line[256];
+  o << "shape " << shape.name << ": " << shape.spheres.size() << " sphere(s)\n";
+  std::snprintf(line, sizeof line, "  union volume          %.6e m³ (sum of spheres %.6e, overlap %.1f %%)\n", p.volume,
+                sum_volume, 100 * (sum_volume - p.volume) / sum_volume);
+  o << line;
+  std::snprintf(line, sizeof line, "  volume-equivalent d   %.1f µm\n", d_eq * 1e6);
+  o << line;
+  std::snprintf(line, sizeof line, "  centre of mass        [%.3f, %.3f, %.3f] µm (input frame)\n", p.centre_of_mass.x() * 1e6,
+                p.centre_of_mass.y() * 1e6, p.centre_of_mass.z() * 1e6);
+  o << line;
+  std::snprintf(line, sizeof line, "  mass at %.0f kg/m³    %.6e kg\n", density, p.volume * density);
+  o << line;
+  std::snprintf(line, sizeof line, "  principal inertia     [%.6e, %.6e, %.6e] kg m²\n", p.principal_inertia.x() * density,
+                p.principal_inertia.y() * density, p.principal_inertia.z() * density);
+  o << line;
+  std::snprintf(line, sizeof line, "  principal extents     L %.1f, I %.1f, S %.1f µm; elongation I/L %.3f, flatness S/I %.3f\n",
+                ext[2] * 1e6, ext[1] * 1e6, ext[0] * 1e6, ext[1] / ext[2], ext[0] / ext[1]);
+  o << line;
+  if (p.cell > 0) {
+    std::snprintf(line, sizeof line, "  integration           voxel grid, cell %.2f µm\n", p.cell * 1e6);
+    o << line;
+  }
+  return o.str();
+}
+
+}  // namespace scenario

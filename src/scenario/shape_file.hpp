@@ -1,0 +1,23 @@
+// Shape files (assets/clumps/*.toml): a named set of spheres, and `segheap shape info`.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "geometry/clump_mass.hpp"
+
+namespace scenario {
+
+struct ShapeFile {
+  std::string name;
+  std::string material;                  // may be empty (the scenario names it)
+  std::vector<geometry::Sphere> spheres; // as written (any frame)
+};
+
+// Reads `name`, optional `material`, and `spheres = [[x, y, z, r], ...]` (metres).
+ShapeFile load_shape_file(const std::filesystem::path& file);
+
+// A human-readable report of a shape's union mass properties.
+std::string shape_report(const ShapeFile& shape, double density);
+
+}  // namespace scenario

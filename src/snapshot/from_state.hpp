@@ -1,0 +1,19 @@
+// Snapshots and tables from a running DEM state.
+#pragma once
+#include <string>
+
+#include "dem/model.hpp"
+#include "dem/state.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace snapshot {
+
+// The live bodies of `state`, with the model's materials and shapes.
+Snapshot from_state(const dem::Model& model, const dem::State& state);
+
+// final.csv (DESIGN.md): id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz per live body.
+// Position is the centre of mass; the quaternion turns the shape as written in its file or
+// [[shape]] table into the world frame.
+std::string final_csv(const dem::Model& model, const dem::State& state);
+
+}  // namespace snapshot

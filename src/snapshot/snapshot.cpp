@@ -1,0 +1,163 @@
+#include "snapshot/snapshot.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace snapshot {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'E', 'G', 'H', 'E', 'A', 'P', 'S'};
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+struct Writer {
+  std::string out;
+  template <class T>
+  void put(T v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
+  void str(const std::string& s) {
+    put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
+    out += s;
+  }
+};
+
+struct Reader {
+  const std::string& in;
+  std::size_t pos = 0;
+  std::string where;
+  void need(std::size_t n) {
+    if (pos + n > in.size()) throw core::InputError(where, "truncated snapshot (ends inside its data)");
+  }
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in.data() + pos, sizeof v);
+    pos += sizeof v;
+    return v;
+  }
+  std::string str() {
+    const auto n = get<std::uint32_t>();
+    if (n > 4096) throw core::InputError(where, "corrupt snapshot (implausible name length)");
+    need(n);
+    std::string s = in.substr(pos, n);
+    pos += n;
+    return s;
+  }
+  std::size_t count(std::uint64_t n, std::size_t min_bytes_each) {
+    if (n > (in.size() - pos) / std::max<std::size_t>(1, min_bytes_each))
+      throw core::InputError(where, "truncated or corrupt snapshot (count larger than the file)");
+    return static_cast<std::size_t>(n);
+  }
+};
+
+}  // namespace
+
+std::string encode(const Snapshot& s) {
+  Writer w;
+  w.out.append(kMagic, 8);
+  w.put<std::uint32_t>(kVersion);
+  w.put<std::uint32_t>(0x01020304u);
+  w.put<double>(s.time);
+  w.put<std::int64_t>(s.step);
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(s.materials.size()));
+  for (const auto& m : s.materials) {
+    w.str(m.name);
+    w.put<double>(m.density);
+  }
+  w.put<std::uint32_t>(static_cast<std::uint32_t>(s.shapes.size()));
+  for (const auto& sh : s.shapes) {
+    w.str(sh.name);
+    w.put<std::uint32_t>(sh.material);
+    w.put<double>(sh.mass);
+    for (double v : sh.inertia) w.put<double>(v);
+    w.put<std::uint32_t>(static_cast<std::uint32_t>(sh.spheres.size()));
+    for (const auto& sp : sh.spheres)
+      for (double v : sp) w.put<double>(v);
+  }
+  w.put<std::uint64_t>(s.bodies.size());
+  for (const auto& b : s.bodies) {
+    w.put<std::int64_t>(b.id);
+    w.put<std::uint32_t>(b.shape);
+    for (double v : b.position) w.put<double>(v);
+    for (double v : b.orientation) w.put<double>(v);
+    for (double v : b.velocity) w.put<double>(v);
+    for (double v : b.angular_velocity) w.put<double>(v);
+  }
+  w.put<std::uint64_t>(fnv1a(w.out.data(), w.out.size()));
+  return w.out;
+}
+
+Snapshot decode(const std::string& bytes, const std::string& where) {
+  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw core::InputError(where, "not a segheap snapshot (wrong magic bytes)");
+  Reader r{bytes, 8, where};
+  const auto version = r.get<std::uint32_t>();
+  if (version != kVersion)
+    throw core::InputError(where, "snapshot format version " + std::to_string(version) + " is not supported (this segheap reads " +
+                                      std::to_string(kVersion) + ")");
+  if (r.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "snapshot written with another byte order");
+  if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
+  const std::uint64_t stored = [&] {
+    std::uint64_t h;
+    std::memcpy(&h, bytes.data() + bytes.size() - 8, 8);
+    return h;
+  }();
+  if (stored != fnv1a(bytes.data(), bytes.size() - 8))
+    throw core::InputError(where, "corrupt or truncated snapshot (checksum mismatch)");
+  Snapshot s;
+  s.time = r.get<double>();
+  s.step = r.get<std::int64_t>();
+  s.materials.resize(r.count(r.get<std::uint32_t>(), 12));
+  for (auto& m : s.materials) {
+    m.name = r.str();
+    m.density = r.get<double>();
+  }
+  s.shapes.resize(r.count(r.get<std::uint32_t>(), 44));
+  for (auto& sh : s.shapes) {
+    sh.name = r.str();
+    sh.material = r.get<std::uint32_t>();
+    if (sh.material >= s.materials.size()) throw core::InputError(where, "corrupt snapshot (shape material out of range)");
+    sh.mass = r.get<double>();
+    for (auto& v : sh.inertia) v = r.get<double>();
+    sh.spheres.resize(r.count(r.get<std::uint32_t>(), 32));
+    for (auto& sp : sh.spheres)
+      for (auto& v : sp) v = r.get<double>();
+  }
+  s.bodies.resize(r.count(r.get<std::uint64_t>(), 116));
+  for (auto& b : s.bodies) {
+    b.id = r.get<std::int64_t>();
+    b.shape = r.get<std::uint32_t>();
+    if (b.shape >= s.shapes.size()) throw core::InputError(where, "corrupt snapshot (body shape out of range)");
+    for (auto& v : b.position) v = r.get<double>();
+    for (auto& v : b.orientation) v = r.get<double>();
+    for (auto& v : b.velocity) v = r.get<double>();
+    for (auto& v : b.angular_velocity) v = r.get<double>();
+  }
+  if (r.pos + 8 != bytes.size()) throw core::InputError(where, "corrupt snapshot (trailing bytes)");
+  return s;
+}
+
+void write_snapshot(const std::filesystem::path& file, const Snapshot& s) { core::write_file_atomic(file, encode(s)); }
+
+Snapshot read_snapshot(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) throw core::InputError(file.string(), "no such snapshot");
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return decode(ss.str(), file.string());
+}
+
+}  // namespace snapshot

@@ -30,3 +30,16 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS pipeline)
 add_test(NAME cli_help_and_examples COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_examples.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_help_and_examples PROPERTIES LABELS pipeline)
+
+# DEM physics against analytic answers (validation.md); fast enough for CI
+function(segheap_dem_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE segheap_scenario segheap_snapshot segheap_dem GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+segheap_dem_test(validation_dem validation
+  validation/test_normal_contact.cpp
+  validation/test_tangential_rolling.cpp
+  validation/test_clumps.cpp)

@@ -40,7 +40,7 @@ bool needs_rebuild(const Model& model, const State& s) {
   if (nl.position_at_build.size() != s.n_spheres() || nl.start.size() != s.n_spheres() + 1) return true;
   const double limit2 = 0.25 * model.skin * model.skin;
   bool rebuild = false;
-#pragma omp parallel for schedule(static) reduction(|| : rebuild)
+#pragma omp parallel for schedule(static) reduction(|| : rebuild) if (s.n_spheres() > kParallelMin)
   for (std::int64_t i = 0; i < std::int64_t(s.n_spheres()); ++i)
     if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) rebuild = true;
   return rebuild;
@@ -90,7 +90,7 @@ void rebuild_neighbours(const Model& model, State& s) {
         }
   };
   std::vector<std::int32_t> count(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = 0;
     for_each_partner(i, [&](std::int32_t) { ++k; });
@@ -100,7 +100,7 @@ void rebuild_neighbours(const Model& model, State& s) {
   std::vector<std::int32_t> partner(count[n]);
   std::vector<ContactHistory> history(count[n]);
   std::vector<char> touching(count[n], 0);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = count[i];
     for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });

@@ -9,6 +9,9 @@
 
 namespace dem {
 
+// Below this many spheres (or bodies) a loop runs on one thread: forking costs more than it saves.
+constexpr std::size_t kParallelMin = 512;
+
 // Pairwise contact memory, keyed by the sphere pair (i < j) or (sphere, wall).
 struct ContactHistory {
   Vec3 tangential = Vec3::Zero();  // accumulated tangential displacement δ_t

@@ -56,7 +56,7 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
   int contacts = 0;
 
   // sphere pairs: each pair computed once, results kept per pair
-#pragma omp parallel
+#pragma omp parallel if (n > kParallelMin)
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
@@ -119,7 +119,7 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
   (void)pairs;
 
   // gather per sphere in a fixed order, then walls
-#pragma omp parallel
+#pragma omp parallel if (n > kParallelMin)
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
@@ -193,7 +193,7 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
 
   // bodies: sum their spheres' forces; torque about the centre of mass
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > kParallelMin)
   for (std::int64_t b = 0; b < nb; ++b) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
@@ -214,7 +214,7 @@ StepDiagnostics step(const Model& model, State& s) {
   const double dt = model.time_step, half = dt / 2;
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
   // first half kick and drift
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > kParallelMin)
   for (std::int64_t b = 0; b < nb; ++b) {
     if (!s.alive[b]) continue;
     const Shape& sh = model.shapes[s.body_shape[b]];
@@ -247,7 +247,7 @@ StepDiagnostics step(const Model& model, State& s) {
   }
   const StepDiagnostics diag = compute_forces(model, s);
   // second half kick
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nb > kParallelMin)
   for (std::int64_t b = 0; b < nb; ++b) {
     if (!s.alive[b]) continue;
     const Shape& sh = model.shapes[s.body_shape[b]];

@@ -42,4 +42,9 @@ endfunction()
 segheap_dem_test(validation_dem validation
   validation/test_normal_contact.cpp
   validation/test_tangential_rolling.cpp
-  validation/test_clumps.cpp)
+  validation/test_clumps.cpp
+  validation/test_engine.cpp)
+
+segheap_dem_test(unit_dem unit
+  unit/test_scenario.cpp
+  unit/test_snapshot.cpp)

@@ -101,15 +101,15 @@ std::string encode(const Snapshot& s) {
 }
 
 Snapshot decode(const std::string& bytes, const std::string& where) {
-  if (bytes.size() < 16 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+  if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw core::InputError(where, "not a segheap snapshot (wrong magic bytes)");
+  if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
   Reader r{bytes, 8, where};
   const auto version = r.get<std::uint32_t>();
   if (version != kVersion)
     throw core::InputError(where, "snapshot format version " + std::to_string(version) + " is not supported (this segheap reads " +
                                       std::to_string(kVersion) + ")");
   if (r.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "snapshot written with another byte order");
-  if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
   const std::uint64_t stored = [&] {
     std::uint64_t h;
     std::memcpy(&h, bytes.data() + bytes.size() - 8, 8);

@@ -1,0 +1,116 @@
+// Scenario loading: every bad value is an error naming file, line and key; nothing runs.
+#include <gtest/gtest.h>
+
+#include "core/error.hpp"
+#include "support/dem_cases.hpp"
+
+using namespace dem_cases;
+
+namespace {
+
+std::string good(const std::string& extra_particle = "") {
+  return simulation(1e-6, 0, 0, -9.81, 0.1) + material("A", 1000, 25e6, 0.25) + material("W", 1190, 250e6, 0.25) +
+         interaction("A", "A", 0.3, 0.5, 0.01, "cdt") + interaction("A", "W", 0.3, 0.4) + sphere_shape("ball", "A", 5e-4) +
+         plane(0, 0, 1, "W") + particle("ball", 0, 0, 0.01) + extra_particle;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    compile(text);
+  } catch (const core::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void replace(std::string& s, const std::string& from, const std::string& to) {
+  const auto p = s.find(from);
+  ASSERT_NE(p, std::string::npos) << from;
+  s.replace(p, from.size(), to);
+}
+
+}  // namespace
+
+TEST(Scenario, GoodScenarioCompiles) {
+  const auto m = compile(good());
+  EXPECT_EQ(m.materials.size(), 2u);
+  EXPECT_EQ(m.bodies.size(), 1u);
+  EXPECT_NEAR(m.shapes[0].mass, 1000 * 4.0 / 3.0 * M_PI * 1.25e-10, 1e-15);
+  EXPECT_EQ(m.law(0, 0).rolling_model, dem::RollingModel::Cdt);
+  EXPECT_NEAR(m.law(0, 1).sliding_friction, 0.4, 0);
+  EXPECT_EQ(m.law(1, 0).sliding_friction, m.law(0, 1).sliding_friction);
+}
+
+TEST(Scenario, UnknownKeyNamesFileLineAndKey) {
+  std::string t = good();
+  replace(t, "duration = 1.0", "duration = 1.0\ndurration = 2.0");
+  EXPECT_EQ(error_of(t), "test.toml:3: simulation.durration: unknown key");
+  t = good() + "[[particle]]\nshape = \"ball\"\nposition = [0.0, 0.0, 0.02]\nspin = 3.0\n";
+  EXPECT_NE(error_of(t).find("particle[1].spin: unknown key"), std::string::npos) << error_of(t);
+}
+
+TEST(Scenario, WrongTypeIsNamed) {
+  std::string t = good();
+  replace(t, "density = 1000.0", "density = \"heavy\"");
+  EXPECT_NE(error_of(t).find("material[0].density: expected a number"), std::string::npos) << error_of(t);
+}
+
+TEST(Scenario, BadPhysicalValuesAreRefused) {
+  std::string t = good();
+  replace(t, "0.0, 0.0, 0.0, 0.00050000000000000001", "0.0, 0.0, 0.0, -0.0005");
+  EXPECT_NE(error_of(t).find("radius <= 0"), std::string::npos) << error_of(t);
+  for (const char* e : {"0.0", "1.2", "-0.3"}) {
+    t = good();
+    replace(t, "restitution = 0.29999999999999999", std::string("restitution = ") + e);
+    EXPECT_NE(error_of(t).find("interaction[0].restitution: must be in (0, 1]"), std::string::npos) << error_of(t);
+  }
+  t = good();
+  replace(t, "sliding_friction = 0.5", "sliding_friction = -0.5");
+  EXPECT_NE(error_of(t).find("interaction[0].sliding_friction: must be >= 0"), std::string::npos) << error_of(t);
+  t = good();
+  replace(t, "rolling_model = \"cdt\"", "rolling_model = \"typeA\"");
+  EXPECT_NE(error_of(t).find("rolling_model"), std::string::npos) << error_of(t);
+}
+
+TEST(Scenario, MissingMaterialPairIsAnError) {
+  std::string t = good();
+  replace(t, interaction("A", "W", 0.3, 0.4), "");
+  EXPECT_NE(error_of(t).find("missing [[interaction]] for materials [\"A\", \"W\"]"), std::string::npos) << error_of(t);
+}
+
+TEST(Scenario, ParticleOutsideTheDomainIsAnError) {
+  const std::string e = error_of(good(particle("ball", 0, 0, 0.5)));
+  EXPECT_NE(e.find("particle[1].position: outside simulation.domain"), std::string::npos) << e;
+  EXPECT_NE(e.find("test.toml:"), std::string::npos) << e;
+}
+
+TEST(Scenario, UnknownNamesAndUnsupportedFeatures) {
+  EXPECT_NE(error_of(good(particle("cube", 0, 0, 0.02))).find("unknown shape 'cube'"), std::string::npos);
+  std::string t = good();
+  replace(t, "type = \"plane\"", "type = \"funnel\"");
+  EXPECT_NE(error_of(t).find("not supported"), std::string::npos);
+  EXPECT_NE(error_of(good() + "[[factory]]\nrate = 1\n").find("factory"), std::string::npos);
+  EXPECT_NE(error_of("[simulation\n").find("test.toml:1"), std::string::npos);
+}
+
+TEST(Scenario, TimeStepAutoAndWarning) {
+  std::string t = good();
+  replace(t, "time_step = 9.9999999999999995e-07", "time_step = \"auto\"\nrayleigh_fraction = 0.25");
+  const auto m = compile(t);
+  EXPECT_TRUE(m.time_step_auto);
+  EXPECT_NEAR(m.time_step, 0.25 * dem::rayleigh_time(5e-4, m.materials[0]), 1e-18);
+  t = good();
+  replace(t, "time_step = 9.9999999999999995e-07", "time_step = 8.0e-6");  // > 30 % of ~1e-5 s
+  const auto w = compile(t);
+  ASSERT_EQ(w.warnings.size(), 1u);
+  EXPECT_NE(w.warnings[0].find("Rayleigh"), std::string::npos);
+}
+
+TEST(Scenario, BoxWallFacesAndOpenSides) {
+  std::string t = good();
+  replace(t, plane(0, 0, 1, "W"),
+          "[[wall]]\ntype = \"box\"\nmin = [-0.05, -0.05, 0.0]\nmax = [0.05, 0.05, 0.05]\nopen = [\"z+\"]\nmaterial = \"W\"\n");
+  const auto m = compile(t);
+  EXPECT_EQ(m.rects.size(), 5u);
+  for (const auto& r : m.rects) EXPECT_NEAR(r.normal.dot(dem::Vec3(0, 0, 0.025) - r.centre) > 0, 1, 0);
+}

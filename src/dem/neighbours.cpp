@@ -61,11 +61,9 @@ void rebuild_neighbours(const Model& model, State& s) {
   }
   for (std::size_t c = 0; c < cells; ++c) nl.cell_start[c + 1] += nl.cell_start[c];
   nl.cell_sphere.resize(nl.cell_start[cells]);
-  {
-    std::vector<std::int32_t> fill(nl.cell_start.begin(), nl.cell_start.end() - 1);
-    for (std::int32_t i = 0; i < n; ++i)
-      if (nl.sphere_cell[i] >= 0) nl.cell_sphere[fill[nl.sphere_cell[i]]++] = i;
-  }
+  nl.fill.assign(nl.cell_start.begin(), nl.cell_start.end() - 1);
+  for (std::int32_t i = 0; i < n; ++i)
+    if (nl.sphere_cell[i] >= 0) nl.cell_sphere[nl.fill[nl.sphere_cell[i]]++] = i;
 
   // candidate partners j > i within r_i + r_j + skin, other bodies only; two passes
   // (count, fill) so each sphere writes its own slice and the list is the same for any
@@ -89,7 +87,8 @@ void rebuild_neighbours(const Model& model, State& s) {
           }
         }
   };
-  std::vector<std::int32_t> count(n + 1, 0);
+  std::vector<std::int32_t>& count = nl.next_start;
+  count.assign(n + 1, 0);
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = 0;
@@ -97,9 +96,12 @@ void rebuild_neighbours(const Model& model, State& s) {
     count[i + 1] = k;
   }
   for (std::int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
-  std::vector<std::int32_t> partner(count[n]);
-  std::vector<ContactHistory> history(count[n]);
-  std::vector<char> touching(count[n], 0);
+  std::vector<std::int32_t>& partner = nl.next_partner;
+  std::vector<ContactHistory>& history = nl.next_history;
+  std::vector<char>& touching = nl.next_touching;
+  partner.resize(count[n]);
+  history.assign(count[n], ContactHistory{});
+  touching.assign(count[n], 0);
 #pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = count[i];
@@ -118,10 +120,10 @@ void rebuild_neighbours(const Model& model, State& s) {
       }
     }
   }
-  nl.start = std::move(count);
-  nl.partner = std::move(partner);
-  nl.history = std::move(history);
-  nl.touching = std::move(touching);
+  nl.start.swap(count);
+  nl.partner.swap(partner);
+  nl.history.swap(history);
+  nl.touching.swap(touching);
   const std::size_t pairs = nl.partner.size();
   nl.force.resize(pairs);
   nl.torque_i.resize(pairs);
@@ -133,13 +135,13 @@ void rebuild_neighbours(const Model& model, State& s) {
   for (std::size_t p = 0; p < pairs; ++p) ++nl.gather_start[nl.partner[p] + 1];
   for (std::int32_t i = 0; i < n; ++i) nl.gather_start[i + 1] += nl.gather_start[i];
   nl.gather.resize(nl.gather_start[n]);
-  std::vector<std::int32_t> fill(nl.gather_start.begin(), nl.gather_start.end() - 1);
+  nl.fill.assign(nl.gather_start.begin(), nl.gather_start.end() - 1);
   for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[fill[i]++] = p + 1;
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[i]++] = p + 1;
   for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[fill[nl.partner[p]]++] = -(p + 1);
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[nl.partner[p]]++] = -(p + 1);
 
-  nl.position_at_build = s.sphere_position;
+  nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
   const std::size_t walls = model.planes.size() + model.rects.size();
   if (nl.wall_history.size() != std::size_t(n) * walls) nl.wall_history.resize(std::size_t(n) * walls);
   ++nl.builds;

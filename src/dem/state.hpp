@@ -33,8 +33,12 @@ struct NeighbourList {
   std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
   std::vector<Vec3> position_at_build;       // (n_spheres)
   std::int64_t builds = 0;
-  // cell-grid work arrays
-  std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell;
+  // cell-grid work arrays and the next list under construction: kept between builds so a
+  // rebuild reuses their capacity instead of allocating
+  std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell, fill;
+  std::vector<std::int32_t> next_start, next_partner;
+  std::vector<ContactHistory> next_history;
+  std::vector<char> next_touching;
 };
 
 struct State {

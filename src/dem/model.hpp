@@ -2,6 +2,7 @@
 // step needs that never changes while it runs. Built once by scenario::compile().
 #pragma once
 #include <Eigen/Dense>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,21 @@ struct RectWall {            // a finite rectangle (a box face): contact with it
   int material = 0;
 };
 
+// One triangle of a mesh wall (all meshes' triangles in one array). Vertex and facet ids
+// are global, so contacts can be filtered by adjacency (see mesh_contacts.hpp).
+struct MeshTriangle {
+  Vec3 a, b, c, normal;
+  std::array<int, 3> vertex{};  // global vertex ids of a, b, c
+  int facet = 0;                // coplanar connected triangles share a facet (contact history key)
+  int material = 0;
+  int mesh = 0;
+};
+
+struct MeshInfo {
+  std::string name;
+  int first_triangle = 0, n_triangles = 0;
+};
+
 struct InitialBody {
   int shape = 0;
   Vec3 position, velocity, angular_velocity;
@@ -71,6 +87,9 @@ struct Model {
   std::vector<Shape> shapes;
   std::vector<PlaneWall> planes;
   std::vector<RectWall> rects;
+  std::vector<MeshTriangle> mesh_triangles;
+  std::vector<MeshInfo> meshes;
+  int n_mesh_vertices = 0, n_mesh_facets = 0;
   std::vector<InitialBody> bodies;
   Vec3 gravity{0, 0, -9.81};
   Vec3 domain_min, domain_max;

@@ -1,5 +1,7 @@
 #include "dem/neighbours.hpp"
 
+#include "dem/mesh_contacts.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -141,6 +143,7 @@ void rebuild_neighbours(const Model& model, State& s) {
   for (std::int32_t i = 0; i < n; ++i)
     for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[nl.partner[p]]++] = -(p + 1);
 
+  build_mesh_candidates(model, s, g.origin, g.cell, g.nx, g.ny, g.nz);
   nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
   const std::size_t walls = model.planes.size() + model.rects.size();
   if (nl.wall_history.size() != std::size_t(n) * walls) nl.wall_history.resize(std::size_t(n) * walls);

@@ -11,6 +11,8 @@ namespace dem {
 
 // Below this many spheres (or bodies) a loop runs on one thread: forking costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
+// Mesh contacts a sphere can keep history for at once (more are evaluated without history).
+constexpr int kMeshSlots = 6;
 
 // Pairwise contact memory, keyed by the sphere pair (i < j) or (sphere, wall).
 struct ContactHistory {
@@ -32,6 +34,14 @@ struct NeighbourList {
   // wall contacts: per sphere, one history slot per wall (few walls), kept every step
   std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
   std::vector<Vec3> position_at_build;       // (n_spheres)
+  // mesh walls: candidate triangles per sphere (CSR, rebuilt with the list) and a few
+  // history slots per sphere keyed by facet id (-1 = free)
+  std::vector<std::int32_t> mesh_start, mesh_candidate;
+  std::vector<std::int32_t> mesh_slot_key;         // (n_spheres x kMeshSlots)
+  std::vector<ContactHistory> mesh_slot_history;   // (n_spheres x kMeshSlots)
+  // triangle bins on the sphere grid (built when the grid changes)
+  std::vector<std::int32_t> tri_cell_start, tri_cell_item;
+  double tri_grid_cell = 0;
   std::int64_t builds = 0;
   // cell-grid work arrays and the next list under construction: kept between builds so a
   // rebuild reuses their capacity instead of allocating

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/mesh_contacts.hpp"
 #include "dem/neighbours.hpp"
 
 namespace dem {
@@ -181,6 +182,7 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
           t += (contact - s.sphere_position[i]).cross(out.force) + out.rolling_torque;
         }
       }
+      if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
       s.sphere_force[i] = f;
       s.sphere_torque[i] = t;
     }

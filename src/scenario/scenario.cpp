@@ -8,6 +8,7 @@
 
 #include "core/assets.hpp"
 #include "geometry/clump_mass.hpp"
+#include "geometry/mesh.hpp"
 #include "scenario/shape_file.hpp"
 #include "scenario/toml_reader.hpp"
 
@@ -59,6 +60,30 @@ std::filesystem::path resolve(const std::string& rel, const std::filesystem::pat
   if (std::filesystem::exists(assets.parent_path() / p)) return assets.parent_path() / p;
   if (std::filesystem::exists(assets / p)) return assets / p;
   return base / p;
+}
+
+// Appends a mesh's triangles to the model (global vertex and facet ids).
+void add_mesh(dem::Model& m, const geometry::TriangleMesh& mesh, int material, const std::string& name) {
+  dem::MeshInfo info;
+  info.name = name;
+  info.first_triangle = int(m.mesh_triangles.size());
+  info.n_triangles = int(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    dem::MeshTriangle mt;
+    mt.a = mesh.vertices[tri[0]];
+    mt.b = mesh.vertices[tri[1]];
+    mt.c = mesh.vertices[tri[2]];
+    mt.normal = mesh.normals[t];
+    for (int k = 0; k < 3; ++k) mt.vertex[k] = tri[k] + m.n_mesh_vertices;
+    mt.facet = mesh.facet[t] + m.n_mesh_facets;
+    mt.material = material;
+    mt.mesh = int(m.meshes.size());
+    m.mesh_triangles.push_back(mt);
+  }
+  m.n_mesh_vertices += int(mesh.vertices.size());
+  m.n_mesh_facets += mesh.n_facets;
+  m.meshes.push_back(info);
 }
 
 dem::Model compile(const toml::table& root, const std::string& file, const std::filesystem::path& base) {
@@ -240,28 +265,56 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
           open.insert(*f);
         }
       }
-      const Vec3 c = (lo + hi) / 2, h = (hi - lo) / 2;
-      // each closed face a rectangle; its normal points into the box
-      for (int axis = 0; axis < 3; ++axis)
-        for (int side = 0; side < 2; ++side) {
-          const std::string face = std::string(1, char('x' + axis)) + (side ? "+" : "-");
-          if (open.count(face)) continue;
-          dem::RectWall w;
-          const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-          w.centre = c;
-          w.centre[axis] = side ? hi[axis] : lo[axis];
-          w.u = Vec3::Unit(a1);
-          w.v = Vec3::Unit(a2);
-          w.half_u = h[a1];
-          w.half_v = h[a2];
-          w.normal = Vec3::Unit(axis) * (side ? -1.0 : 1.0);
-          w.material = mat;
-          m.rects.push_back(w);
-        }
-    } else if (type == "mesh" || type == "funnel") {
-      throw core::InputError(r.where("type"), "\"" + type + "\" walls are not supported by this version of segheap yet");
+      bool as_mesh = false;
+      if (const toml::node* mn = r.node("mesh")) {
+        if (!mn->is_boolean()) throw core::InputError(r.where("mesh"), "expected true or false");
+        as_mesh = *mn->value<bool>();
+      }
+      if (as_mesh) {
+        add_mesh(m, geometry::box_mesh(lo, hi, open), mat, "box " + std::to_string(idx - 1));
+      } else {
+        const Vec3 c = (lo + hi) / 2, h = (hi - lo) / 2;
+        // each closed face a rectangle; its normal points into the box
+        for (int axis = 0; axis < 3; ++axis)
+          for (int side = 0; side < 2; ++side) {
+            const std::string face = std::string(1, char('x' + axis)) + (side ? "+" : "-");
+            if (open.count(face)) continue;
+            dem::RectWall w;
+            const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
+            w.centre = c;
+            w.centre[axis] = side ? hi[axis] : lo[axis];
+            w.u = Vec3::Unit(a1);
+            w.v = Vec3::Unit(a2);
+            w.half_u = h[a1];
+            w.half_v = h[a2];
+            w.normal = Vec3::Unit(axis) * (side ? -1.0 : 1.0);
+            w.material = mat;
+            m.rects.push_back(w);
+          }
+      }
+    } else if (type == "mesh") {
+      const std::string stl = r.text("file");
+      const double scale = r.number("scale", 1.0);
+      if (!(scale > 0)) throw core::InputError(r.where("scale"), "must be > 0");
+      auto mesh = geometry::load_stl(resolve(stl, base), scale);
+      if (r.has("translate")) mesh.translate(vec3(r, "translate"));
+      add_mesh(m, mesh, mat, stl);
+    } else if (type == "funnel") {
+      geometry::FunnelSpec f;
+      f.top_diameter = r.number("top_diameter");
+      f.outlet_diameter = r.number("outlet_diameter");
+      f.height = r.number("height");
+      f.outlet_centre = vec3(r, "outlet_centre");
+      f.pipe_length = r.number("pipe_length", 0.0);
+      f.segments = int(r.number("segments", 48));
+      if (!(f.outlet_diameter > 0)) throw core::InputError(r.where("outlet_diameter"), "must be > 0");
+      if (!(f.top_diameter > f.outlet_diameter)) throw core::InputError(r.where("top_diameter"), "must exceed outlet_diameter");
+      if (!(f.height > 0)) throw core::InputError(r.where("height"), "must be > 0");
+      if (f.pipe_length < 0) throw core::InputError(r.where("pipe_length"), "must be >= 0");
+      if (f.segments < 8 || f.segments > 1024) throw core::InputError(r.where("segments"), "must be 8..1024");
+      add_mesh(m, geometry::funnel_mesh(f), mat, "funnel " + std::to_string(idx - 1));
     } else {
-      throw core::InputError(r.where("type"), "expected \"plane\" or \"box\", got \"" + type + "\"");
+      throw core::InputError(r.where("type"), "expected \"plane\", \"box\", \"mesh\" or \"funnel\", got \"" + type + "\"");
     }
     r.reject_unknown();
   }

@@ -44,7 +44,8 @@ segheap_dem_test(validation_dem validation
   validation/test_tangential_rolling.cpp
   validation/test_clumps.cpp
   validation/test_engine.cpp
-  validation/test_mesh_walls.cpp)
+  validation/test_mesh_walls.cpp
+  validation/test_factories.cpp)
 
 segheap_dem_test(unit_dem unit
   unit/test_scenario.cpp

@@ -3,6 +3,7 @@
 #pragma once
 #include <Eigen/Dense>
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -74,9 +75,44 @@ struct MeshInfo {
   int first_triangle = 0, n_triangles = 0;
 };
 
+// A region bodies are inserted into (whole bodies, bounding sphere inside).
+struct InsertionRegion {
+  enum class Kind { Box, Cylinder } kind = Kind::Box;
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();   // box
+  Vec3 base = Vec3::Zero(), axis{0, 0, 1};       // cylinder: base centre, unit axis
+  double radius = 0, height = 0;
+};
+
+struct Factory {
+  InsertionRegion region;
+  std::vector<int> shapes;             // (n_mix) shape index
+  std::vector<std::int64_t> counts;    // (n_mix) bodies of each shape to insert
+  bool once = false;                   // all at `start`, else at `rate`
+  double rate = 0;                     // bodies per second
+  double start = 0;                    // s
+  double insert_every = 1e-3;          // s between insertion rounds (rate factories)
+  Vec3 velocity = Vec3::Zero();
+  bool random_orientation = true;
+  int max_attempts = 500;              // random positions tried per body and round
+  double give_up_after = 1.0;          // s simulated without a placement while bodies are due
+  std::int64_t total() const {
+    std::int64_t n = 0;
+    for (auto c : counts) n += c;
+    return n;
+  }
+};
+
+// [stop] settled: after insertion, kinetic energy per body below a threshold for a while.
+struct SettledStop {
+  bool enabled = false;
+  double kinetic_energy_per_body = 1e-9;  // J
+  double hold = 0.01;                     // s it must stay below
+  bool after_insertion = true;
+};
+
 struct InitialBody {
   int shape = 0;
-  Vec3 position, velocity, angular_velocity;
+  Vec3 position = Vec3::Zero(), velocity = Vec3::Zero(), angular_velocity = Vec3::Zero();
   Quat orientation = Quat::Identity();
 };
 
@@ -91,6 +127,8 @@ struct Model {
   std::vector<MeshInfo> meshes;
   int n_mesh_vertices = 0, n_mesh_facets = 0;
   std::vector<InitialBody> bodies;
+  std::vector<Factory> factories;
+  SettledStop settled;
   Vec3 gravity{0, 0, -9.81};
   Vec3 domain_min, domain_max;
   double time_step = 0, rayleigh_time = 0, duration = 0;

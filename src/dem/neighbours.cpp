@@ -109,8 +109,9 @@ void rebuild_neighbours(const Model& model, State& s) {
     std::int32_t k = count[i];
     for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
-    // carry over the history of pairs that were already listed (both lists sorted by j)
-    if (nl.start.size() == std::size_t(n) + 1) {
+    // carry over the history of pairs that were already listed (both lists sorted by j);
+    // spheres added since the last build (a factory's) have no history yet
+    if (i + 1 < std::int32_t(nl.start.size())) {
       std::int32_t o = nl.start[i];
       const std::int32_t o_end = nl.start[i + 1];
       for (std::int32_t p = count[i]; p < count[i + 1]; ++p) {

@@ -1,7 +1,8 @@
-// Running a model for a stretch of simulated time, with callbacks for snapshots and progress.
+// Running a model to its end time, with callbacks for snapshots, checkpoints and progress.
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <string>
 
 #include "dem/model.hpp"
 #include "dem/state.hpp"
@@ -9,20 +10,25 @@
 namespace dem {
 
 struct RunOptions {
-  double duration = 0;        // s simulated from the state's current time
+  double duration = 0;        // s simulated from t = 0: the run ends at step round(duration / dt)
   int threads = 0;            // 0: the model's, else all cores
-  std::function<void(const State&)> on_snapshot;  // at t = 0, every snapshot_every, and the end
+  bool resumed = false;       // the state comes from a checkpoint: its forces are already valid
+  std::function<void(const State&)> on_snapshot;  // at every multiple of snapshot_every, and the end
   std::function<void(const State&, double wall_s)> on_progress;  // about once a second
+  // asked after every step; returning true stops the run early (a signal, say)
+  std::function<bool(const State&)> should_stop;
+  std::function<void(const State&)> on_checkpoint_due;  // every checkpoint_every wall seconds
 };
 
 struct RunSummary {
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;     // taken in this call
   double time_step = 0, simulated_s = 0, wall_s = 0;
   std::size_t bodies = 0, spheres = 0;
   double sphere_steps_per_s = 0;
   std::int64_t bodies_lost = 0, neighbour_builds = 0;
   double kinetic_energy = 0;
   int threads = 0;
+  std::string stop_reason;    // "duration", "settled" or "interrupted"
 };
 
 RunSummary run(const Model& model, State& state, const RunOptions& options);

@@ -1,5 +1,7 @@
 #include "dem/state.hpp"
 
+#include "dem/factory.hpp"
+
 namespace dem {
 
 std::size_t State::n_alive() const {
@@ -42,11 +44,25 @@ void add_body(const Model& model, State& s, const InitialBody& init, std::int64_
   s.first_sphere.push_back(static_cast<std::int32_t>(s.sphere_body.size()));
 }
 
+void reserve_state(State& s, std::size_t bodies, std::size_t spheres) {
+  for (auto* v : {&s.position, &s.velocity, &s.angular_momentum, &s.angular_velocity, &s.force, &s.torque}) v->reserve(bodies);
+  s.body_id.reserve(bodies);
+  s.body_shape.reserve(bodies);
+  s.alive.reserve(bodies);
+  s.orientation.reserve(bodies);
+  s.first_sphere.reserve(bodies + 1);
+  for (auto* v : {&s.sphere_position, &s.sphere_force, &s.sphere_torque}) v->reserve(spheres);
+  s.sphere_body.reserve(spheres);
+  s.sphere_index.reserve(spheres);
+  s.sphere_radius.reserve(spheres);
+  s.sphere_material.reserve(spheres);
+}
+
 State initial_state(const Model& model) {
   State s;
   s.first_sphere.push_back(0);
-  std::int64_t id = 1;
-  for (const auto& b : model.bodies) add_body(model, s, b, id++);
+  for (const auto& b : model.bodies) add_body(model, s, b, s.next_body_id++);
+  init_factories(model, s);
   return s;
 }
 

@@ -51,6 +51,15 @@ struct NeighbourList {
   std::vector<char> next_touching;
 };
 
+struct FactoryState {
+  std::vector<std::int64_t> remaining;  // (n_mix)
+  std::int64_t inserted = 0;
+  double next_time = 0;                 // next insertion round
+  double last_placement = 0;            // time of the last successful placement
+  bool finished = false;
+  std::uint64_t rng_state[4] = {};      // xoshiro256** state (serialisable)
+};
+
 struct State {
   double time = 0;
   std::int64_t steps = 0;
@@ -72,7 +81,10 @@ struct State {
   std::vector<Vec3> sphere_position;       // world
   std::vector<Vec3> sphere_force, sphere_torque;
   NeighbourList neighbours;
+  std::vector<FactoryState> factories;
+  std::int64_t next_body_id = 1;
   std::int64_t bodies_lost = 0;
+  double settled_since = -1;           // time the settled criterion started to hold (-1: not)
 
   std::size_t n_bodies() const { return position.size(); }
   std::size_t n_spheres() const { return sphere_body.size(); }
@@ -81,7 +93,9 @@ struct State {
 
 // Creates the state of the model's initial bodies.
 State initial_state(const Model& model);
-// Adds one body (used for the initial bodies; factories later).
+// Reserves room for this many bodies and spheres in every per-body and per-sphere array.
+void reserve_state(State& state, std::size_t bodies, std::size_t spheres);
+// Adds one body (the initial bodies, and factories while running).
 void add_body(const Model& model, State& state, const InitialBody& body, std::int64_t id);
 // World angular velocity of body b from its angular momentum.
 Vec3 angular_velocity_of(const Model& model, const State& state, std::size_t b);

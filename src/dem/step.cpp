@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "dem/contact_law.hpp"
+#include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
 #include "dem/neighbours.hpp"
 
@@ -214,6 +215,8 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
 
 StepDiagnostics step(const Model& model, State& s) {
   const double dt = model.time_step, half = dt / 2;
+  // new bodies enter at rest relative to their insertion velocity, with no force yet
+  if (!s.factories.empty() && !factories_finished(s)) run_factories(model, s);
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
   // first half kick and drift
 #pragma omp parallel for schedule(static) if (nb > kParallelMin)

@@ -91,11 +91,8 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   m.source = file;
   {
     TableReader top(root, file, "");
-    for (const char* k : {"simulation", "material", "interaction", "shape", "wall", "particle", "output"}) top.node(k);
-    if (root.contains("factory"))
-      throw core::InputError(top.where("factory"), "factories are not supported by this version of segheap yet");
-    if (root.contains("stop"))
-      throw core::InputError(top.where("stop"), "stop criteria are not supported by this version yet; use simulation.duration");
+    for (const char* k : {"simulation", "material", "interaction", "shape", "wall", "particle", "factory", "stop", "output"})
+      top.node(k);
     top.reject_unknown();
   }
 
@@ -343,6 +340,162 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     if ((b.position.array() < m.domain_min.array()).any() || (b.position.array() > m.domain_max.array()).any())
       throw core::InputError(r.where("position"), "outside simulation.domain");
     m.bodies.push_back(b);
+  }
+
+  // [[factory]]
+  idx = 0;
+  for (const auto* t : tables(root, "factory", file)) {
+    TableReader r(*t, file, "factory[" + std::to_string(idx++) + "].");
+    dem::Factory f;
+    const toml::node* reg = r.node("region");
+    if (!reg || !reg->is_table()) throw core::InputError(r.where("region"), "missing { type = \"box\" | \"cylinder\", ... }");
+    {
+      TableReader g(*reg->as_table(), file, r.where("region").substr(r.where("region").rfind(' ') + 1) + ".");
+      const std::string type = g.text("type");
+      if (type == "box") {
+        f.region.kind = dem::InsertionRegion::Kind::Box;
+        f.region.min = vec3(g, "min");
+        f.region.max = vec3(g, "max");
+        if (!((f.region.max - f.region.min).array() > 0).all()) throw core::InputError(g.where("max"), "must exceed min on every axis");
+      } else if (type == "cylinder") {
+        f.region.kind = dem::InsertionRegion::Kind::Cylinder;
+        f.region.base = vec3(g, "base");
+        f.region.axis = vec3(g, "axis", Vec3(0, 0, 1));
+        if (!(f.region.axis.norm() > 0)) throw core::InputError(g.where("axis"), "must not be zero");
+        f.region.axis.normalize();
+        f.region.radius = g.number("radius");
+        f.region.height = g.number("height");
+        if (!(f.region.radius > 0)) throw core::InputError(g.where("radius"), "must be > 0");
+        if (!(f.region.height > 0)) throw core::InputError(g.where("height"), "must be > 0");
+      } else {
+        throw core::InputError(g.where("type"), "expected \"box\" or \"cylinder\"");
+      }
+      g.reject_unknown();
+    }
+    // the region must lie inside the domain
+    {
+      Vec3 lo, hi;
+      if (f.region.kind == dem::InsertionRegion::Kind::Box) {
+        lo = f.region.min, hi = f.region.max;
+      } else {
+        const Vec3 top = f.region.base + f.region.axis * f.region.height;
+        lo = f.region.base.cwiseMin(top) - Vec3::Constant(f.region.radius);
+        hi = f.region.base.cwiseMax(top) + Vec3::Constant(f.region.radius);
+      }
+      if ((lo.array() < m.domain_min.array()).any() || (hi.array() > m.domain_max.array()).any())
+        throw core::InputError(r.where("region"), "the region reaches outside simulation.domain");
+    }
+    // mix: counts, or volume/mass fractions with a total
+    const toml::node* mixn = r.node("mix");
+    if (!mixn || !mixn->is_array_of_tables()) throw core::InputError(r.where("mix"), "expected [{ shape = \"...\", count = N }, ...]");
+    std::string kind;
+    std::vector<double> amount;
+    std::size_t k = 0;
+    for (const auto& e : *mixn->as_array()) {
+      TableReader item(*e.as_table(), file, "factory[" + std::to_string(idx - 1) + "].mix[" + std::to_string(k++) + "].");
+      const std::string shape = item.text("shape");
+      auto it = shapes.find(shape);
+      if (it == shapes.end()) throw core::InputError(item.where("shape"), "unknown shape '" + shape + "'");
+      f.shapes.push_back(it->second);
+      std::string this_kind;
+      for (const char* key : {"count", "volume_fraction", "mass_fraction"})
+        if (item.has(key)) {
+          if (!this_kind.empty()) throw core::InputError(item.where(key), "give one of count, volume_fraction, mass_fraction");
+          this_kind = key;
+        }
+      if (this_kind.empty()) throw core::InputError(item.where("count"), "missing (count, volume_fraction or mass_fraction)");
+      if (!kind.empty() && kind != this_kind) throw core::InputError(item.where(this_kind), "every mix entry must use " + kind);
+      kind = this_kind;
+      const double v = item.number(this_kind);
+      if (!(v >= 0) || (kind == "count" && v != std::floor(v))) throw core::InputError(item.where(this_kind), "must be a whole number >= 0");
+      amount.push_back(v);
+      item.reject_unknown();
+    }
+    if (kind == "count") {
+      for (double a : amount) f.counts.push_back(static_cast<std::int64_t>(a));
+      for (const char* key : {"total_count", "total_mass", "total_volume"})
+        if (r.has(key)) throw core::InputError(r.where(key), "not used with counts in the mix");
+    } else {
+      double fsum = 0;
+      for (double a : amount) fsum += a;
+      if (!(std::abs(fsum - 1) < 1e-6)) throw core::InputError(r.where("mix"), kind + "s must add up to 1");
+      const bool by_mass = kind == "mass_fraction";
+      // per shape: mass and volume of one body; what one unit of fraction means per body
+      std::vector<double> per_body;  // mass or volume of one body, matching the fraction kind
+      double mix_density_inv = 0, mix_density = 0;  // for converting totals
+      for (std::size_t q = 0; q < f.shapes.size(); ++q) {
+        const auto& sh = m.shapes[f.shapes[q]];
+        per_body.push_back(by_mass ? sh.mass : sh.volume);
+        const double rho = sh.mass / sh.volume;
+        mix_density_inv += amount[q] / rho;  // mass fractions: 1/ρ_mix
+        mix_density += amount[q] * rho;      // volume fractions: ρ_mix
+      }
+      double total;  // total mass (by_mass) or volume
+      if (r.has("total_count")) {
+        const double n = r.number("total_count");
+        if (!(n > 0)) throw core::InputError(r.where("total_count"), "must be > 0");
+        double per = 0;
+        for (std::size_t q = 0; q < amount.size(); ++q) per += amount[q] / per_body[q];
+        total = n / per;
+      } else if (r.has("total_mass")) {
+        total = r.number("total_mass");
+        if (!(total > 0)) throw core::InputError(r.where("total_mass"), "must be > 0");
+        if (!by_mass) total /= mix_density;
+      } else if (r.has("total_volume")) {
+        total = r.number("total_volume");
+        if (!(total > 0)) throw core::InputError(r.where("total_volume"), "must be > 0");
+        if (by_mass) total /= mix_density_inv;
+      } else {
+        throw core::InputError(r.where("mix"), "fractions need total_count, total_mass or total_volume");
+      }
+      for (std::size_t q = 0; q < amount.size(); ++q) f.counts.push_back(std::llround(amount[q] * total / per_body[q]));
+    }
+    if (f.total() <= 0) throw core::InputError(r.where("mix"), "inserts no bodies");
+    const toml::node* rate = r.node("rate");
+    if (!rate) throw core::InputError(r.where("rate"), "missing (bodies per second, or \"once\")");
+    if (auto t = rate->value<std::string>()) {
+      if (*t != "once") throw core::InputError(r.where("rate"), "expected bodies per second or \"once\"");
+      f.once = true;
+    } else if (auto v = rate->value<double>()) {
+      if (!(*v > 0)) throw core::InputError(r.where("rate"), "must be > 0");
+      f.rate = *v;
+    } else {
+      throw core::InputError(r.where("rate"), "expected bodies per second or \"once\"");
+    }
+    f.velocity = vec3(r, "velocity", Vec3::Zero());
+    const std::string orient = r.text("orientation", "random");
+    if (orient != "random" && orient != "fixed") throw core::InputError(r.where("orientation"), "expected \"random\" or \"fixed\"");
+    f.random_orientation = orient == "random";
+    f.start = r.number("start", 0.0);
+    f.insert_every = r.number("insert_every", 1e-3);
+    f.max_attempts = int(r.number("max_attempts", 500));
+    f.give_up_after = r.number("give_up_after", 1.0);
+    if (f.start < 0) throw core::InputError(r.where("start"), "must be >= 0");
+    if (!(f.insert_every > 0)) throw core::InputError(r.where("insert_every"), "must be > 0");
+    if (f.max_attempts < 1) throw core::InputError(r.where("max_attempts"), "must be >= 1");
+    if (!(f.give_up_after > 0)) throw core::InputError(r.where("give_up_after"), "must be > 0");
+    r.reject_unknown();
+    m.factories.push_back(f);
+  }
+
+  // [stop]
+  if (const toml::table* stop = table(root, "stop", file)) {
+    TableReader r(*stop, file, "stop.");
+    if (const toml::node* st = r.node("settled")) {
+      if (!st->is_table()) throw core::InputError(r.where("settled"), "expected { kinetic_energy_per_body = J, ... }");
+      TableReader q(*st->as_table(), file, "stop.settled.");
+      m.settled.enabled = true;
+      m.settled.kinetic_energy_per_body = q.number("kinetic_energy_per_body");
+      m.settled.hold = q.number("for", 0.01);
+      if (const toml::node* a = q.node("after_insertion")) {
+        if (!a->is_boolean()) throw core::InputError(q.where("after_insertion"), "expected true or false");
+        m.settled.after_insertion = *a->value<bool>();
+      }
+      q.reject_unknown();
+      if (!(m.settled.kinetic_energy_per_body > 0)) throw core::InputError(q.where("kinetic_energy_per_body"), "must be > 0");
+      if (m.settled.hold < 0) throw core::InputError(q.where("for"), "must be >= 0");
+    }
+    r.reject_unknown();
   }
 
   // every material pair that can meet needs an interaction

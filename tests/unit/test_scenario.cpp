@@ -87,9 +87,10 @@ TEST(Scenario, ParticleOutsideTheDomainIsAnError) {
 TEST(Scenario, UnknownNamesAndUnsupportedFeatures) {
   EXPECT_NE(error_of(good(particle("cube", 0, 0, 0.02))).find("unknown shape 'cube'"), std::string::npos);
   std::string t = good();
-  replace(t, "type = \"plane\"", "type = \"funnel\"");
-  EXPECT_NE(error_of(t).find("not supported"), std::string::npos);
-  EXPECT_NE(error_of(good() + "[[factory]]\nrate = 1\n").find("factory"), std::string::npos);
+  replace(t, "type = \"plane\"", "type = \"cone\"");
+  EXPECT_NE(error_of(t).find("wall[0].type: expected \"plane\", \"box\", \"mesh\" or \"funnel\""), std::string::npos) << error_of(t);
+  EXPECT_NE(error_of(good() + "[[factory]]\nrate = 1\n").find("factory[0].region: missing"), std::string::npos)
+      << error_of(good() + "[[factory]]\nrate = 1\n");
   EXPECT_NE(error_of("[simulation\n").find("test.toml:1"), std::string::npos);
 }
 

@@ -8,6 +8,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -g -DNDEBUG")
 
 # OpenCV: only the modules analysis needs (highgui would drag in libGL, see osmesa notes)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

@@ -35,7 +35,7 @@ struct ContactOutput {
   double normal_force = 0;
 };
 
-inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+[[gnu::always_inline]] inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
   constexpr double k_damp = 1.8257418583505538;  // 2 sqrt(5/6)
   ContactOutput out;
   const Vec3& n = in.normal;
@@ -44,24 +44,27 @@ inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, C
   const double fn_elastic = (2.0 / 3.0) * kn * in.overlap;       // 4/3 E* sqrt(R*) δ^3/2
   const double vn = in.v_rel.dot(n);
   const double cn = -k_damp * law.beta * std::sqrt(kn * in.m_star);
+  const double ct = cn * law.tangential_damping_ratio;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
   const double fn = fn_elastic - cn * vn;
   out.normal_force = fn_elastic;
 
   // tangential spring: history rotated into the current contact plane, length kept
   const Vec3 vt = in.v_rel - vn * n;
-  const double old_len = h.tangential.norm();
-  h.tangential -= n * n.dot(h.tangential);
-  const double new_len = h.tangential.norm();
-  if (new_len > 0) h.tangential *= old_len / new_len;
+  const double len2 = h.tangential.squaredNorm();
+  if (len2 > 0) {
+    const double normal_part = n.dot(h.tangential);
+    h.tangential -= n * normal_part;
+    const double proj2 = len2 - normal_part * normal_part;
+    if (proj2 > 0) h.tangential *= std::sqrt(len2 / proj2);
+  }
   h.tangential += vt * in.dt;
   const double kt = 8.0 * law.g_star * sqrt_rd;                  // S_t
-  const double ct = -k_damp * law.beta * std::sqrt(kt * in.m_star);
   Vec3 ft = -kt * h.tangential - ct * vt;
   const double ft_max = law.sliding_friction * fn_elastic;
-  const double ft_len = ft.norm();
-  if (ft_len > ft_max) {
+  const double ft_len2 = ft.squaredNorm();
+  if (ft_len2 > ft_max * ft_max) {
     // sliding: the force sits on the Coulomb limit and the spring holds exactly that
-    ft *= ft_max / ft_len;
+    ft *= ft_max / std::sqrt(ft_len2);
     h.tangential = kt > 0 ? Vec3(-ft / kt) : Vec3::Zero();
   }
   out.force = fn * n + ft;

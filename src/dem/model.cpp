@@ -23,6 +23,7 @@ void convert_pair_law(PairLaw& law, const Material& a, const Material& b) {
   law.g_star = 1.0 / (2 * (2 - na) * (1 + na) / ea + 2 * (2 - nb) * (1 + nb) / eb);
   const double le = std::log(law.restitution);
   law.beta = le / std::sqrt(le * le + M_PI * M_PI);
+  law.tangential_damping_ratio = std::sqrt(4 * law.g_star / law.e_star);
 }
 
 }  // namespace dem

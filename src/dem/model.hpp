@@ -32,6 +32,7 @@ struct PairLaw {
   double e_star = 0;             // 1/E* = (1-ν_i²)/E_i + (1-ν_j²)/E_j
   double g_star = 0;             // 1/G* = 2(2-ν_i)(1+ν_i)/E_i + 2(2-ν_j)(1+ν_j)/E_j
   double beta = 0;               // ln e / sqrt(ln² e + π²)
+  double tangential_damping_ratio = 0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
 };
 
 // A rigid body shape: spheres in the principal frame (centre of mass at the origin).
@@ -44,6 +45,7 @@ struct Shape {
   double mass = 0;
   Vec3 inertia;               // principal moments, kg m²
   double bounding_radius = 0; // from the centre of mass to the farthest sphere surface
+  bool isotropic = false;     // equal principal moments (a sphere): rotation needs no splitting
   Quat written_frame = Quat::Identity();  // principal frame -> the frame the spheres were written in
   Vec3 written_com = Vec3::Zero();        // centre of mass in the written frame
 };
@@ -135,6 +137,7 @@ struct Model {
   bool time_step_auto = true;
   double rayleigh_fraction = 0.2;
   double skin = 0;                    // neighbour-list skin, m
+  double max_overlap = 0.05;          // overlap / radius beyond which the run is stopped as unstable
   unsigned long seed = 1;
   int threads = 0;
   std::string output_directory = "out/run";

@@ -91,7 +91,7 @@ void rebuild_neighbours(const Model& model, State& s) {
   };
   std::vector<std::int32_t>& count = nl.next_start;
   count.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (std::size_t(n) > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = 0;
     for_each_partner(i, [&](std::int32_t) { ++k; });
@@ -104,7 +104,7 @@ void rebuild_neighbours(const Model& model, State& s) {
   partner.resize(count[n]);
   history.assign(count[n], ContactHistory{});
   touching.assign(count[n], 0);
-#pragma omp parallel for schedule(dynamic, 256) if (n > kParallelMin)
+#pragma omp parallel for schedule(dynamic, 256) if (std::size_t(n) > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
     std::int32_t k = count[i];
     for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
@@ -129,25 +129,43 @@ void rebuild_neighbours(const Model& model, State& s) {
   nl.touching.swap(touching);
   const std::size_t pairs = nl.partner.size();
   nl.force.resize(pairs);
-  nl.torque_i.resize(pairs);
   nl.torque_j.resize(pairs);
 
-  // gather lists: every sphere's pairs, as i first (in order), then as j (in pair order)
+  // reverse lists: for sphere j, the pairs in which it is the partner (in pair order); the
+  // pair loop adds the first sphere's share directly
   nl.gather_start.assign(n + 1, 0);
-  for (std::int32_t i = 0; i < n; ++i) nl.gather_start[i + 1] += nl.start[i + 1] - nl.start[i];
   for (std::size_t p = 0; p < pairs; ++p) ++nl.gather_start[nl.partner[p] + 1];
   for (std::int32_t i = 0; i < n; ++i) nl.gather_start[i + 1] += nl.gather_start[i];
   nl.gather.resize(nl.gather_start[n]);
   nl.fill.assign(nl.gather_start.begin(), nl.gather_start.end() - 1);
   for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[i]++] = p + 1;
-  for (std::int32_t i = 0; i < n; ++i)
-    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[nl.partner[p]]++] = -(p + 1);
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[nl.partner[p]]++] = p;
 
   build_mesh_candidates(model, s, g.origin, g.cell, g.nx, g.ny, g.nz);
   nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
   const std::size_t walls = model.planes.size() + model.rects.size();
   if (nl.wall_history.size() != std::size_t(n) * walls) nl.wall_history.resize(std::size_t(n) * walls);
+  // walls a sphere can reach before the next build (it moves at most half the skin)
+  nl.wall_mask.resize(n);
+#pragma omp parallel for schedule(static) if (std::size_t(n) > kParallelMin)
+  for (std::int32_t i = 0; i < n; ++i) {
+    std::uint64_t mask = 0;
+    const Vec3& p = s.sphere_position[i];
+    const double reach = s.sphere_radius[i] + model.skin;
+    for (std::size_t w = 0; w < walls; ++w) {
+      double d;
+      if (w < model.planes.size()) {
+        d = std::abs((p - model.planes[w].point).dot(model.planes[w].normal));
+      } else {
+        const RectWall& rw = model.rects[w - model.planes.size()];
+        const Vec3 q = p - rw.centre;
+        const double a = std::clamp(q.dot(rw.u), -rw.half_u, rw.half_u), b = std::clamp(q.dot(rw.v), -rw.half_v, rw.half_v);
+        d = (q - a * rw.u - b * rw.v).norm();
+      }
+      if (d < reach || w >= 64) mask |= std::uint64_t(1) << std::min<std::size_t>(w, 63);
+    }
+    nl.wall_mask[i] = mask;
+  }
   ++nl.builds;
 }
 

@@ -12,6 +12,7 @@ std::size_t State::n_alive() const {
 
 Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t b) {
   const Shape& shape = model.shapes[s.body_shape[b]];
+  if (shape.isotropic) return s.angular_momentum[b] / shape.inertia.x();
   const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
   const Vec3 body_l = r.transpose() * s.angular_momentum[b];
   return r * body_l.cwiseQuotient(shape.inertia);
@@ -32,6 +33,8 @@ void add_body(const Model& model, State& s, const InitialBody& init, std::int64_
   s.angular_velocity.push_back(init.angular_velocity);
   s.force.push_back(Vec3::Zero());
   s.torque.push_back(Vec3::Zero());
+  s.body_mass.push_back(shape.mass);
+  s.body_inertia_min.push_back(shape.inertia.minCoeff());
   for (std::size_t k = 0; k < shape.radii.size(); ++k) {
     s.sphere_body.push_back(b);
     s.sphere_index.push_back(static_cast<std::int32_t>(k));
@@ -48,6 +51,8 @@ void reserve_state(State& s, std::size_t bodies, std::size_t spheres) {
   for (auto* v : {&s.position, &s.velocity, &s.angular_momentum, &s.angular_velocity, &s.force, &s.torque}) v->reserve(bodies);
   s.body_id.reserve(bodies);
   s.body_shape.reserve(bodies);
+  s.body_mass.reserve(bodies);
+  s.body_inertia_min.reserve(bodies);
   s.alive.reserve(bodies);
   s.orientation.reserve(bodies);
   s.first_sphere.reserve(bodies + 1);

@@ -26,13 +26,15 @@ struct NeighbourList {
   std::vector<std::int32_t> partner;   // (n_pairs)
   std::vector<ContactHistory> history; // (n_pairs)
   std::vector<char> touching;          // (n_pairs) in contact at the last force evaluation
-  // per-pair results, gathered per sphere in a fixed order (deterministic for any threads)
+  // per-pair results for the partner j, gathered per sphere in a fixed order (deterministic
+  // for any thread count); sphere i's share is summed in the pair loop itself
   std::vector<Vec3> force;             // (n_pairs) on i (j gets -force)
-  std::vector<Vec3> torque_i, torque_j;// (n_pairs)
-  // gather lists: for sphere s, the pairs it belongs to, signed (+p+1 as i, -(p+1) as j)
+  std::vector<Vec3> torque_j;          // (n_pairs) on j, about its centre
+  // reverse lists: for sphere j, the pairs p in which it is the partner
   std::vector<std::int32_t> gather_start, gather;
   // wall contacts: per sphere, one history slot per wall (few walls), kept every step
   std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
+  std::vector<std::uint64_t> wall_mask;      // (n_spheres) walls within reach at the last build (bit w)
   std::vector<Vec3> position_at_build;       // (n_spheres)
   // mesh walls: candidate triangles per sphere (CSR, rebuilt with the list) and a few
   // history slots per sphere keyed by facet id (-1 = free)
@@ -72,6 +74,7 @@ struct State {
   std::vector<Vec3> angular_momentum;  // world frame
   std::vector<Vec3> angular_velocity;  // world frame, derived from the momentum
   std::vector<Vec3> force, torque;     // world frame accumulators
+  std::vector<double> body_mass, body_inertia_min;  // copied from the shape for the contact loop
   std::vector<std::int32_t> first_sphere;  // (n_bodies + 1) spheres of body b: [first[b], first[b+1])
   // spheres (n_spheres)
   std::vector<std::int32_t> sphere_body;

@@ -12,10 +12,6 @@
 namespace dem {
 namespace {
 
-constexpr double kUnstableOverlap = 0.05;
-
-double scalar_inertia(const Shape& s) { return s.inertia.minCoeff(); }
-
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
 // symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes.
 void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
@@ -36,6 +32,18 @@ void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
   q.normalize();
 }
 
+// The rotation by the rotation vector v (angle |v|); Taylor series for small angles, where
+// the truncation (θ⁴/3840) is far below double rounding.
+Quat rotation_by(const Vec3& v) {
+  const double a2 = v.squaredNorm();
+  if (a2 < 1e-6) {
+    const double c = 1 - a2 / 8 + a2 * a2 / 384, k = 0.5 - a2 / 48 + a2 * a2 / 3840;
+    return Quat(c, k * v.x(), k * v.y(), k * v.z());
+  }
+  const double a = std::sqrt(a2);
+  return Quat(Eigen::AngleAxisd(a, v / a));
+}
+
 // Closest point of a rectangle wall to p.
 Vec3 closest_on_rect(const RectWall& w, const Vec3& p) {
   const Vec3 d = p - w.centre;
@@ -46,104 +54,98 @@ Vec3 closest_on_rect(const RectWall& w, const Vec3& p) {
 
 }  // namespace
 
-StepDiagnostics compute_forces(const Model& model, State& s) {
+namespace {
+
+// Forces of the current positions; with kick > 0 the bodies' velocities and momenta are
+// then advanced by kick seconds in the same pass (the second half kick of a step).
+StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) {
   auto& nl = s.neighbours;
-  if (needs_rebuild(model, s)) rebuild_neighbours(model, s);
+  if (rebuild) rebuild_neighbours(model, s);
   const std::int64_t n = static_cast<std::int64_t>(s.n_spheres());
   const double dt = model.time_step;
   const std::size_t n_walls = model.planes.size() + model.rects.size();
-  const std::int64_t pairs = static_cast<std::int64_t>(nl.partner.size());
   double worst = 0;
   std::int64_t worst_sphere = -1;
   int contacts = 0;
 
   // sphere pairs: each pair computed once, results kept per pair
-#pragma omp parallel if (n > kParallelMin)
+  // dynamic schedules: a half list gives low-numbered spheres more partners (and the reverse
+  // lists high-numbered ones); each sphere's sums are its own, so results stay the same
+#pragma omp parallel if (n > std::int64_t(kParallelMin))
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 64)
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int32_t bi = s.sphere_body[i];
+      const Vec3 pos_i = s.sphere_position[i];
+      const double ri = s.sphere_radius[i];
+      const bool alive_i = s.alive[bi];
+      Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
       for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
         const std::int32_t j = nl.partner[p];
         const std::int32_t bj = s.sphere_body[j];
-        const Vec3 d = s.sphere_position[i] - s.sphere_position[j];
-        const double dist = d.norm();
-        const double ri = s.sphere_radius[i], rj = s.sphere_radius[j];
-        const double overlap = ri + rj - dist;
-        if (overlap <= 0 || !s.alive[bi] || !s.alive[bj]) {
-          nl.touching[p] = 0;
-          nl.history[p] = ContactHistory{};
-          nl.force[p].setZero();
-          nl.torque_i[p].setZero();
-          nl.torque_j[p].setZero();
+        const Vec3 d = pos_i - s.sphere_position[j];
+        const double rj = s.sphere_radius[j];
+        const double reach = ri + rj, d2 = d.squaredNorm();
+        if (d2 >= reach * reach || !alive_i || !s.alive[bj]) {
+          // not touching: only a contact that just ended needs its memory cleared
+          if (nl.touching[p]) {
+            nl.touching[p] = 0;
+            nl.history[p] = ContactHistory{};
+          }
           continue;
         }
+        const double dist = std::sqrt(d2);
+        const double overlap = reach - dist;
         ++my_contacts;
         nl.touching[p] = 1;
         const double ratio = overlap / std::min(ri, rj);
         if (ratio > my_worst || std::isnan(ratio)) my_worst = std::isnan(ratio) ? 1e9 : ratio, my_sphere = i;
-        const Shape& si = model.shapes[s.body_shape[bi]];
-        const Shape& sj = model.shapes[s.body_shape[bj]];
+        const double mi = s.body_mass[bi], mj = s.body_mass[bj];
         ContactInput in;
         in.normal = d / dist;
         in.overlap = overlap;
         in.r_star = ri * rj / (ri + rj);
-        in.m_star = si.mass * sj.mass / (si.mass + sj.mass);
-        const Vec3 contact = s.sphere_position[i] - in.normal * (ri - overlap / 2);
+        in.m_star = mi * mj / (mi + mj);
+        const Vec3 contact = pos_i - in.normal * (ri - overlap / 2);
         const Vec3 arm_i = contact - s.position[bi], arm_j = contact - s.position[bj];
         in.v_rel = s.velocity[bi] + s.angular_velocity[bi].cross(arm_i) - s.velocity[bj] -
                    s.angular_velocity[bj].cross(arm_j);
         in.w_rel = s.angular_velocity[bi] - s.angular_velocity[bj];
-        const double ii = scalar_inertia(si), ij = scalar_inertia(sj);
-        in.i_roll = 1.0 / (1.0 / (ii + si.mass * ri * ri) + 1.0 / (ij + sj.mass * rj * rj));
+        const double ii = s.body_inertia_min[bi], ij = s.body_inertia_min[bj];
+        in.i_roll = 1.0 / (1.0 / (ii + mi * ri * ri) + 1.0 / (ij + mj * rj * rj));
         in.i_cap = 1.0 / (1.0 / ii + 1.0 / ij);
         in.dt = dt;
         const auto out = hertz_mindlin(model.law(s.sphere_material[i], s.sphere_material[j]), in, nl.history[p]);
         nl.force[p] = out.force;
         // torques about the spheres' own centres; the body sum adds the lever arms
-        const Vec3 ci = contact - s.sphere_position[i], cj = contact - s.sphere_position[j];
-        nl.torque_i[p] = ci.cross(out.force) + out.rolling_torque;
+        const Vec3 ci = contact - pos_i, cj = contact - s.sphere_position[j];
+        f_i += out.force;
+        t_i += ci.cross(out.force) + out.rolling_torque;
         nl.torque_j[p] = cj.cross(-out.force) - out.rolling_torque;
       }
+      s.sphere_force[i] = f_i;
+      s.sphere_torque[i] = t_i;
     }
-#pragma omp critical
-    {
-      contacts += my_contacts;
-      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
-        worst = my_worst;
-        worst_sphere = my_sphere;
-      }
-    }
-  }
-  (void)pairs;
-
-  // gather per sphere in a fixed order, then walls
-#pragma omp parallel if (n > kParallelMin)
-  {
-    double my_worst = 0;
-    std::int64_t my_sphere = -1;
-    int my_contacts = 0;
-#pragma omp for schedule(static)
+    // then gather per sphere in a fixed order, and walls (the for's barrier orders them)
+#pragma omp for schedule(dynamic, 64)
     for (std::int64_t i = 0; i < n; ++i) {
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
       for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
-        const std::int32_t code = nl.gather[g];
-        if (code > 0) {
-          f += nl.force[code - 1];
-          t += nl.torque_i[code - 1];
-        } else {
-          f -= nl.force[-code - 1];
-          t += nl.torque_j[-code - 1];
-        }
+        const std::int32_t p = nl.gather[g];
+        if (!nl.touching[p]) continue;
+        f -= nl.force[p];
+        t += nl.torque_j[p];
       }
       const std::int32_t b = s.sphere_body[i];
       if (s.alive[b] && n_walls) {
         const Shape& sh = model.shapes[s.body_shape[b]];
         const double r = s.sphere_radius[i];
+        const std::uint64_t mask = nl.wall_mask[i];
         for (std::size_t w = 0; w < n_walls; ++w) {
+          if (w < 64 && !(mask >> w & 1)) continue;  // out of reach until the next build
           ContactHistory& h = nl.wall_history[std::size_t(i) * n_walls + w];
           Vec3 normal;
           double overlap;
@@ -175,8 +177,8 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
           const Vec3 contact = s.sphere_position[i] - normal * (r - overlap / 2);
           in.v_rel = s.velocity[b] + s.angular_velocity[b].cross(contact - s.position[b]);
           in.w_rel = s.angular_velocity[b];
-          in.i_roll = scalar_inertia(sh) + sh.mass * r * r;
-          in.i_cap = scalar_inertia(sh);
+          in.i_roll = s.body_inertia_min[b] + sh.mass * r * r;
+          in.i_cap = s.body_inertia_min[b];
           in.dt = dt;
           const auto out = hertz_mindlin(model.law(s.sphere_material[i], material), in, h);
           f += out.force;
@@ -190,13 +192,16 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
 #pragma omp critical
     {
       contacts += my_contacts;
-      if (my_worst > worst) worst = my_worst, worst_sphere = my_sphere;
+      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
+        worst = my_worst;
+        worst_sphere = my_sphere;
+      }
     }
   }
 
-  // bodies: sum their spheres' forces; torque about the centre of mass
+  // bodies: sum their spheres' forces; torque about the centre of mass; then the kick
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-#pragma omp parallel for schedule(static) if (nb > kParallelMin)
+#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMin))
   for (std::int64_t b = 0; b < nb; ++b) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
@@ -205,6 +210,11 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
     }
     s.force[b] = f;
     s.torque[b] = t;
+    if (kick > 0 && s.alive[b]) {
+      s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
+      s.angular_momentum[b] += t * kick;
+      s.angular_velocity[b] = angular_velocity_of(model, s, b);
+    }
   }
   StepDiagnostics diag;
   diag.max_overlap_ratio = worst;
@@ -213,27 +223,52 @@ StepDiagnostics compute_forces(const Model& model, State& s) {
   return diag;
 }
 
+}  // namespace
+
+StepDiagnostics compute_forces(const Model& model, State& s) { return forces(model, s, 0.0, needs_rebuild(model, s)); }
+
 StepDiagnostics step(const Model& model, State& s) {
   const double dt = model.time_step, half = dt / 2;
   // new bodies enter at rest relative to their insertion velocity, with no force yet
   if (!s.factories.empty() && !factories_finished(s)) run_factories(model, s);
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-  // first half kick and drift
-#pragma omp parallel for schedule(static) if (nb > kParallelMin)
+  auto& nl = s.neighbours;
+  const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1;
+  const double limit2 = 0.25 * model.skin * model.skin;
+  bool moved_far = !list_current, leaving = false;
+  // first half kick and drift; notes whether the list must be rebuilt and who left
+#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMin)) reduction(|| : moved_far, leaving)
   for (std::int64_t b = 0; b < nb; ++b) {
     if (!s.alive[b]) continue;
     const Shape& sh = model.shapes[s.body_shape[b]];
     s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
     s.angular_momentum[b] += s.torque[b] * half;
     s.position[b] += s.velocity[b] * dt;
-    free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
-    s.angular_velocity[b] = angular_velocity_of(model, s, b);
-    const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
-    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i)
-      s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
+    if (sh.isotropic) {
+      // ω is constant during the drift of a body with equal moments: one exact rotation
+      const Vec3 w = s.angular_momentum[b] / sh.inertia.x();
+      s.orientation[b] = (rotation_by(w * dt) * s.orientation[b]).normalized();
+      s.angular_velocity[b] = w;
+    } else {
+      free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
+      s.angular_velocity[b] = angular_velocity_of(model, s, b);
+    }
+    const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
+    if (last - first == 1 && sh.offsets[0].isZero()) {
+      s.sphere_position[first] = s.position[b];
+    } else {
+      const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+      for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
+    }
+    if (list_current && !moved_far)
+      for (std::int32_t i = first; i < last; ++i)
+        if ((s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) moved_far = true;
+    const Vec3& p = s.position[b];
+    if (!p.allFinite() || (p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any())
+      leaving = true;
   }
   // bodies that left the domain are removed (and counted); a NaN is an unstable run
-  for (std::int64_t b = 0; b < nb; ++b) {
+  for (std::int64_t b = 0; b < nb && leaving; ++b) {
     if (!s.alive[b]) continue;
     const Vec3& p = s.position[b];
     if (!p.allFinite() || !s.velocity[b].allFinite()) {
@@ -250,19 +285,12 @@ StepDiagnostics step(const Model& model, State& s) {
       s.angular_velocity[b].setZero();
     }
   }
-  const StepDiagnostics diag = compute_forces(model, s);
-  // second half kick
-#pragma omp parallel for schedule(static) if (nb > kParallelMin)
-  for (std::int64_t b = 0; b < nb; ++b) {
-    if (!s.alive[b]) continue;
-    const Shape& sh = model.shapes[s.body_shape[b]];
-    s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
-    s.angular_momentum[b] += s.torque[b] * half;
-    s.angular_velocity[b] = angular_velocity_of(model, s, b);
-  }
+  // forces, then the second half kick in the same pass; a death forces a rebuild so its
+  // pairs leave the list
+  const StepDiagnostics diag = forces(model, s, half, moved_far || leaving);
   s.time += dt;
   ++s.steps;
-  if (diag.max_overlap_ratio > kUnstableOverlap) {
+  if (diag.max_overlap_ratio > model.max_overlap) {
     std::ostringstream m;
     m << "body " << diag.worst_body << " overlaps a neighbour or wall by " << 100 * diag.max_overlap_ratio
       << " % of its radius at t = " << s.time << " s; likely cause: bodies inserted overlapping, or a time step ("

@@ -138,6 +138,8 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     m.skin = s.number("skin");
     if (!(m.skin > 0)) throw core::InputError(s.where("skin"), "must be > 0");
   }
+  m.max_overlap = s.number("max_overlap", 0.05);
+  if (!(m.max_overlap > 0 && m.max_overlap < 1)) throw core::InputError(s.where("max_overlap"), "must be in (0, 1)");
   s.reject_unknown();
 
   // [[material]]
@@ -226,6 +228,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       shape.radii.push_back(sp.radius);
       shape.bounding_radius = std::max(shape.bounding_radius, sp.centre.norm() + sp.radius);
     }
+    shape.isotropic = shape.inertia.maxCoeff() - shape.inertia.minCoeff() <= 1e-12 * shape.inertia.maxCoeff();
     shape.written_frame = dem::Quat(props.axes);
     shape.written_com = props.centre_of_mass;
     shapes[shape.name] = int(m.shapes.size());

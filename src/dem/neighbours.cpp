@@ -48,10 +48,92 @@ bool needs_rebuild(const Model& model, const State& s) {
   return rebuild;
 }
 
+namespace {
+
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::int32_t>& old_of_new) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < old_of_new.size(); ++k) out[k] = v[old_of_new[k]];
+  v.swap(out);
+}
+
+// Puts bodies (and so their spheres) in cell order, dead ones last, so each thread's share
+// of the loops is a compact block of space and neighbours sit close in memory. Fills
+// nl.old_sphere (new sphere -> old index) for the history merge; empty if nothing moved.
+void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes) {
+  auto& nl = s.neighbours;
+  nl.old_sphere.clear();
+  const std::size_t nb = s.n_bodies();
+  std::vector<std::int64_t> key(nb);
+  for (std::size_t b = 0; b < nb; ++b) key[b] = s.alive[b] ? g.index(s.position[b]) : std::int64_t(1) << 40;
+  std::vector<std::int32_t> order(nb);
+  for (std::size_t b = 0; b < nb; ++b) order[b] = std::int32_t(b);
+  std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
+  bool identity = true;
+  for (std::size_t b = 0; b < nb && identity; ++b) identity = order[b] == std::int32_t(b);
+  if (identity) return;
+  // spheres follow their bodies
+  std::vector<std::int32_t> old_sphere;
+  old_sphere.reserve(s.n_spheres());
+  for (std::int32_t b : order)
+    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) old_sphere.push_back(i);
+  permute(s.body_id, order);
+  permute(s.body_shape, order);
+  permute(s.alive, order);
+  permute(s.position, order);
+  permute(s.velocity, order);
+  permute(s.orientation, order);
+  permute(s.angular_momentum, order);
+  permute(s.angular_velocity, order);
+  permute(s.force, order);
+  permute(s.torque, order);
+  permute(s.body_mass, order);
+  permute(s.body_inertia_min, order);
+  std::vector<std::int32_t> first(nb + 1, 0);
+  for (std::size_t k = 0; k < nb; ++k) {
+    const std::int32_t b = order[k];
+    first[k + 1] = first[k] + (s.first_sphere[b + 1] - s.first_sphere[b]);
+  }
+  s.first_sphere.swap(first);
+  for (std::size_t k = 0; k < nb; ++k)
+    for (std::int32_t i = s.first_sphere[k]; i < s.first_sphere[k + 1]; ++i) s.sphere_body[i] = std::int32_t(k);
+  permute(s.sphere_index, old_sphere);
+  permute(s.sphere_radius, old_sphere);
+  permute(s.sphere_material, old_sphere);
+  permute(s.sphere_position, old_sphere);
+  permute(s.sphere_force, old_sphere);
+  permute(s.sphere_torque, old_sphere);
+  // per-sphere contact memory with walls and meshes moves with its sphere
+  auto permute_rows = [&](auto& v, std::size_t width) {
+    if (width == 0 || v.size() != old_sphere.size() * width) return;
+    auto out = v;
+    for (std::size_t k = 0; k < old_sphere.size(); ++k)
+      for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[std::size_t(old_sphere[k]) * width + w];
+    v.swap(out);
+  };
+  permute_rows(nl.wall_history, walls);
+  if (meshes) {
+    permute_rows(nl.mesh_slot_key, kMeshSlots);
+    permute_rows(nl.mesh_slot_history, kMeshSlots);
+  }
+  nl.old_sphere = std::move(old_sphere);
+}
+
+}  // namespace
+
 void rebuild_neighbours(const Model& model, State& s) {
   auto& nl = s.neighbours;
   const auto n = static_cast<std::int32_t>(s.n_spheres());
   const Grid g = make_grid(model, s);
+  // per-sphere wall and mesh memory sized for every sphere (new ones start empty)
+  const std::size_t walls = model.planes.size() + model.rects.size();
+  nl.wall_history.resize(std::size_t(n) * walls);
+  const bool meshes = !model.mesh_triangles.empty();
+  if (meshes) {
+    nl.mesh_slot_key.resize(std::size_t(n) * kMeshSlots, -1);
+    nl.mesh_slot_history.resize(std::size_t(n) * kMeshSlots);
+  }
+  sort_bodies_by_cell(s, g, walls, meshes);
   const std::size_t cells = std::size_t(g.nx) * g.ny * g.nz;
 
   // counting sort of the live spheres into cells
@@ -109,17 +191,25 @@ void rebuild_neighbours(const Model& model, State& s) {
     std::int32_t k = count[i];
     for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
-    // carry over the history of pairs that were already listed (both lists sorted by j);
-    // spheres added since the last build (a factory's) have no history yet
-    if (i + 1 < std::int32_t(nl.start.size())) {
-      std::int32_t o = nl.start[i];
-      const std::int32_t o_end = nl.start[i + 1];
-      for (std::int32_t p = count[i]; p < count[i + 1]; ++p) {
-        while (o < o_end && nl.partner[o] < partner[p]) ++o;
-        if (o < o_end && nl.partner[o] == partner[p]) {
-          history[p] = nl.history[o];
-          touching[p] = nl.touching[o];
-        }
+    // carry over the history of pairs that were already listed; after a reorder, look the
+    // pair up by its old indices (stored at the smaller one, so a swap flips the sign of
+    // the history vectors, which are i's view of the contact)
+    const std::int32_t old_n = std::int32_t(nl.start.size()) - 1;
+    for (std::int32_t p = count[i]; p < count[i + 1]; ++p) {
+      std::int32_t oi = i, oj = partner[p];
+      if (!nl.old_sphere.empty()) oi = nl.old_sphere[oi], oj = nl.old_sphere[oj];
+      const bool swapped = oi > oj;
+      if (swapped) std::swap(oi, oj);
+      if (oi >= old_n) continue;  // a sphere new since the last build
+      const auto first = nl.partner.begin() + nl.start[oi], last = nl.partner.begin() + nl.start[oi + 1];
+      const auto it = std::lower_bound(first, last, oj);
+      if (it == last || *it != oj) continue;
+      const std::size_t o = std::size_t(it - nl.partner.begin());
+      history[p] = nl.history[o];
+      touching[p] = nl.touching[o];
+      if (swapped) {
+        history[p].tangential = -history[p].tangential;
+        history[p].rolling = -history[p].rolling;
       }
     }
   }
@@ -143,8 +233,6 @@ void rebuild_neighbours(const Model& model, State& s) {
 
   build_mesh_candidates(model, s, g.origin, g.cell, g.nx, g.ny, g.nz);
   nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
-  const std::size_t walls = model.planes.size() + model.rects.size();
-  if (nl.wall_history.size() != std::size_t(n) * walls) nl.wall_history.resize(std::size_t(n) * walls);
   // walls a sphere can reach before the next build (it moves at most half the skin)
   nl.wall_mask.resize(n);
 #pragma omp parallel for schedule(static) if (std::size_t(n) > kParallelMin)

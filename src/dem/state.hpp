@@ -48,6 +48,7 @@ struct NeighbourList {
   // cell-grid work arrays and the next list under construction: kept between builds so a
   // rebuild reuses their capacity instead of allocating
   std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell, fill;
+  std::vector<std::int32_t> old_sphere;  // after a reorder: new sphere index -> old (else empty)
   std::vector<std::int32_t> next_start, next_partner;
   std::vector<ContactHistory> next_history;
   std::vector<char> next_touching;

@@ -69,14 +69,14 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   int contacts = 0;
 
   // sphere pairs: each pair computed once, results kept per pair
-  // dynamic schedules: a half list gives low-numbered spheres more partners (and the reverse
-  // lists high-numbered ones); each sphere's sums are its own, so results stay the same
+  // static schedules: spheres are in cell order (see neighbours.cpp), so each thread owns a
+  // compact block of space and, with a half list, about half of every sphere's partners
 #pragma omp parallel if (n > std::int64_t(kParallelMin))
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int32_t bi = s.sphere_body[i];
       const Vec3 pos_i = s.sphere_position[i];
@@ -130,7 +130,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       s.sphere_torque[i] = t_i;
     }
     // then gather per sphere in a fixed order, and walls (the for's barrier orders them)
-#pragma omp for schedule(dynamic, 64)
+#pragma omp for schedule(static)
     for (std::int64_t i = 0; i < n; ++i) {
       Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
       for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {

@@ -1,9 +1,21 @@
 #include "snapshot/from_state.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
 namespace snapshot {
+
+namespace {
+// Live bodies in id order: the engine keeps them in cell order, which moves as they move.
+std::vector<std::size_t> by_id(const dem::State& s) {
+  std::vector<std::size_t> order;
+  for (std::size_t b = 0; b < s.n_bodies(); ++b)
+    if (s.alive[b]) order.push_back(b);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return s.body_id[a] < s.body_id[b]; });
+  return order;
+}
+}  // namespace
 
 Snapshot from_state(const dem::Model& model, const dem::State& s) {
   Snapshot snap;
@@ -20,8 +32,7 @@ Snapshot from_state(const dem::Model& model, const dem::State& s) {
       info.spheres.push_back({sh.offsets[k].x(), sh.offsets[k].y(), sh.offsets[k].z(), sh.radii[k]});
     snap.shapes.push_back(info);
   }
-  for (std::size_t b = 0; b < s.n_bodies(); ++b) {
-    if (!s.alive[b]) continue;
+  for (std::size_t b : by_id(s)) {
     BodyInfo info;
     info.id = s.body_id[b];
     info.shape = static_cast<std::uint32_t>(s.body_shape[b]);
@@ -39,8 +50,7 @@ std::string final_csv(const dem::Model& model, const dem::State& s) {
   std::ostringstream o;
   o << "id,shape,material,x,y,z,qw,qx,qy,qz,vx,vy,vz,wx,wy,wz\n";
   char line[512];
-  for (std::size_t b = 0; b < s.n_bodies(); ++b) {
-    if (!s.alive[b]) continue;
+  for (std::size_t b : by_id(s)) {
     const auto& sh = model.shapes[s.body_shape[b]];
     const dem::Quat q = s.orientation[b] * sh.written_frame.conjugate();
     const auto &p = s.position[b], &v = s.velocity[b], &w = s.angular_velocity[b];

@@ -53,3 +53,6 @@ segheap_dem_test(unit_dem unit
 add_test(NAME cli_simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_simulate.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)
+add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_resume.sh $<TARGET_FILE:segheap>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_resume PROPERTIES LABELS pipeline RUN_SERIAL TRUE)

@@ -1,8 +1,14 @@
-// `segheap simulate SCENARIO`: load, compile, run, write final.csv, summary.json, snapshots, VTK.
+// `segheap simulate SCENARIO` / `segheap simulate --resume DIR`: load, compile, run, write
+// final.csv, summary.json, snapshots, VTK; checkpoints on a wall-clock period and on
+// SIGINT/SIGTERM.
+#include <atomic>
+#include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <unistd.h>
 
 #include "cli/commands.hpp"
@@ -11,99 +17,167 @@
 #include "dem/simulation.hpp"
 #include "dem/state.hpp"
 #include "scenario/scenario.hpp"
+#include "snapshot/checkpoint.hpp"
 #include "snapshot/from_state.hpp"
 #include "snapshot/vtk.hpp"
 
 namespace cli {
 namespace {
 
+std::atomic<int> g_signal{0};
+extern "C" void on_signal(int sig) { g_signal = sig; }
+
 struct SimulateArgs {
-  std::string scenario, out;
-  double duration = 0;
+  std::string scenario, out, resume;
+  double duration = 0, checkpoint_every = -1;
   int threads = 0;
   bool quiet = false;
 };
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw core::InputError(path, "no such scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 }  // namespace
 
 Action add_simulate(CLI::App& app) {
   auto a = std::make_shared<SimulateArgs>();
   auto* cmd = app.add_subcommand("simulate", "Run a DEM scenario (TOML): final.csv, summary.json, snapshots, VTK series");
-  cmd->footer("Example:\n  segheap simulate assets/scenarios/validation/drop.toml --out out/drop\n"
-              "Open OUT/vtk/spheres.pvd in ParaView (Glyph: Sphere, scale by radius, factor 2).");
-  cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, see ../shared/DESIGN.md)")->required();
+  cmd->footer("Examples:\n  segheap simulate assets/scenarios/validation/drop.toml --out out/drop\n"
+              "  segheap simulate --resume out/drop        (after an interruption or a crash)\n"
+              "Open OUT/vtk/spheres.pvd in ParaView (Glyph: Sphere, scale by radius, factor 2).\n"
+              "Ctrl-C (SIGINT) or SIGTERM writes OUT/checkpoint.bin and exits with code 1.");
+  cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, see ../shared/DESIGN.md)");
+  cmd->add_option("--resume", a->resume, "continue the run whose output folder this is, from its checkpoint");
   cmd->add_option("--out", a->out, "output folder (default: the scenario's output.directory)");
   cmd->add_option("--duration", a->duration, "simulated seconds (default: simulation.duration)");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: simulation.threads, 0 = all cores)");
+  cmd->add_option("--checkpoint-every", a->checkpoint_every, "wall seconds between checkpoints (default: output.checkpoint_every)");
   cmd->add_flag("--quiet", a->quiet, "no progress lines");
   return [a, cmd] {
-    dem::Model model = scenario::load_scenario(a->scenario);
-    if (cmd->count("--duration")) {
-      if (!(a->duration > 0)) throw core::InputError("--duration", "must be > 0");
-      model.duration = a->duration;
-    }
+    if (a->resume.empty() == a->scenario.empty())
+      throw core::InputError("SCENARIO", "give a scenario file, or --resume DIR (not both)");
     if (cmd->count("--threads") && a->threads < 0) throw core::InputError("--threads", "must be >= 0");
-    const std::filesystem::path out = a->out.empty() ? model.output_directory : a->out;
+    snapshot::RunRecord record;
+    dem::State state;
+    std::filesystem::path out;
+    bool resumed = false;
+    if (!a->resume.empty()) {
+      out = a->resume;
+      auto [rec, st] = snapshot::read_checkpoint(out / "checkpoint.bin");
+      record = std::move(rec);
+      state = std::move(st);
+      resumed = true;
+    } else {
+      record.scenario_path = a->scenario;
+      record.scenario_text = read_text(a->scenario);
+    }
+    dem::Model model = scenario::compile_scenario_text(record.scenario_text, record.scenario_path,
+                                                       std::filesystem::path(record.scenario_path).parent_path());
+    if (resumed) {
+      model.duration = record.duration;
+      if (state.n_bodies() && std::size_t(*std::max_element(state.body_shape.begin(), state.body_shape.end())) >= model.shapes.size())
+        throw core::InputError(a->resume, "checkpoint does not match its scenario");
+    } else {
+      if (cmd->count("--duration")) {
+        if (!(a->duration > 0)) throw core::InputError("--duration", "must be > 0");
+        model.duration = a->duration;
+      }
+      record.duration = model.duration;
+      out = a->out.empty() ? model.output_directory : a->out;
+    }
+    if (cmd->count("--checkpoint-every")) {
+      if (a->checkpoint_every < 0) throw core::InputError("--checkpoint-every", "must be >= 0");
+      model.checkpoint_every = a->checkpoint_every;
+    }
     for (const auto& w : model.warnings) std::cerr << "segheap: warning: " << w << "\n";
     std::error_code ec;
     std::filesystem::create_directories(out / "snapshots", ec);
     std::filesystem::create_directories(out / "vtk", ec);
     if (ec) throw core::InputError(out.string(), "cannot create output folder: " + ec.message());
+    if (!resumed) state = dem::initial_state(model);
 
-    dem::State state = dem::initial_state(model);
     snapshot::VtkSeries vtk(out / "vtk");
-    int n_snap = 0;
+    vtk.restore(record.vtk_files);
     const bool tty = ::isatty(STDERR_FILENO);
+    auto checkpoint = [&](const dem::State& s) {
+      record.vtk_files = vtk.files();
+      snapshot::write_checkpoint(out / "checkpoint.bin", record, s);
+    };
     dem::RunOptions opt;
     opt.duration = model.duration;
     opt.threads = a->threads;
+    opt.resumed = resumed;
     opt.on_snapshot = [&](const dem::State& s) {
       const auto snap = snapshot::from_state(model, s);
       char name[64];
-      std::snprintf(name, sizeof name, "snap_%06d.snap", n_snap++);
+      std::snprintf(name, sizeof name, "snap_%06d.snap", record.snapshots_written++);
       snapshot::write_snapshot(out / "snapshots" / name, snap);
       vtk.add(snap);
     };
+    opt.on_checkpoint_due = checkpoint;
+    opt.should_stop = [](const dem::State&) { return g_signal.load() != 0; };
     if (!a->quiet)
       opt.on_progress = [&](const dem::State& s, double wall) {
         const double pct = 100.0 * s.time / model.duration;
-        const double eta = pct > 0 ? wall * (100 - pct) / pct : 0;
+        const double eta = pct > 0 ? wall * (100 - pct) / std::max(pct - 0.0, 1e-9) : 0;
+        std::size_t inserted = 0;
+        for (const auto& f : s.factories) inserted += std::size_t(f.inserted);
         char line[256];
-        std::snprintf(line, sizeof line, "t = %.4f s (%.1f %%), %zu bodies, %.0f steps/s, ETA %.0f s", s.time, pct,
-                      s.n_alive(), s.steps / wall, eta);
+        std::snprintf(line, sizeof line, "t = %.4f s (%.1f %%), %zu bodies in the domain (%zu inserted), %.0f steps/s, ETA %.0f s",
+                      s.time, pct, s.n_alive(), inserted + model.bodies.size(), double(s.steps) / wall, eta);
         if (tty) std::cerr << "\r" << line << "   " << std::flush;
         else std::cerr << line << "\n";
       };
-    std::cerr.flush();
+    g_signal = 0;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
     const auto summary = dem::run(model, state, opt);
+    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGTERM, SIG_DFL);
     if (!a->quiet && tty) std::cerr << "\n";
+    if (summary.stop_reason == "interrupted") {
+      checkpoint(state);
+      std::cerr << "segheap: interrupted at t = " << state.time << " s; checkpoint written. Resume with: segheap simulate --resume "
+                << out.string() << "\n";
+      return 1;
+    }
 
     snapshot::write_snapshot(out / "final.snap", snapshot::from_state(model, state));
     core::write_file_atomic(out / "final.csv", snapshot::final_csv(model, state));
+    std::size_t inserted = model.bodies.size();
+    for (const auto& f : state.factories) inserted += std::size_t(f.inserted);
     nlohmann::json j = {{"tool", "segheap simulate"},
                         {"version", SEGHEAP_VERSION},
-                        {"scenario", a->scenario},
+                        {"scenario", record.scenario_path},
                         {"seed", model.seed},
-                        {"steps", summary.steps},
+                        {"steps", state.steps},
                         {"time_step", summary.time_step},
                         {"time_step_auto", model.time_step_auto},
                         {"rayleigh_time", model.rayleigh_time},
-                        {"simulated_s", summary.simulated_s},
+                        {"simulated_s", state.time},
+                        {"stop_reason", summary.stop_reason},
+                        {"resumed", resumed},
                         {"wall_seconds", summary.wall_s},
                         {"threads", summary.threads},
                         {"bodies", summary.bodies},
                         {"spheres", summary.spheres},
                         {"sphere_steps_per_second", summary.sphere_steps_per_s},
-                        {"bodies_inserted", model.bodies.size()},
+                        {"bodies_inserted", inserted},
                         {"bodies_lost", summary.bodies_lost},
                         {"neighbour_builds", summary.neighbour_builds},
                         {"final_kinetic_energy", summary.kinetic_energy},
-                        {"snapshots", n_snap}};
+                        {"snapshots", record.snapshots_written}};
     core::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+    std::filesystem::remove(out / "checkpoint.bin", ec);  // the run is complete
     if (!a->quiet) {
-      std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres\n",
-                  a->scenario.c_str(), static_cast<long long>(summary.steps), summary.time_step,
-                  100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres);
+      std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres, stopped by %s\n",
+                  record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
+                  100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
       std::printf("  %.2f s wall on %d threads, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
                   summary.threads, summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
       std::printf("  results      %s/ (final.csv, summary.json, final.snap, snapshots/, vtk/spheres.pvd)\n", out.string().c_str());

@@ -544,7 +544,6 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     r.reject_unknown();
     if (m.snapshot_every < 0) throw core::InputError(r.where("snapshot_every"), "must be >= 0");
     if (m.checkpoint_every < 0) throw core::InputError(r.where("checkpoint_every"), "must be >= 0");
-    if (m.checkpoint_every > 0) m.warnings.push_back("output.checkpoint_every: checkpoints are not written by this version yet");
   }
   return m;
 }

@@ -19,6 +19,8 @@ class VtkSeries {
   // Writes STEM_NNNNNN.vtp and rewrites STEM.pvd to list every file so far (both atomically).
   void add(const Snapshot& s);
   std::filesystem::path pvd() const { return dir_ / (stem_ + ".pvd"); }
+  const std::vector<std::pair<double, std::string>>& files() const { return files_; }
+  void restore(std::vector<std::pair<double, std::string>> files) { files_ = std::move(files); }
 
  private:
   std::filesystem::path dir_;

@@ -1,0 +1,34 @@
+// Checkpoints: the complete state of a run (bodies, spheres, neighbour list and contact
+// history, factories and their generators, output bookkeeping) and the scenario text it
+// was compiled from, so `segheap simulate --resume DIR` continues bit for bit.
+//
+// Format (little-endian): "SEGHEAPC" | u32 version | u32 0x01020304 | str scenario path |
+// str scenario text | f64 duration | i32 snapshots written | u32 n, n x (f64 time, str file)
+// for the VTK series | the state's scalars and arrays (each array: u64 count + raw bytes) |
+// u64 FNV-1a hash of every byte before it. Anything else is refused, never half-read.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "dem/state.hpp"
+
+namespace snapshot {
+
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct RunRecord {
+  std::string scenario_path, scenario_text;
+  double duration = 0;
+  int snapshots_written = 0;
+  std::vector<std::pair<double, std::string>> vtk_files;
+};
+
+// Written to a temporary file and renamed over `file`: a crash mid-write leaves the
+// previous checkpoint whole.
+void write_checkpoint(const std::filesystem::path& file, const RunRecord& record, const dem::State& state);
+// Throws core::InputError naming the file when it is missing, foreign, truncated or corrupt.
+std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& file);
+
+}  // namespace snapshot

@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
+# run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
+# run; a corrupt checkpoint is refused.
+set -u
+segheap=$1
+root=$2
+scenario=$root/assets/scenarios/validation/pour.toml
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+"$segheap" simulate "$scenario" --out "$work/whole" --quiet --threads 2 || fail "uninterrupted run exited $?"
+
+# kill -9 after at least one periodic checkpoint
+"$segheap" simulate "$scenario" --out "$work/killed" --quiet --threads 2 --checkpoint-every 0.3 &
+pid=$!
+for _ in $(seq 1 100); do [[ -s $work/killed/checkpoint.bin ]] && break; sleep 0.1; done
+sleep 0.4
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+[[ -s $work/killed/checkpoint.bin ]] || fail "no checkpoint was written before the kill"
+[[ ! -e $work/killed/final.csv ]] || fail "the run finished before it was killed; nothing was tested"
+"$segheap" simulate --resume "$work/killed" --quiet --threads 2 || fail "resume after kill -9 exited $?"
+cmp -s "$work/whole/final.csv" "$work/killed/final.csv" || fail "final.csv after kill -9 and resume differs"
+
+# SIGINT: checkpoint on the way out, exit code 1
+"$segheap" simulate "$scenario" --out "$work/int" --quiet --threads 2 2>"$work/err" &
+pid=$!
+sleep 1.2
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[[ $rc -eq 1 ]] || fail "SIGINT run exited $rc"
+grep -q "checkpoint written" "$work/err" || fail "$(cat "$work/err")"
+"$segheap" simulate --resume "$work/int" --quiet --threads 2 || fail "resume after SIGINT exited $?"
+cmp -s "$work/whole/final.csv" "$work/int/final.csv" || fail "final.csv after SIGINT and resume differs"
+[[ ! -e $work/int/checkpoint.bin ]] || fail "a finished run should remove its checkpoint"
+
+# a corrupt checkpoint is refused with exit 2
+"$segheap" simulate "$scenario" --out "$work/bad" --quiet --threads 2 2>/dev/null &
+pid=$!
+sleep 1.0
+kill -TERM "$pid"
+wait "$pid"
+printf '\x00\x00\x00\x00' | dd of="$work/bad/checkpoint.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
+"$segheap" simulate --resume "$work/bad" 2>"$work/err"
+rc=$?
+[[ $rc -eq 2 ]] && grep -q "corrupt" "$work/err" || fail "corrupt checkpoint: exit $rc, $(cat "$work/err")"
+head -c 100 "$work/whole/final.csv" >"$work/foreign.bin"
+mkdir -p "$work/foreign" && cp "$work/foreign.bin" "$work/foreign/checkpoint.bin"
+"$segheap" simulate --resume "$work/foreign" 2>"$work/err"
+[[ $? -eq 2 ]] && grep -q "not a segheap checkpoint" "$work/err" || fail "foreign checkpoint: $(cat "$work/err")"
+echo "resume ok"

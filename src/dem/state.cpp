@@ -85,3 +85,23 @@ double kinetic_energy(const Model& model, const State& s) {
 }
 
 }  // namespace dem
+
+namespace dem {
+
+std::size_t state_bytes(const State& s) {
+  std::size_t n = 0;
+  auto add = [&](const auto& v) { n += v.capacity() * sizeof(v[0]); };
+  add(s.body_id), add(s.body_shape), add(s.alive), add(s.position), add(s.velocity), add(s.orientation);
+  add(s.angular_momentum), add(s.angular_velocity), add(s.force), add(s.torque), add(s.body_mass);
+  add(s.body_inertia_min), add(s.first_sphere), add(s.sphere_body), add(s.sphere_index), add(s.sphere_radius);
+  add(s.sphere_material), add(s.sphere_position), add(s.sphere_force), add(s.sphere_torque);
+  const auto& l = s.neighbours;
+  add(l.start), add(l.partner), add(l.history), add(l.touching), add(l.force), add(l.torque_j), add(l.gather_start);
+  add(l.gather), add(l.wall_history), add(l.wall_mask), add(l.position_at_build), add(l.mesh_start), add(l.mesh_candidate);
+  add(l.mesh_slot_key), add(l.mesh_slot_history), add(l.tri_cell_start), add(l.tri_cell_item), add(l.cell_start);
+  add(l.cell_sphere), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history);
+  add(l.next_touching), add(l.old_sphere);
+  return n;
+}
+
+}  // namespace dem

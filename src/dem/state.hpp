@@ -11,6 +11,8 @@ namespace dem {
 
 // Below this many spheres (or bodies) a loop runs on one thread: forking costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
+// Body loops carry more work per item (rotation, several spheres): they fork earlier.
+constexpr std::size_t kParallelMinBodies = 128;
 // Mesh contacts a sphere can keep history for at once (more are evaluated without history).
 constexpr int kMeshSlots = 6;
 
@@ -103,6 +105,8 @@ void reserve_state(State& state, std::size_t bodies, std::size_t spheres);
 void add_body(const Model& model, State& state, const InitialBody& body, std::int64_t id);
 // World angular velocity of body b from its angular momentum.
 Vec3 angular_velocity_of(const Model& model, const State& state, std::size_t b);
+// Bytes held by the state's arrays (capacity, neighbour list and work buffers included).
+std::size_t state_bytes(const State& state);
 // Kinetic energy (translational + rotational) of the live bodies.
 double kinetic_energy(const Model& model, const State& state);
 

@@ -12,26 +12,6 @@
 namespace dem {
 namespace {
 
-// Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
-// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes.
-void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
-  Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
-  auto rotate_about = [&](int axis, double h) {
-    const double angle = h * pi[axis] / inertia[axis];
-    Vec3 a = Vec3::Zero();
-    a[axis] = 1;
-    const Eigen::AngleAxisd r(angle, a);
-    pi = r.inverse() * pi;
-    q = q * Quat(r);
-  };
-  rotate_about(0, dt / 2);
-  rotate_about(1, dt / 2);
-  rotate_about(2, dt);
-  rotate_about(1, dt / 2);
-  rotate_about(0, dt / 2);
-  q.normalize();
-}
-
 // The rotation by the rotation vector v (angle |v|); Taylor series for small angles, where
 // the truncation (θ⁴/3840) is far below double rounding.
 Quat rotation_by(const Vec3& v) {
@@ -42,6 +22,25 @@ Quat rotation_by(const Vec3& v) {
   }
   const double a = std::sqrt(a2);
   return Quat(Eigen::AngleAxisd(a, v / a));
+}
+
+// Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
+// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes.
+void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
+  Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
+  auto rotate_about = [&](int axis, double h) {
+    Vec3 v = Vec3::Zero();
+    v[axis] = h * pi[axis] / inertia[axis];
+    const Quat r = rotation_by(v);
+    pi = r.conjugate() * pi;
+    q = q * r;
+  };
+  rotate_about(0, dt / 2);
+  rotate_about(1, dt / 2);
+  rotate_about(2, dt);
+  rotate_about(1, dt / 2);
+  rotate_about(0, dt / 2);
+  q.normalize();
 }
 
 // Closest point of a rectangle wall to p.
@@ -201,7 +200,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
 
   // bodies: sum their spheres' forces; torque about the centre of mass; then the kick
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMin))
+#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMinBodies))
   for (std::int64_t b = 0; b < nb; ++b) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
@@ -237,7 +236,7 @@ StepDiagnostics step(const Model& model, State& s) {
   const double limit2 = 0.25 * model.skin * model.skin;
   bool moved_far = !list_current, leaving = false;
   // first half kick and drift; notes whether the list must be rebuilt and who left
-#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMin)) reduction(|| : moved_far, leaving)
+#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMinBodies)) reduction(|| : moved_far, leaving)
   for (std::int64_t b = 0; b < nb; ++b) {
     if (!s.alive[b]) continue;
     const Shape& sh = model.shapes[s.body_shape[b]];

@@ -18,13 +18,14 @@ int main() {
       "[[shape]]\nname = \"c5\"\nmaterial = \"M\"\nspheres = [[0.0, 0.0, 0.0, 4e-4], [4e-4, 0.0, 0.0, 3e-4], "
       "[-4e-4, 0.0, 0.0, 3e-4], [0.0, 3.5e-4, 0.0, 3e-4], [0.0, 0.0, 3.5e-4, 3e-4]]\n"
       "[[wall]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.2, 0.016, 0.4]\nopen = [\"z+\"]\nmaterial = \"M\"\n";
-  // 100,000 bodies at 1.6 mm spacing, touching neighbours as in a packed bed
+  // 100,000 bodies 1.2 mm apart: neighbours within reach as in a packed bed (denser than
+  // a real bed, so the neighbour list is if anything over-counted)
   int count = 0;
   for (int k = 0; k < 400 && count < 100000; ++k)
-    for (int j = 0; j < 9 && count < 100000; ++j)
-      for (int i = 0; i < 120 && count < 100000; ++i, ++count)
-        text += "[[particle]]\nshape = \"c5\"\nposition = [" + std::to_string(0.0012 + 0.0016 * i) + ", " +
-                std::to_string(0.0012 + 0.0016 * j) + ", " + std::to_string(0.0012 + 0.0015 * k) + "]\n";
+    for (int j = 0; j < 12 && count < 100000; ++j)
+      for (int i = 0; i < 160 && count < 100000; ++i, ++count)
+        text += "[[particle]]\nshape = \"c5\"\nposition = [" + std::to_string(0.0009 + 0.0012 * i) + ", " +
+                std::to_string(0.0009 + 0.0012 * j) + ", " + std::to_string(0.0009 + 0.0012 * k) + "]\n";
   const auto model = scenario::compile_scenario_text(text, "memory.toml");
   dem::State s = dem::initial_state(model);
   dem::compute_forces(model, s);

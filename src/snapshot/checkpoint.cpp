@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/hash.hpp"
 
 namespace snapshot {
 namespace {
@@ -19,11 +20,6 @@ constexpr bool kRaw = std::is_trivially_copyable_v<T> || std::is_same_v<T, dem::
                       std::is_same_v<T, dem::ContactHistory>;
 static_assert(sizeof(dem::Vec3) == 24 && sizeof(dem::Quat) == 32 && sizeof(dem::ContactHistory) == 48);
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<unsigned char>(data[i])) * 1099511628211ull;
-  return h;
-}
 
 struct Out {
   std::string b;
@@ -150,7 +146,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     for (auto v : f.rng_state) o.put<std::uint64_t>(v);
   }
   fields(o, const_cast<dem::State&>(state));
-  o.put<std::uint64_t>(fnv1a(o.b.data(), o.b.size()));
+  o.put<std::uint64_t>(core::fnv1a(o.b.data(), o.b.size()));
   core::write_file_atomic(file, o.b);
 }
 
@@ -164,7 +160,7 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   if (b.size() < 24 || std::memcmp(b.data(), kMagic, 8) != 0) throw core::InputError(where, "not a segheap checkpoint");
   std::uint64_t stored;
   std::memcpy(&stored, b.data() + b.size() - 8, 8);
-  if (stored != fnv1a(b.data(), b.size() - 8)) throw core::InputError(where, "corrupt or truncated checkpoint (checksum mismatch)");
+  if (stored != core::fnv1a(b.data(), b.size() - 8)) throw core::InputError(where, "corrupt or truncated checkpoint (checksum mismatch)");
   In i{b, 8, where};
   const auto version = i.get<std::uint32_t>();
   if (version != kCheckpointVersion) throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");

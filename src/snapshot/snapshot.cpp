@@ -6,20 +6,13 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/hash.hpp"
 
 namespace snapshot {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'E', 'G', 'H', 'E', 'A', 'P', 'S'};
 
-std::uint64_t fnv1a(const char* data, std::size_t n) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= static_cast<unsigned char>(data[i]);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
 
 struct Writer {
   std::string out;
@@ -96,7 +89,7 @@ std::string encode(const Snapshot& s) {
     for (double v : b.velocity) w.put<double>(v);
     for (double v : b.angular_velocity) w.put<double>(v);
   }
-  w.put<std::uint64_t>(fnv1a(w.out.data(), w.out.size()));
+  w.put<std::uint64_t>(core::fnv1a(w.out.data(), w.out.size()));
   return w.out;
 }
 
@@ -115,7 +108,7 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
     std::memcpy(&h, bytes.data() + bytes.size() - 8, 8);
     return h;
   }();
-  if (stored != fnv1a(bytes.data(), bytes.size() - 8))
+  if (stored != core::fnv1a(bytes.data(), bytes.size() - 8))
     throw core::InputError(where, "corrupt or truncated snapshot (checksum mismatch)");
   Snapshot s;
   s.time = r.get<double>();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace dem {
 namespace {
@@ -50,11 +51,14 @@ bool needs_rebuild(const Model& model, const State& s) {
 
 namespace {
 
+// Reorders v by old_of_new through a scratch buffer that is swapped in: after the first
+// reorder the buffers only trade places, so later rebuilds allocate nothing.
 template <class T>
 void permute(std::vector<T>& v, const std::vector<std::int32_t>& old_of_new) {
-  std::vector<T> out(v.size());
-  for (std::size_t k = 0; k < old_of_new.size(); ++k) out[k] = v[old_of_new[k]];
-  v.swap(out);
+  thread_local std::vector<T> scratch;
+  scratch.resize(v.size());
+  for (std::size_t k = 0; k < old_of_new.size(); ++k) scratch[k] = v[old_of_new[k]];
+  v.swap(scratch);
 }
 
 // Puts bodies (and so their spheres) in cell order, dead ones last, so each thread's share
@@ -64,17 +68,18 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
   auto& nl = s.neighbours;
   nl.old_sphere.clear();
   const std::size_t nb = s.n_bodies();
-  std::vector<std::int64_t> key(nb);
+  thread_local std::vector<std::int64_t> key;
+  thread_local std::vector<std::int32_t> order, first;
+  key.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) key[b] = s.alive[b] ? g.index(s.position[b]) : std::int64_t(1) << 40;
-  std::vector<std::int32_t> order(nb);
+  order.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) order[b] = std::int32_t(b);
   std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
   bool identity = true;
   for (std::size_t b = 0; b < nb && identity; ++b) identity = order[b] == std::int32_t(b);
   if (identity) return;
   // spheres follow their bodies
-  std::vector<std::int32_t> old_sphere;
-  old_sphere.reserve(s.n_spheres());
+  std::vector<std::int32_t>& old_sphere = nl.old_sphere;  // stays filled for the history merge
   for (std::int32_t b : order)
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) old_sphere.push_back(i);
   permute(s.body_id, order);
@@ -89,7 +94,7 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
   permute(s.torque, order);
   permute(s.body_mass, order);
   permute(s.body_inertia_min, order);
-  std::vector<std::int32_t> first(nb + 1, 0);
+  first.assign(nb + 1, 0);
   for (std::size_t k = 0; k < nb; ++k) {
     const std::int32_t b = order[k];
     first[k + 1] = first[k] + (s.first_sphere[b + 1] - s.first_sphere[b]);
@@ -106,7 +111,8 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
   // per-sphere contact memory with walls and meshes moves with its sphere
   auto permute_rows = [&](auto& v, std::size_t width) {
     if (width == 0 || v.size() != old_sphere.size() * width) return;
-    auto out = v;
+    thread_local std::remove_reference_t<decltype(v)> out;
+    out.resize(v.size());
     for (std::size_t k = 0; k < old_sphere.size(); ++k)
       for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[std::size_t(old_sphere[k]) * width + w];
     v.swap(out);
@@ -116,7 +122,6 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
     permute_rows(nl.mesh_slot_key, kMeshSlots);
     permute_rows(nl.mesh_slot_history, kMeshSlots);
   }
-  nl.old_sphere = std::move(old_sphere);
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
     std::vector<std::int32_t> fill(nl.tri_cell_start.begin(), nl.tri_cell_start.end() - 1);
     for (const auto& it : items) nl.tri_cell_item[fill[it.first]++] = it.second;
   }
-  std::vector<std::int32_t> found;
+  thread_local std::vector<std::int32_t> found;  // keeps its capacity between rebuilds
   for (std::int32_t i = 0; i < n; ++i) {
     if (s.alive[s.sphere_body[i]]) {
       const Vec3& p = s.sphere_position[i];

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # segheap and LIGGGHTS on the same work, one after the other in this shell session:
 #   bench/liggghts_side_by_side.sh spheres|clumps THREADS_AND_RANKS [EXTRA LIGGGHTS ARGS...]
+#   SCENARIO=bench/scenarios/spheres8000.toml bench/liggghts_side_by_side.sh spheres 2 -var n 8000
 # Prints each engine's sphere-steps per second, the ratio, and the physical end state of
 # both (bed height = highest sphere top, kinetic energy), which must agree before the
 # speeds mean anything. Needs `apt-get install -y liggghts` and a Release build in build/.
@@ -10,7 +11,7 @@ case=${1:?usage: liggghts_side_by_side.sh spheres|clumps N}
 n=${2:-1}
 shift 2 || true
 deck=$root/../shared/peers/liggghts/in.$case
-scenario=$root/bench/scenarios/$case.toml
+scenario=${SCENARIO:-$root/bench/scenarios/$case.toml}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 

@@ -67,7 +67,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   std::int64_t worst_sphere = -1;
   int contacts = 0;
 
-  // sphere pairs: each pair computed once, results kept per pair
+  const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
+  // one parallel region: sphere pairs (each pair once, results kept per pair), the gather
+  // per sphere with the walls, then the bodies' sums and kick; the for loops' barriers order them
   // static schedules: spheres are in cell order (see neighbours.cpp), so each thread owns a
   // compact block of space and, with a half list, about half of every sphere's partners
 #pragma omp parallel if (n > std::int64_t(kParallelMin))
@@ -196,25 +198,24 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         worst_sphere = my_sphere;
       }
     }
+    // bodies: sum their spheres' forces; torque about the centre of mass; then the kick
+#pragma omp for schedule(static)
+    for (std::int64_t b = 0; b < nb; ++b) {
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+        f += s.sphere_force[i];
+        t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
+      }
+      s.force[b] = f;
+      s.torque[b] = t;
+      if (kick > 0 && s.alive[b]) {
+        s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
+        s.angular_momentum[b] += t * kick;
+        s.angular_velocity[b] = angular_velocity_of(model, s, b);
+      }
+    }
   }
 
-  // bodies: sum their spheres' forces; torque about the centre of mass; then the kick
-  const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMinBodies))
-  for (std::int64_t b = 0; b < nb; ++b) {
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
-      f += s.sphere_force[i];
-      t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
-    }
-    s.force[b] = f;
-    s.torque[b] = t;
-    if (kick > 0 && s.alive[b]) {
-      s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
-      s.angular_momentum[b] += t * kick;
-      s.angular_velocity[b] = angular_velocity_of(model, s, b);
-    }
-  }
   StepDiagnostics diag;
   diag.max_overlap_ratio = worst;
   diag.worst_body = worst_sphere >= 0 ? s.body_id[s.sphere_body[worst_sphere]] : -1;

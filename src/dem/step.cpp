@@ -70,14 +70,14 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
   // one parallel region: sphere pairs (each pair once, results kept per pair), the gather
   // per sphere with the walls, then the bodies' sums and kick; the for loops' barriers order them
-  // static schedules: spheres are in cell order (see neighbours.cpp), so each thread owns a
-  // compact block of space and, with a half list, about half of every sphere's partners
+  // spheres are in cell order (see neighbours.cpp): chunks of consecutive spheres are compact
+  // blocks of space; handed out dynamically, since the floor and walls load some blocks more
 #pragma omp parallel if (n > std::int64_t(kParallelMin))
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (std::int64_t i = 0; i < n; ++i) {
       const std::int32_t bi = s.sphere_body[i];
       const Vec3 pos_i = s.sphere_position[i];
@@ -131,7 +131,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       s.sphere_torque[i] = t_i;
     }
     // then gather per sphere in a fixed order, and walls (the for's barrier orders them)
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, 256)
     for (std::int64_t i = 0; i < n; ++i) {
       Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
       for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {

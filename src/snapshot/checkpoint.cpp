@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/bytes.hpp"
 #include "core/hash.hpp"
 
 namespace snapshot {
@@ -21,114 +22,69 @@ constexpr bool kRaw = std::is_trivially_copyable_v<T> || std::is_same_v<T, dem::
 static_assert(sizeof(dem::Vec3) == 24 && sizeof(dem::Quat) == 32 && sizeof(dem::ContactHistory) == 48);
 
 
-struct Out {
-  std::string b;
-  template <class T>
-  void put(const T& v) {
-    static_assert(kRaw<T>);
-    b.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void str(const std::string& s) {
-    put<std::uint64_t>(s.size());
-    b += s;
-  }
-  template <class T>
-  void vec(const std::vector<T>& v) {
-    static_assert(kRaw<T>);
-    put<std::uint64_t>(v.size());
-    b.append(reinterpret_cast<const char*>(static_cast<const void*>(v.data())), v.size() * sizeof(T));
-  }
-};
-
-struct In {
-  const std::string& b;
-  std::size_t pos;
-  std::string where;
-  void need(std::size_t n) {
-    if (n > b.size() - 8 - pos) throw core::InputError(where, "truncated or corrupt checkpoint");
-  }
-  template <class T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, b.data() + pos, sizeof v);
-    pos += sizeof v;
-    return v;
-  }
-  std::string str() {
-    const auto n = get<std::uint64_t>();
-    need(n);
-    std::string s = b.substr(pos, n);
-    pos += n;
-    return s;
-  }
-  template <class T>
-  void vec(std::vector<T>& v) {
-    const auto n = get<std::uint64_t>();
-    if (n > (b.size() - pos) / sizeof(T) + 1) throw core::InputError(where, "truncated or corrupt checkpoint");
-    need(n * sizeof(T));
-    v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), b.data() + pos, n * sizeof(T));
-    pos += n * sizeof(T);
-  }
-};
+// Arrays are copied as bytes: only plain element types may be.
+template <class IO, class T>
+void field(IO& io, std::vector<T>& v) {
+  static_assert(kRaw<T>);
+  io.vec(v);
+}
 
 // One list of every field, used for both directions so writer and reader cannot drift.
 template <class IO>
 void fields(IO& io, dem::State& s) {
   auto& nl = s.neighbours;
-  io.vec(s.body_id);
-  io.vec(s.body_shape);
-  io.vec(s.alive);
-  io.vec(s.position);
-  io.vec(s.velocity);
-  io.vec(s.orientation);
-  io.vec(s.angular_momentum);
-  io.vec(s.angular_velocity);
-  io.vec(s.force);
-  io.vec(s.torque);
-  io.vec(s.body_mass);
-  io.vec(s.body_inertia_min);
-  io.vec(s.first_sphere);
-  io.vec(s.sphere_body);
-  io.vec(s.sphere_index);
-  io.vec(s.sphere_radius);
-  io.vec(s.sphere_material);
-  io.vec(s.sphere_position);
-  io.vec(s.sphere_force);
-  io.vec(s.sphere_torque);
-  io.vec(nl.start);
-  io.vec(nl.partner);
-  io.vec(nl.history);
-  io.vec(nl.touching);
-  io.vec(nl.force);
-  io.vec(nl.torque_j);
-  io.vec(nl.gather_start);
-  io.vec(nl.gather);
-  io.vec(nl.wall_history);
-  io.vec(nl.wall_mask);
-  io.vec(nl.position_at_build);
-  io.vec(nl.mesh_start);
-  io.vec(nl.mesh_candidate);
-  io.vec(nl.mesh_slot_key);
-  io.vec(nl.mesh_slot_history);
+  field(io, s.body_id);
+  field(io, s.body_shape);
+  field(io, s.alive);
+  field(io, s.position);
+  field(io, s.velocity);
+  field(io, s.orientation);
+  field(io, s.angular_momentum);
+  field(io, s.angular_velocity);
+  field(io, s.force);
+  field(io, s.torque);
+  field(io, s.body_mass);
+  field(io, s.body_inertia_min);
+  field(io, s.first_sphere);
+  field(io, s.sphere_body);
+  field(io, s.sphere_index);
+  field(io, s.sphere_radius);
+  field(io, s.sphere_material);
+  field(io, s.sphere_position);
+  field(io, s.sphere_force);
+  field(io, s.sphere_torque);
+  field(io, nl.start);
+  field(io, nl.partner);
+  field(io, nl.history);
+  field(io, nl.touching);
+  field(io, nl.force);
+  field(io, nl.torque_j);
+  field(io, nl.gather_start);
+  field(io, nl.gather);
+  field(io, nl.wall_history);
+  field(io, nl.wall_mask);
+  field(io, nl.position_at_build);
+  field(io, nl.mesh_start);
+  field(io, nl.mesh_candidate);
+  field(io, nl.mesh_slot_key);
+  field(io, nl.mesh_slot_history);
 }
 
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, const dem::State& state) {
-  Out o;
-  o.b.append(kMagic, 8);
+  core::ByteWriter o;
+  o.out.append(kMagic, 8);
   o.put<std::uint32_t>(kCheckpointVersion);
   o.put<std::uint32_t>(0x01020304u);
-  o.str(rec.scenario_path);
-  o.str(rec.scenario_text);
+  o.str<std::uint64_t>(rec.scenario_path);
+  o.str<std::uint64_t>(rec.scenario_text);
   o.put<double>(rec.duration);
   o.put<std::int32_t>(rec.snapshots_written);
   o.put<std::uint32_t>(static_cast<std::uint32_t>(rec.vtk_files.size()));
   for (const auto& [t, f] : rec.vtk_files) {
     o.put<double>(t);
-    o.str(f);
+    o.str<std::uint64_t>(f);
   }
   o.put<double>(state.time);
   o.put<std::int64_t>(state.steps);
@@ -146,8 +102,8 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     for (auto v : f.rng_state) o.put<std::uint64_t>(v);
   }
   fields(o, const_cast<dem::State&>(state));
-  o.put<std::uint64_t>(core::fnv1a(o.b.data(), o.b.size()));
-  core::write_file_atomic(file, o.b);
+  o.put<std::uint64_t>(core::fnv1a(o.out.data(), o.out.size()));
+  core::write_file_atomic(file, o.out);
 }
 
 std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& file) {
@@ -161,19 +117,19 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   std::uint64_t stored;
   std::memcpy(&stored, b.data() + b.size() - 8, 8);
   if (stored != core::fnv1a(b.data(), b.size() - 8)) throw core::InputError(where, "corrupt or truncated checkpoint (checksum mismatch)");
-  In i{b, 8, where};
+  core::ByteReader i{b, 8, b.size() - 8, where, "checkpoint"};
   const auto version = i.get<std::uint32_t>();
   if (version != kCheckpointVersion) throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");
   if (i.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "checkpoint written with another byte order");
   RunRecord rec;
-  rec.scenario_path = i.str();
-  rec.scenario_text = i.str();
+  rec.scenario_path = i.str<std::uint64_t>();
+  rec.scenario_text = i.str<std::uint64_t>();
   rec.duration = i.get<double>();
   rec.snapshots_written = i.get<std::int32_t>();
   const auto nv = i.get<std::uint32_t>();
   for (std::uint32_t k = 0; k < nv; ++k) {
     const double t = i.get<double>();
-    rec.vtk_files.emplace_back(t, i.str());
+    rec.vtk_files.emplace_back(t, i.str<std::uint64_t>());
   }
   dem::State s;
   s.time = i.get<double>();

@@ -6,6 +6,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/bytes.hpp"
 #include "core/hash.hpp"
 
 namespace snapshot {
@@ -14,52 +15,10 @@ namespace {
 constexpr char kMagic[8] = {'S', 'E', 'G', 'H', 'E', 'A', 'P', 'S'};
 
 
-struct Writer {
-  std::string out;
-  template <class T>
-  void put(T v) {
-    out.append(reinterpret_cast<const char*>(&v), sizeof v);
-  }
-  void str(const std::string& s) {
-    put<std::uint32_t>(static_cast<std::uint32_t>(s.size()));
-    out += s;
-  }
-};
-
-struct Reader {
-  const std::string& in;
-  std::size_t pos = 0;
-  std::string where;
-  void need(std::size_t n) {
-    if (pos + n > in.size()) throw core::InputError(where, "truncated snapshot (ends inside its data)");
-  }
-  template <class T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, in.data() + pos, sizeof v);
-    pos += sizeof v;
-    return v;
-  }
-  std::string str() {
-    const auto n = get<std::uint32_t>();
-    if (n > 4096) throw core::InputError(where, "corrupt snapshot (implausible name length)");
-    need(n);
-    std::string s = in.substr(pos, n);
-    pos += n;
-    return s;
-  }
-  std::size_t count(std::uint64_t n, std::size_t min_bytes_each) {
-    if (n > (in.size() - pos) / std::max<std::size_t>(1, min_bytes_each))
-      throw core::InputError(where, "truncated or corrupt snapshot (count larger than the file)");
-    return static_cast<std::size_t>(n);
-  }
-};
-
 }  // namespace
 
 std::string encode(const Snapshot& s) {
-  Writer w;
+  core::ByteWriter w;
   w.out.append(kMagic, 8);
   w.put<std::uint32_t>(kVersion);
   w.put<std::uint32_t>(0x01020304u);
@@ -97,7 +56,7 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
   if (bytes.size() < 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw core::InputError(where, "not a segheap snapshot (wrong magic bytes)");
   if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
-  Reader r{bytes, 8, where};
+  core::ByteReader r{bytes, 8, bytes.size() - 8, where, "snapshot"};
   const auto version = r.get<std::uint32_t>();
   if (version != kVersion)
     throw core::InputError(where, "snapshot format version " + std::to_string(version) + " is not supported (this segheap reads " +
@@ -115,12 +74,12 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
   s.step = r.get<std::int64_t>();
   s.materials.resize(r.count(r.get<std::uint32_t>(), 12));
   for (auto& m : s.materials) {
-    m.name = r.str();
+    m.name = r.str(4096);
     m.density = r.get<double>();
   }
   s.shapes.resize(r.count(r.get<std::uint32_t>(), 44));
   for (auto& sh : s.shapes) {
-    sh.name = r.str();
+    sh.name = r.str(4096);
     sh.material = r.get<std::uint32_t>();
     if (sh.material >= s.materials.size()) throw core::InputError(where, "corrupt snapshot (shape material out of range)");
     sh.mass = r.get<double>();

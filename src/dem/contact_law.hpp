@@ -96,4 +96,27 @@ struct ContactOutput {
   return out;
 }
 
+// Sphere i against a rigid, immobile surface (plane, box face, mesh feature: R_j, m_j -> ∞);
+// adds the force to f and the torque about the sphere centre to t.
+[[gnu::always_inline]] inline void add_wall_contact(const Model& model, const State& s, std::int64_t i, const Vec3& normal,
+                                                    double overlap, int wall_material, ContactHistory& h, Vec3& f, Vec3& t) {
+  const std::int32_t b = s.sphere_body[i];
+  const double r = s.sphere_radius[i];
+  const Vec3& x = s.sphere_position[i];
+  ContactInput in;
+  in.normal = normal;
+  in.overlap = overlap;
+  in.r_star = r;
+  in.m_star = s.body_mass[b];
+  const Vec3 contact = x - normal * (r - overlap / 2);
+  in.v_rel = s.velocity[b] + s.angular_velocity[b].cross(contact - s.position[b]);
+  in.w_rel = s.angular_velocity[b];
+  in.i_roll = s.body_inertia_min[b] + s.body_mass[b] * r * r;
+  in.i_cap = s.body_inertia_min[b];
+  in.dt = model.time_step;
+  const auto out = hertz_mindlin(model.law(s.sphere_material[i], wall_material), in, h);
+  f += out.force;
+  t += (contact - x).cross(out.force) + out.rolling_torque;
+}
+
 }  // namespace dem

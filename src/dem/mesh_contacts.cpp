@@ -89,7 +89,6 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
                        std::int64_t& worst_sphere, int& contacts) {
   auto& nl = s.neighbours;
   if (nl.mesh_start.size() != s.n_spheres() + 1) return;
-  const std::int32_t b = s.sphere_body[i];
   const Vec3& x = s.sphere_position[i];
   const double r = s.sphere_radius[i];
   Candidate cand[kMaxCandidates];
@@ -112,7 +111,6 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
     std::pair<int, int> blocked_edges[3 * kMaxCandidates];
     int blocked_vertices[3 * kMaxCandidates];
     int ne = 0, nv = 0;
-    const Shape& sh = model.shapes[s.body_shape[b]];
     for (int c = 0; c < nc; ++c) {
       const auto& tr = model.mesh_triangles[cand[c].triangle];
       const int feat = cand[c].feature;
@@ -153,20 +151,7 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
       }
       const Vec3 d = x - cand[c].point;
       const double dist = d.norm();
-      ContactInput in;
-      in.normal = dist > 0 ? Vec3(d / dist) : tr.normal;
-      in.overlap = cand[c].overlap;
-      in.r_star = r;
-      in.m_star = sh.mass;
-      const Vec3 contact = x - in.normal * (r - in.overlap / 2);
-      in.v_rel = s.velocity[b] + s.angular_velocity[b].cross(contact - s.position[b]);
-      in.w_rel = s.angular_velocity[b];
-      in.i_roll = sh.inertia.minCoeff() + sh.mass * r * r;
-      in.i_cap = sh.inertia.minCoeff();
-      in.dt = model.time_step;
-      const auto out = hertz_mindlin(model.law(s.sphere_material[i], tr.material), in, *h);
-      f += out.force;
-      t += (contact - x).cross(out.force) + out.rolling_torque;
+      add_wall_contact(model, s, i, dist > 0 ? Vec3(d / dist) : tr.normal, cand[c].overlap, tr.material, *h, f, t);
     }
   }
   // slots not in contact this step are freed

@@ -142,7 +142,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       }
       const std::int32_t b = s.sphere_body[i];
       if (s.alive[b] && n_walls) {
-        const Shape& sh = model.shapes[s.body_shape[b]];
         const double r = s.sphere_radius[i];
         const std::uint64_t mask = nl.wall_mask[i];
         for (std::size_t w = 0; w < n_walls; ++w) {
@@ -170,20 +169,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           }
           ++my_contacts;
           if (overlap / r > my_worst) my_worst = overlap / r, my_sphere = i;
-          ContactInput in;
-          in.normal = normal;
-          in.overlap = overlap;
-          in.r_star = r;
-          in.m_star = sh.mass;
-          const Vec3 contact = s.sphere_position[i] - normal * (r - overlap / 2);
-          in.v_rel = s.velocity[b] + s.angular_velocity[b].cross(contact - s.position[b]);
-          in.w_rel = s.angular_velocity[b];
-          in.i_roll = s.body_inertia_min[b] + sh.mass * r * r;
-          in.i_cap = s.body_inertia_min[b];
-          in.dt = dt;
-          const auto out = hertz_mindlin(model.law(s.sphere_material[i], material), in, h);
-          f += out.force;
-          t += (contact - s.sphere_position[i]).cross(out.force) + out.rolling_torque;
+          add_wall_contact(model, s, i, normal, overlap, material, h, f, t);
         }
       }
       if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);

@@ -84,15 +84,6 @@ struct SphereHash {
   }
 };
 
-void region_bounds(const InsertionRegion& r, Vec3& lo, Vec3& hi) {
-  if (r.kind == InsertionRegion::Kind::Box) {
-    lo = r.min, hi = r.max;
-    return;
-  }
-  const Vec3 top = r.base + r.axis * r.height;
-  lo = r.base.cwiseMin(top) - Vec3::Constant(r.radius);
-  hi = r.base.cwiseMax(top) + Vec3::Constant(r.radius);
-}
 
 }  // namespace
 
@@ -139,7 +130,7 @@ std::int64_t run_factories(const Model& model, State& s) {
     for (std::size_t i = 0; i < s.n_spheres(); ++i) rmax = std::max(rmax, s.sphere_radius[i]);
     SphereHash hash{2 * rmax, {}};
     Vec3 lo, hi;
-    region_bounds(fac.region, lo, hi);
+    fac.region.bounds(lo, hi);
     lo -= Vec3::Constant(2 * rmax), hi += Vec3::Constant(2 * rmax);
     for (std::size_t i = 0; i < s.n_spheres(); ++i) {
       const Vec3& p = s.sphere_position[i];

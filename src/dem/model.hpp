@@ -83,6 +83,16 @@ struct InsertionRegion {
   Vec3 min = Vec3::Zero(), max = Vec3::Zero();   // box
   Vec3 base = Vec3::Zero(), axis{0, 0, 1};       // cylinder: base centre, unit axis
   double radius = 0, height = 0;
+  // axis-aligned bounding box of the region
+  void bounds(Vec3& lo, Vec3& hi) const {
+    if (kind == Kind::Box) {
+      lo = min, hi = max;
+      return;
+    }
+    const Vec3 top = base + axis * height;
+    lo = base.cwiseMin(top) - Vec3::Constant(radius);
+    hi = base.cwiseMax(top) + Vec3::Constant(radius);
+  }
 };
 
 struct Factory {

@@ -378,13 +378,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     // the region must lie inside the domain
     {
       Vec3 lo, hi;
-      if (f.region.kind == dem::InsertionRegion::Kind::Box) {
-        lo = f.region.min, hi = f.region.max;
-      } else {
-        const Vec3 top = f.region.base + f.region.axis * f.region.height;
-        lo = f.region.base.cwiseMin(top) - Vec3::Constant(f.region.radius);
-        hi = f.region.base.cwiseMax(top) + Vec3::Constant(f.region.radius);
-      }
+      f.region.bounds(lo, hi);
       if ((lo.array() < m.domain_min.array()).any() || (hi.array() > m.domain_max.array()).any())
         throw core::InputError(r.where("region"), "the region reaches outside simulation.domain");
     }

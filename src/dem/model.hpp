@@ -20,6 +20,8 @@ struct Material {
   double density = 0;        // kg/m³
   double shear_modulus = 0;  // Pa
   double poisson_ratio = 0;
+  std::array<std::uint8_t, 3> colour{0, 0, 0};  // sRGB, how renders draw it (outputs only)
+  bool has_colour = false;                       // false: renders pick from a fixed palette
   double youngs_modulus() const { return 2 * shear_modulus * (1 + poisson_ratio); }
 };
 
@@ -143,6 +145,9 @@ struct Model {
   SettledStop settled;
   Vec3 gravity{0, 0, -9.81};
   Vec3 domain_min, domain_max;
+  // The first [[wall]] of type "box": the container renders and layer bins are framed by.
+  bool has_container = false;
+  Vec3 container_min = Vec3::Zero(), container_max = Vec3::Zero();
   double time_step = 0, rayleigh_time = 0, duration = 0;
   bool time_step_auto = true;
   double rayleigh_fraction = 0.2;

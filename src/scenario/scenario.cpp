@@ -152,6 +152,15 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     mat.density = r.number("density");
     mat.shear_modulus = r.number("shear_modulus");
     mat.poisson_ratio = r.number("poisson_ratio");
+    if (r.has("colour")) {
+      const auto c = r.numbers("colour", 3);
+      for (int k = 0; k < 3; ++k) {
+        if (!(c[k] >= 0 && c[k] <= 255 && c[k] == std::floor(c[k])))
+          throw core::InputError(r.where("colour"), "expected [r, g, b] with integers 0..255");
+        mat.colour[k] = static_cast<std::uint8_t>(c[k]);
+      }
+      mat.has_colour = true;
+    }
     r.reject_unknown();
     if (!(mat.density > 0)) throw core::InputError(r.where("density"), "must be > 0");
     if (!(mat.shear_modulus > 0)) throw core::InputError(r.where("shear_modulus"), "must be > 0 (inf for a rigid wall)");
@@ -254,6 +263,11 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     } else if (type == "box") {
       const Vec3 lo = vec3(r, "min"), hi = vec3(r, "max");
       if (!((hi - lo).array() > 0).all()) throw core::InputError(r.where("max"), "must exceed min on every axis");
+      if (!m.has_container) {
+        m.has_container = true;
+        m.container_min = lo;
+        m.container_max = hi;
+      }
       std::set<std::string> open;
       if (const toml::node* o = r.node("open")) {
         const auto* a = o->as_array();

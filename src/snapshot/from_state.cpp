@@ -21,7 +21,12 @@ Snapshot from_state(const dem::Model& model, const dem::State& s) {
   Snapshot snap;
   snap.time = s.time;
   snap.step = s.steps;
-  for (const auto& m : model.materials) snap.materials.push_back({m.name, m.density});
+  snap.has_container = model.has_container;
+  for (int k = 0; k < 3; ++k) {
+    snap.container_min[k] = model.container_min[k];
+    snap.container_max[k] = model.container_max[k];
+  }
+  for (const auto& m : model.materials) snap.materials.push_back({m.name, m.density, m.has_colour, m.colour});
   for (const auto& sh : model.shapes) {
     ShapeInfo info;
     info.name = sh.name;

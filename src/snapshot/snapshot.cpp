@@ -24,10 +24,15 @@ std::string encode(const Snapshot& s) {
   w.put<std::uint32_t>(0x01020304u);
   w.put<double>(s.time);
   w.put<std::int64_t>(s.step);
+  w.put<std::uint8_t>(s.has_container ? 1 : 0);
+  for (double v : s.container_min) w.put<double>(v);
+  for (double v : s.container_max) w.put<double>(v);
   w.put<std::uint32_t>(static_cast<std::uint32_t>(s.materials.size()));
   for (const auto& m : s.materials) {
     w.str(m.name);
     w.put<double>(m.density);
+    w.put<std::uint8_t>(m.has_colour ? 1 : 0);
+    for (auto c : m.colour) w.put<std::uint8_t>(c);
   }
   w.put<std::uint32_t>(static_cast<std::uint32_t>(s.shapes.size()));
   for (const auto& sh : s.shapes) {
@@ -58,7 +63,7 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
   if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
   core::ByteReader r{bytes, 8, bytes.size() - 8, where, "snapshot"};
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion)
+  if (version != kVersion && version != 1)
     throw core::InputError(where, "snapshot format version " + std::to_string(version) + " is not supported (this segheap reads " +
                                       std::to_string(kVersion) + ")");
   if (r.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "snapshot written with another byte order");
@@ -72,10 +77,19 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
   Snapshot s;
   s.time = r.get<double>();
   s.step = r.get<std::int64_t>();
+  if (version >= 2) {
+    s.has_container = r.get<std::uint8_t>() != 0;
+    for (auto& v : s.container_min) v = r.get<double>();
+    for (auto& v : s.container_max) v = r.get<double>();
+  }
   s.materials.resize(r.count(r.get<std::uint32_t>(), 12));
   for (auto& m : s.materials) {
     m.name = r.str(4096);
     m.density = r.get<double>();
+    if (version >= 2) {
+      m.has_colour = r.get<std::uint8_t>() != 0;
+      for (auto& c : m.colour) c = r.get<std::uint8_t>();
+    }
   }
   s.shapes.resize(r.count(r.get<std::uint32_t>(), 44));
   for (auto& sh : s.shapes) {

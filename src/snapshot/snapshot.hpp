@@ -1,17 +1,19 @@
 // segheap snapshots: a self-contained binary picture of a run at one instant, shape
 // templates included, so a snapshot alone can be rendered, binned or resumed from.
 //
-// Format (little-endian), version 1:
+// Format (little-endian), version 2:
 //   "SEGHEAPS" (8 bytes) | u32 version | u32 0x01020304 (byte-order check)
 //   f64 time | i64 step
-//   u32 n_materials, then per material: str name, f64 density
+//   u8 has_container, f64 container_min[3], f64 container_max[3]   (version 2 only)
+//   u32 n_materials, then per material: str name, f64 density,
+//       u8 has_colour, u8 rgb[3]                                   (version 2 only)
 //   u32 n_shapes, then per shape: str name, u32 material, f64 mass, f64 inertia[3],
 //       u32 n_spheres, then per sphere f64 x, y, z, r (principal frame, metres)
 //   u64 n_bodies, then per body: i64 id, u32 shape, f64 position[3], f64 quaternion[4]
 //       (w, x, y, z; principal frame -> world), f64 velocity[3], f64 angular_velocity[3]
 //   u64 FNV-1a hash of every byte before it
 // (str = u32 length + bytes). Readers refuse a wrong magic, an unknown version, a
-// truncated file or a hash mismatch.
+// truncated file or a hash mismatch. Version 1 files (no container, no colours) are read.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -21,11 +23,13 @@
 
 namespace snapshot {
 
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;
 
 struct MaterialInfo {
   std::string name;
   double density = 0;
+  bool has_colour = false;
+  std::array<std::uint8_t, 3> colour{};  // sRGB, from the scenario's [[material]] colour
 };
 
 struct ShapeInfo {
@@ -47,6 +51,9 @@ struct BodyInfo {
 struct Snapshot {
   double time = 0;
   std::int64_t step = 0;
+  // the box the bodies were poured into (the scenario's first box wall), when there is one
+  bool has_container = false;
+  std::array<double, 3> container_min{}, container_max{};
   std::vector<MaterialInfo> materials;
   std::vector<ShapeInfo> shapes;
   std::vector<BodyInfo> bodies;

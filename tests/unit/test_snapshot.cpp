@@ -63,3 +63,18 @@ TEST(Snapshot, VtkHasOnePointPerSphere) {
   std::string pvd((std::istreambuf_iterator<char>(in)), {});
   EXPECT_NE(pvd.find("spheres_000001.vtp"), std::string::npos);
 }
+
+TEST(Snapshot, CarriesMaterialColoursAndTheContainerBox) {
+  const auto m = compile(simulation(1e-6) + material("A", 1000, 25e6, 0.25) + "colour = [10, 20, 230]\n" +
+                         interaction("A", "A", 0.3, 0.5) + sphere_shape("ball", "A", 1e-3) +
+                         "[[wall]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.05, 0.016, 0.08]\nopen = [\"z+\"]\n"
+                         "material = \"A\"\n" +
+                         particle("ball", 0.01, 0.008, 0.01));
+  const auto back = snapshot::decode(snapshot::encode(snapshot::from_state(m, dem::initial_state(m))), "mem");
+  ASSERT_TRUE(back.materials[0].has_colour);
+  EXPECT_EQ(back.materials[0].colour, (std::array<std::uint8_t, 3>{10, 20, 230}));
+  ASSERT_TRUE(back.has_container);
+  EXPECT_DOUBLE_EQ(back.container_max[0], 0.05);
+  EXPECT_DOUBLE_EQ(back.container_max[1], 0.016);
+  EXPECT_DOUBLE_EQ(back.container_min[2], 0.0);
+}

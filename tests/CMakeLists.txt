@@ -56,3 +56,9 @@ set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)
 add_test(NAME cli_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_resume.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_resume PROPERTIES LABELS pipeline RUN_SERIAL TRUE)
+
+# the OSMesa renderer: exact pixels, culling bound, golden images, render -> analyse round trip
+add_executable(render_tests render/test_render.cpp)
+target_link_libraries(render_tests PRIVATE segheap_synth segheap_render GTest::gtest nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+gtest_discover_tests(render_tests PROPERTIES LABELS pipeline DISCOVERY_TIMEOUT 60)

@@ -4,6 +4,7 @@ add_executable(segheap
   cmd_sample.cpp
   cmd_demo.cpp
   cmd_simulate.cpp
-  cmd_shape.cpp)
-target_link_libraries(segheap PRIVATE segheap_report segheap_synth segheap_scenario segheap_snapshot segheap_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
+  cmd_shape.cpp
+  cmd_render.cpp)
+target_link_libraries(segheap PRIVATE segheap_report segheap_synth segheap_render segheap_scenario segheap_snapshot segheap_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(segheap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -12,5 +12,6 @@ Action add_sample(CLI::App& app);
 Action add_demo(CLI::App& app);
 Action add_simulate(CLI::App& app);
 Action add_shape(CLI::App& app);
+Action add_render(CLI::App& app);
 
 }  // namespace cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_sample);
   reg(&cli::add_simulate);
   reg(&cli::add_shape);
+  reg(&cli::add_render);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,90 @@
+// `segheap render SNAPSHOT`: a simulated heap's front, mid or back view in species colours,
+// with the sidecar `segheap analyse` reads.
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "render/render_file.hpp"
+#include "snapshot/snapshot.hpp"
+#include "synth/render_truth.hpp"
+
+namespace cli {
+
+namespace {
+struct RenderArgs {
+  std::string snapshot, view = "front", style = "analysis", out;
+  double px_per_mm = 10;
+  bool no_cull = false, quiet = false;
+  double perspective = 0, noise = 4.0, light_gradient = 0.25, truth_bin_mm = 10, min_coverage = 0.9;
+  unsigned long seed = 1;
+};
+}  // namespace
+
+Action add_render(CLI::App& app) {
+  auto a = std::make_shared<RenderArgs>();
+  auto* cmd = app.add_subcommand("render", "Draw a snapshot's heap through the front wall, at the mid-plane or from behind");
+  cmd->add_option("SNAPSHOT", a->snapshot, "segheap snapshot (.snap)")->required();
+  cmd->add_option("--view", a->view, "front | mid (cut at half the depth) | back")->capture_default_str();
+  cmd->add_option("--px-per-mm", a->px_per_mm, "image scale")->capture_default_str();
+  cmd->add_option("--style", a->style,
+                  "analysis (flat exact species colours, sidecar for analyse) | photo (shaded, uneven light, noise; "
+                  "writes IMAGE.truth.json with the true per-bin fractions)")
+      ->capture_default_str();
+  cmd->add_option("--out", a->out, "image file, .png or .jpg (default: SNAPSHOT-VIEW.png beside the snapshot)");
+  cmd->add_flag("--no-cull", a->no_cull, "draw every sphere (the hidden-sphere pre-pass changes no pixel; for checks)");
+  cmd->add_option("--perspective", a->perspective, "photo style: corner displacement, fraction of the size (0 = none)");
+  cmd->add_option("--noise", a->noise, "photo style: sensor noise sigma, 8-bit units")->capture_default_str();
+  cmd->add_option("--light-gradient", a->light_gradient, "photo style: right edge this much darker")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "photo style: noise seed")->capture_default_str();
+  cmd->add_option("--truth-bin-mm", a->truth_bin_mm, "photo style: bin size of the truth file")->capture_default_str();
+  cmd->add_flag("--quiet", a->quiet, "print only errors");
+  return [a] {
+    render::RenderRequest req;
+    req.frame.view = render::parse_view(a->view);
+    req.frame.px_per_mm = a->px_per_mm;
+    req.draw.style = render::parse_style(a->style);
+    req.draw.cull = !a->no_cull;
+    req.photo.perspective = a->perspective;
+    req.photo.noise_sigma = a->noise;
+    req.photo.light_gradient = a->light_gradient;
+    req.photo.seed = a->seed;
+    if (!(a->perspective >= 0 && a->perspective < 0.2)) throw core::InputError("--perspective", "must be in [0, 0.2)");
+    if (!(a->noise >= 0)) throw core::InputError("--noise", "must be >= 0");
+    if (!(a->light_gradient >= 0 && a->light_gradient < 1)) throw core::InputError("--light-gradient", "must be in [0, 1)");
+    std::filesystem::path out = a->out;
+    if (out.empty()) {
+      out = a->snapshot;
+      out.replace_filename(out.stem().string() + "-" + a->view + ".png");
+    }
+    req.source = a->snapshot;
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto snap = snapshot::read_snapshot(a->snapshot);
+    const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    render::encode_image(cv::Mat3b(1, 1), out);  // a bad extension is refused before any work
+    render::OsmesaRenderer renderer;
+    auto r = render::render_image(snap, req, renderer);
+    std::filesystem::path truth;
+    std::vector<std::pair<std::filesystem::path, std::string>> extra;
+    if (req.draw.style == render::Style::Photo) {
+      truth = out.filename().replace_extension(".truth.json");
+      extra.emplace_back(truth, synth::render_truth_json(snap, req, r, renderer, a->truth_bin_mm, a->min_coverage));
+      truth = out.parent_path() / truth;
+    }
+    render::save_render(r, req, out, extra);
+    if (!a->quiet) {
+      const auto& s = r.stats;
+      std::printf("%s: %s view, %d x %d px at %g px/mm, %zu of %zu spheres drawn after culling\n", out.c_str(), a->view.c_str(),
+                  r.pixels.cols, r.pixels.rows, a->px_per_mm, s.cull.kept, s.cull.before);
+      std::printf("time: read %.3f s, project %.3f s, cull %.3f s, draw %.3f s, read-back %.3f s, encode %.3f s\n", read_s,
+                  s.project_s, s.cull_s, s.draw_s, s.readback_s, r.encode_s);
+      if (!r.sidecar.empty()) std::printf("sidecar: %s (segheap analyse %s reads it)\n", r.sidecar.c_str(), out.c_str());
+      if (!truth.empty()) std::printf("truth: %s\n", truth.c_str());
+    }
+    return 0;
+  };
+}
+
+}  // namespace cli

@@ -1,0 +1,279 @@
+#include <GL/osmesa.h>
+#include <GL/glext.h>
+
+#include <chrono>
+#include <opencv2/imgproc.hpp>
+
+#include "core/error.hpp"
+#include "render/renderer.hpp"
+
+namespace render {
+
+namespace {
+
+constexpr int kMaxSpecies = 32;  // size of the shader's colour table
+
+const char* kVertexShader = R"(#version 450 core
+layout(location = 0) in vec4 sphere;   // x, y (pixels, y up), depth (pixels), radius (pixels)
+layout(location = 1) in uint species;
+uniform vec2 viewport;
+flat out vec4 v_sphere;
+flat out uint v_species;
+void main() {
+  // a screen-aligned square one pixel larger than the sphere's silhouette
+  vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
+  vec2 p = sphere.xy + corner * (sphere.w + 1.0);
+  gl_Position = vec4(p / viewport * 2.0 - 1.0, 0.0, 1.0);
+  v_sphere = sphere;
+  v_species = species;
+}
+)";
+
+// Ray-cast of an orthographic ray through the pixel centre: the sphere's first surface, or
+// the cut plane where the sphere straddles it. Depth is exact, so spheres intersect correctly.
+const char* kFragmentShader = R"(#version 450 core
+flat in vec4 v_sphere;
+flat in uint v_species;
+uniform vec3 colours[32];
+uniform float near_d;
+uniform float far_d;
+uniform float clip;
+uniform int photo;
+uniform vec3 light;   // direction the light travels, view space (x right, y up, z away)
+out vec4 colour;
+void main() {
+  vec2 d = gl_FragCoord.xy - v_sphere.xy;
+  float r2 = v_sphere.w * v_sphere.w;
+  float d2 = dot(d, d);
+  if (d2 > r2) discard;
+  float h = sqrt(r2 - d2);
+  float z = v_sphere.z - h;
+  vec3 n = vec3(d, -h) / v_sphere.w;
+  if (z < clip) {
+    if (v_sphere.z + h <= clip) discard;
+    z = clip;
+    n = vec3(0.0, 0.0, -1.0);
+  }
+  gl_FragDepth = (z - near_d) / (far_d - near_d);
+  vec3 c = colours[v_species];
+  if (photo != 0) {
+    float diffuse = max(dot(n, -light), 0.0);
+    vec3 half_v = normalize(-light + vec3(0.0, 0.0, -1.0));
+    float spec = pow(max(dot(n, half_v), 0.0), 24.0);
+    c = c * (0.30 + 0.80 * diffuse) + vec3(0.20 * spec);
+  }
+  colour = vec4(clamp(c, 0.0, 1.0), 1.0);
+}
+)";
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// GL 2.0+ entry points, fetched through OSMesaGetProcAddress (GL 1.x ones are linked from
+// libOSMesa directly; linking libGL as well would send them to glvnd and render black).
+struct OsmesaRenderer::Impl {
+  OSMesaContext ctx = nullptr;
+  std::vector<unsigned char> buffer;
+  GLuint program = 0, vao = 0, vbo = 0;
+  GLint u_viewport = -1, u_colours = -1, u_near = -1, u_far = -1, u_clip = -1, u_photo = -1, u_light = -1;
+
+#define SEGHEAP_GL(type, name) type name = nullptr;
+#define SEGHEAP_GL_FUNCTIONS(X)                                                                                    \
+  X(PFNGLCREATESHADERPROC, CreateShader)                                                                           \
+  X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                                           \
+  X(PFNGLCOMPILESHADERPROC, CompileShader)                                                                         \
+  X(PFNGLGETSHADERIVPROC, GetShaderiv)                                                                             \
+  X(PFNGLGETSHADERINFOLOGPROC, GetShaderInfoLog)                                                                   \
+  X(PFNGLDELETESHADERPROC, DeleteShader)                                                                           \
+  X(PFNGLCREATEPROGRAMPROC, CreateProgram)                                                                         \
+  X(PFNGLATTACHSHADERPROC, AttachShader)                                                                           \
+  X(PFNGLLINKPROGRAMPROC, LinkProgram)                                                                             \
+  X(PFNGLGETPROGRAMIVPROC, GetProgramiv)                                                                           \
+  X(PFNGLGETPROGRAMINFOLOGPROC, GetProgramInfoLog)                                                                 \
+  X(PFNGLDELETEPROGRAMPROC, DeleteProgram)                                                                         \
+  X(PFNGLUSEPROGRAMPROC, UseProgram)                                                                               \
+  X(PFNGLGETUNIFORMLOCATIONPROC, GetUniformLocation)                                                               \
+  X(PFNGLUNIFORM1IPROC, Uniform1i)                                                                                 \
+  X(PFNGLUNIFORM1FPROC, Uniform1f)                                                                                 \
+  X(PFNGLUNIFORM2FPROC, Uniform2f)                                                                                 \
+  X(PFNGLUNIFORM3FPROC, Uniform3f)                                                                                 \
+  X(PFNGLUNIFORM3FVPROC, Uniform3fv)                                                                               \
+  X(PFNGLGENVERTEXARRAYSPROC, GenVertexArrays)                                                                     \
+  X(PFNGLBINDVERTEXARRAYPROC, BindVertexArray)                                                                     \
+  X(PFNGLDELETEVERTEXARRAYSPROC, DeleteVertexArrays)                                                               \
+  X(PFNGLGENBUFFERSPROC, GenBuffers)                                                                               \
+  X(PFNGLBINDBUFFERPROC, BindBuffer)                                                                               \
+  X(PFNGLBUFFERDATAPROC, BufferData)                                                                               \
+  X(PFNGLDELETEBUFFERSPROC, DeleteBuffers)                                                                         \
+  X(PFNGLVERTEXATTRIBPOINTERPROC, VertexAttribPointer)                                                             \
+  X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer)                                                           \
+  X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                                                     \
+  X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                                                             \
+  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)
+  SEGHEAP_GL_FUNCTIONS(SEGHEAP_GL)
+
+  void load() {
+#define SEGHEAP_LOAD(type, name)                                                           \
+  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                        \
+  if (!name) throw core::RunError("OSMesa has no gl" #name " (a GL 4.5 core context is needed)");
+    SEGHEAP_GL_FUNCTIONS(SEGHEAP_LOAD)
+#undef SEGHEAP_LOAD
+  }
+#undef SEGHEAP_GL
+
+  GLuint compile(GLenum kind, const char* source) {
+    const GLuint s = CreateShader(kind);
+    ShaderSource(s, 1, &source, nullptr);
+    CompileShader(s);
+    GLint ok = 0;
+    GetShaderiv(s, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048];
+      GetShaderInfoLog(s, sizeof log, nullptr, log);
+      throw core::RunError(std::string("renderer shader does not compile: ") + log);
+    }
+    return s;
+  }
+
+  void make_current(int w, int h) {
+    buffer.resize(static_cast<std::size_t>(w) * h * 4);
+    if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
+      throw core::RunError("OSMesaMakeCurrent failed for a " + std::to_string(w) + " x " + std::to_string(h) + " buffer");
+    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as cv::Mat
+  }
+};
+
+Style parse_style(const std::string& text) {
+  if (text == "analysis") return Style::Analysis;
+  if (text == "photo") return Style::Photo;
+  throw core::InputError("--style", "expected analysis or photo, got '" + text + "'");
+}
+
+cv::Mat3b NullRenderer::draw(const SceneFrame& frame, const DrawOptions&, DrawStats* stats) {
+  ++frames;
+  if (stats) *stats = {};
+  const auto& b = frame.background;
+  return cv::Mat3b(frame.camera.height(), frame.camera.width(), cv::Vec3b(b[2], b[1], b[0]));
+}
+
+OsmesaRenderer::OsmesaRenderer() : impl_(std::make_unique<Impl>()) {
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
+  impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!impl_->ctx) throw core::RunError("OSMesa cannot create a GL 4.5 core context (is libosmesa6 installed?)");
+  auto& g = *impl_;
+  try {
+    g.make_current(1, 1);
+    g.load();
+    const GLuint vs = g.compile(GL_VERTEX_SHADER, kVertexShader), fs = g.compile(GL_FRAGMENT_SHADER, kFragmentShader);
+    g.program = g.CreateProgram();
+    g.AttachShader(g.program, vs);
+    g.AttachShader(g.program, fs);
+    g.LinkProgram(g.program);
+    g.DeleteShader(vs);
+    g.DeleteShader(fs);
+    GLint ok = 0;
+    g.GetProgramiv(g.program, GL_LINK_STATUS, &ok);
+    if (!ok) {
+      char log[2048];
+      g.GetProgramInfoLog(g.program, sizeof log, nullptr, log);
+      throw core::RunError(std::string("renderer shaders do not link: ") + log);
+    }
+    g.u_viewport = g.GetUniformLocation(g.program, "viewport");
+    g.u_colours = g.GetUniformLocation(g.program, "colours");
+    g.u_near = g.GetUniformLocation(g.program, "near_d");
+    g.u_far = g.GetUniformLocation(g.program, "far_d");
+    g.u_clip = g.GetUniformLocation(g.program, "clip");
+    g.u_photo = g.GetUniformLocation(g.program, "photo");
+    g.u_light = g.GetUniformLocation(g.program, "light");
+    g.GenVertexArrays(1, &g.vao);
+    g.GenBuffers(1, &g.vbo);
+    g.BindVertexArray(g.vao);
+    g.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    g.VertexAttribPointer(0, 4, GL_FLOAT, GL_FALSE, sizeof(ScreenSphere), nullptr);
+    g.VertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(ScreenSphere), reinterpret_cast<void*>(offsetof(ScreenSphere, species)));
+    g.EnableVertexAttribArray(0);
+    g.EnableVertexAttribArray(1);
+    g.VertexAttribDivisor(0, 1);
+    g.VertexAttribDivisor(1, 1);
+  } catch (...) {
+    OSMesaDestroyContext(impl_->ctx);
+    throw;
+  }
+}
+
+OsmesaRenderer::~OsmesaRenderer() {
+  auto& g = *impl_;
+  if (g.ctx) {
+    g.make_current(1, 1);
+    g.DeleteBuffers(1, &g.vbo);
+    g.DeleteVertexArrays(1, &g.vao);
+    g.DeleteProgram(g.program);
+    OSMesaDestroyContext(g.ctx);
+  }
+}
+
+std::string OsmesaRenderer::gl_renderer() const {
+  const auto* s = glGetString(GL_RENDERER);
+  return s ? reinterpret_cast<const char*>(s) : "(unknown)";
+}
+
+cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& options, DrawStats* stats) {
+  auto& g = *impl_;
+  if (frame.species.size() > std::size_t(kMaxSpecies))
+    throw core::InputError("render", "at most " + std::to_string(kMaxSpecies) + " species can be drawn");
+  DrawStats st;
+  auto t0 = std::chrono::steady_clock::now();
+  ScreenScene scene = project(frame);
+  st.project_s = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  if (options.cull) st.cull = cull_hidden(scene);
+  else st.cull.before = st.cull.kept = scene.spheres.size();
+  st.cull_s = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const int w = scene.width, h = scene.height;
+  g.make_current(w, h);
+  glViewport(0, 0, w, h);
+  const auto& bg = frame.background;
+  glClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
+  glClearDepth(1.0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.UseProgram(g.program);
+  std::vector<float> colours(3 * kMaxSpecies, 0.0f);
+  for (std::size_t i = 0; i < frame.species.size(); ++i)
+    for (int k = 0; k < 3; ++k) colours[3 * i + k] = frame.species[i].colour[k] / 255.0f;
+  g.Uniform3fv(g.u_colours, kMaxSpecies, colours.data());
+  g.Uniform2f(g.u_viewport, float(w), float(h));
+  g.Uniform1f(g.u_near, scene.near);
+  g.Uniform1f(g.u_far, scene.far);
+  g.Uniform1f(g.u_clip, scene.clip);
+  g.Uniform1i(g.u_photo, options.style == Style::Photo ? 1 : 0);
+  // light from the upper left, slightly in front: x right, y up, z away from the viewer
+  const float lx = 0.45f, ly = -0.55f, lz = 0.70f, ln = std::sqrt(lx * lx + ly * ly + lz * lz);
+  g.Uniform3f(g.u_light, lx / ln, ly / ln, lz / ln);
+  g.BindVertexArray(g.vao);
+  g.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
+  g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.spheres.size() * sizeof(ScreenSphere)),
+               scene.spheres.data(), GL_STREAM_DRAW);
+  if (!scene.spheres.empty()) g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(scene.spheres.size()));
+  glFinish();
+  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
+    throw core::RunError("GL error " + std::to_string(err) + " while rendering");
+  st.draw_s = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  cv::Mat3b out;
+  cv::cvtColor(cv::Mat(h, w, CV_8UC4, g.buffer.data()), out, cv::COLOR_RGBA2BGR);
+  st.readback_s = seconds_since(t0);
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace render

@@ -1,0 +1,51 @@
+#include "render/photo_style.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+namespace render {
+
+Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
+                 const PhotoOptions& o) {
+  Photo p;
+  cv::Mat3f img;
+  shaded.convertTo(img, CV_32FC3);
+  // light falling off from left to right
+  for (int y = 0; y < img.rows; ++y) {
+    auto* row = img.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < img.cols; ++x) row[x] *= static_cast<float>(1.0 - o.light_gradient * x / std::max(1, img.cols - 1));
+  }
+  if (o.blur_px > 0) cv::GaussianBlur(img, img, cv::Size(), o.blur_px);
+  if (o.noise_sigma > 0) {
+    cv::RNG rng(o.seed);
+    cv::Mat3f noise(img.size());
+    rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(o.noise_sigma));
+    img += noise;
+  }
+  img.convertTo(p.image, CV_8UC3);  // saturates
+  p.corners = {{box_px.x, box_px.y + box_px.height},
+               {box_px.x + box_px.width, box_px.y + box_px.height},
+               {box_px.x + box_px.width, box_px.y},
+               {box_px.x, box_px.y}};
+  if (o.perspective > 0) {
+    // a camera slightly off-axis: the top edge shrinks, the right side drops a little
+    const double dx = o.perspective * p.image.cols, dy = o.perspective * p.image.rows;
+    std::vector<cv::Point2f> from, to;
+    const cv::Point2d shift[4] = {{0.3 * dx, -0.2 * dy}, {-0.1 * dx, -0.6 * dy}, {-0.8 * dx, 0.5 * dy}, {0.9 * dx, 0.9 * dy}};
+    for (int k = 0; k < 4; ++k) {
+      const cv::Point2d c = p.corners[k];
+      cv::Point2d moved = c + shift[k];
+      moved.x = std::clamp(moved.x, 0.0, double(p.image.cols));
+      moved.y = std::clamp(moved.y, 0.0, double(p.image.rows));
+      from.emplace_back(static_cast<float>(c.x), static_cast<float>(c.y));
+      to.emplace_back(static_cast<float>(moved.x), static_cast<float>(moved.y));
+      p.corners[k] = moved;
+    }
+    cv::Mat3b warped;
+    cv::warpPerspective(p.image, warped, cv::getPerspectiveTransform(from, to), p.image.size(), cv::INTER_LINEAR,
+                        cv::BORDER_CONSTANT, cv::Scalar(background[2], background[1], background[0]));
+    p.image = warped;
+  }
+  return p;
+}
+
+}  // namespace render

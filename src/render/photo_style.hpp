@@ -1,0 +1,29 @@
+// The `photo` render style's camera faults, added to a shaded render on the CPU: an uneven
+// light, a little optical blur, sensor noise and an optional slight perspective (the JPEG
+// comes from the file name). Seeded, so the same frame and seed give the same photo.
+#pragma once
+#include <array>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace render {
+
+struct PhotoOptions {
+  double light_gradient = 0.25;  // the right edge this much darker than the left
+  double blur_px = 0.7;          // Gaussian sigma
+  double noise_sigma = 4.0;      // 8-bit units
+  double perspective = 0.0;      // box corners moved inwards by up to this fraction of the image size
+  unsigned long seed = 1;
+};
+
+struct Photo {
+  cv::Mat3b image;
+  std::vector<cv::Point2d> corners;  // box interior BL, BR, TR, TL in `image` (for --corners)
+};
+
+// `box_px`: the box interior in the render (x, y of its top-left, width, height; pixels).
+Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
+                 const PhotoOptions& options);
+
+}  // namespace render

@@ -1,0 +1,61 @@
+#include "render/render_file.hpp"
+
+#include <chrono>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "render/sidecar.hpp"
+
+namespace render {
+
+std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality) {
+  std::string ext = file.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::vector<int> params;
+  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
+  else if (ext != ".png") throw core::InputError("--out", "'" + file.string() + "': images are written as .png or .jpg");
+  std::vector<unsigned char> buf;
+  if (!cv::imencode(ext, image, buf, params)) throw core::RunError("encoding " + file.string() + " failed");
+  return std::string(buf.begin(), buf.end());
+}
+
+RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& req, Renderer& renderer) {
+  RenderedFile r;
+  r.frame = frame_from_snapshot(snap, req.frame, req.source);
+  r.pixels = renderer.draw(r.frame, req.draw, &r.stats);
+  const auto o = r.frame.camera.origin_px();
+  const cv::Rect2d box(o[0], 0, r.frame.camera.width(), o[1]);
+  r.corners = {{box.x, box.y + box.height}, {box.x + box.width, box.y + box.height}, {box.x + box.width, box.y}, {box.x, box.y}};
+  if (req.draw.style == Style::Photo) {
+    Photo p = make_photo(r.pixels, box, r.frame.background, req.photo);
+    r.pixels = p.image;
+    r.corners = p.corners;
+  }
+  return r;
+}
+
+void save_render(RenderedFile& r, const RenderRequest& req, const std::filesystem::path& out,
+                 const std::vector<std::pair<std::filesystem::path, std::string>>& extra) {
+  r.image = out;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string bytes = encode_image(r.pixels, out, req.jpeg_quality);
+  r.encode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  if (req.draw.style == Style::Analysis) {
+    r.sidecar = std::filesystem::path(out).replace_extension(".json");
+    core::write_file_atomic(r.sidecar, sidecar_json(r.frame, "analysis", req.source));
+  }
+  for (const auto& [name, content] : extra) core::write_file_atomic(out.parent_path() / name, content);
+  core::write_file_atomic(out, bytes);
+}
+
+RenderedFile render_to_file(const snapshot::Snapshot& snap, const RenderRequest& req, const std::filesystem::path& out,
+                            Renderer& renderer) {
+  encode_image(cv::Mat3b(1, 1), out);  // refuses a bad extension before any work
+  RenderedFile r = render_image(snap, req, renderer);
+  save_render(r, req, out);
+  return r;
+}
+
+}  // namespace render

@@ -60,11 +60,11 @@ Action add_render(CLI::App& app) {
       out.replace_filename(out.stem().string() + "-" + a->view + ".png");
     }
     req.source = a->snapshot;
+    render::encode_image(cv::Mat3b(1, 1), out);  // a bad extension is refused before any work
+    render::OsmesaRenderer renderer;  // makes its GL context while the snapshot is read
     const auto t0 = std::chrono::steady_clock::now();
     const auto snap = snapshot::read_snapshot(a->snapshot);
     const double read_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    render::encode_image(cv::Mat3b(1, 1), out);  // a bad extension is refused before any work
-    render::OsmesaRenderer renderer;
     auto r = render::render_image(snap, req, renderer);
     std::filesystem::path truth;
     std::vector<std::pair<std::filesystem::path, std::string>> extra;

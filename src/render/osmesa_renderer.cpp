@@ -2,6 +2,12 @@
 #include <GL/glext.h>
 
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
@@ -75,6 +81,38 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // GL 2.0+ entry points, fetched through OSMesaGetProcAddress (GL 1.x ones are linked from
 // libOSMesa directly; linking libGL as well would send them to glvnd and render black).
 struct OsmesaRenderer::Impl {
+  // every GL call runs on this thread, which owns the context (GL contexts are per thread)
+  std::thread thread;
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::deque<std::packaged_task<void()>> jobs;
+  bool stopping = false;
+  std::future<void> ready;  // context made and shaders compiled (or the error)
+
+  std::future<void> post(std::function<void()> job) {
+    std::packaged_task<void()> task(std::move(job));
+    auto f = task.get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      jobs.push_back(std::move(task));
+    }
+    wake.notify_one();
+    return f;
+  }
+  void serve() {
+    for (;;) {
+      std::packaged_task<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        wake.wait(lock, [&] { return stopping || !jobs.empty(); });
+        if (jobs.empty()) return;
+        task = std::move(jobs.front());
+        jobs.pop_front();
+      }
+      task();
+    }
+  }
+
   OSMesaContext ctx = nullptr;
   std::vector<unsigned char> buffer;
   GLuint program = 0, vao = 0, vbo = 0;
@@ -159,7 +197,7 @@ cv::Mat3b NullRenderer::draw(const SceneFrame& frame, const DrawOptions&, DrawSt
   return cv::Mat3b(frame.camera.height(), frame.camera.width(), cv::Vec3b(b[2], b[1], b[0]));
 }
 
-OsmesaRenderer::OsmesaRenderer() : impl_(std::make_unique<Impl>()) {
+void OsmesaRenderer::init() {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
@@ -202,24 +240,52 @@ OsmesaRenderer::OsmesaRenderer() : impl_(std::make_unique<Impl>()) {
     g.VertexAttribDivisor(1, 1);
   } catch (...) {
     OSMesaDestroyContext(impl_->ctx);
+    impl_->ctx = nullptr;
     throw;
   }
+  // llvmpipe compiles shader variants at the first draw; do it now, off the caller's time
+  SceneFrame f;
+  f.species.push_back({"warm-up", {200, 200, 200}, 0});
+  f.spheres.push_back({{0.5e-3, 0.5e-3, 0.5e-3}, 0.3e-3, 0, 0});
+  f.camera.x_max = f.camera.y_max = f.camera.z_max = 1e-3;
+  for (auto style : {Style::Analysis, Style::Photo}) {
+    ScreenScene scene = project(f);
+    draw_on_gl_thread(f, scene, style);
+  }
 }
+
+OsmesaRenderer::OsmesaRenderer() : impl_(std::make_unique<Impl>()) {
+  impl_->thread = std::thread([this] { impl_->serve(); });
+  impl_->ready = impl_->post([this] { init(); });
+}
+
+
 
 OsmesaRenderer::~OsmesaRenderer() {
   auto& g = *impl_;
-  if (g.ctx) {
-    g.make_current(1, 1);
-    g.DeleteBuffers(1, &g.vbo);
-    g.DeleteVertexArrays(1, &g.vao);
-    g.DeleteProgram(g.program);
-    OSMesaDestroyContext(g.ctx);
+  g.post([&g] {
+     if (!g.ctx) return;
+     g.make_current(1, 1);
+     g.DeleteBuffers(1, &g.vbo);
+     g.DeleteVertexArrays(1, &g.vao);
+     g.DeleteProgram(g.program);
+     OSMesaDestroyContext(g.ctx);
+   }).wait();
+  {
+    std::lock_guard<std::mutex> lock(g.mutex);
+    g.stopping = true;
   }
+  g.wake.notify_one();
+  g.thread.join();
 }
 
 std::string OsmesaRenderer::gl_renderer() const {
-  const auto* s = glGetString(GL_RENDERER);
-  return s ? reinterpret_cast<const char*>(s) : "(unknown)";
+  impl_->ready.wait();
+  std::string name = "(unknown)";
+  impl_->post([&name] {
+     if (const auto* s = glGetString(GL_RENDERER)) name = reinterpret_cast<const char*>(s);
+   }).get();
+  return name;
 }
 
 cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& options, DrawStats* stats) {
@@ -227,6 +293,12 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   if (frame.species.size() > std::size_t(kMaxSpecies))
     throw core::InputError("render", "at most " + std::to_string(kMaxSpecies) + " species can be drawn");
   DrawStats st;
+  const int w = frame.camera.width(), h = frame.camera.height();
+  g.ready.wait();
+  // the GL thread sizes its buffers (page faults, ~0.1 s at 2000 x 2000) while this one culls
+  auto sized = g.post([&g, w, h] {
+    if (g.ctx) g.make_current(w, h);
+  });
   auto t0 = std::chrono::steady_clock::now();
   ScreenScene scene = project(frame);
   st.project_s = seconds_since(t0);
@@ -234,8 +306,22 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   if (options.cull) st.cull = cull_hidden(scene);
   else st.cull.before = st.cull.kept = scene.spheres.size();
   st.cull_s = seconds_since(t0);
-
+  sized.get();
+  g.ready.get();  // rethrows a failure to make the context
+  g.ready = g.post([] {});
   t0 = std::chrono::steady_clock::now();
+  g.post([&] { draw_on_gl_thread(frame, scene, options.style); }).get();
+  st.draw_s = seconds_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  cv::Mat3b out;
+  cv::cvtColor(cv::Mat(h, w, CV_8UC4, g.buffer.data()), out, cv::COLOR_RGBA2BGR);
+  st.readback_s = seconds_since(t0);
+  if (stats) *stats = st;
+  return out;
+}
+
+void OsmesaRenderer::draw_on_gl_thread(const SceneFrame& frame, const ScreenScene& scene, Style style) {
+  auto& g = *impl_;
   const int w = scene.width, h = scene.height;
   g.make_current(w, h);
   glViewport(0, 0, w, h);
@@ -254,7 +340,7 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   g.Uniform1f(g.u_near, scene.near);
   g.Uniform1f(g.u_far, scene.far);
   g.Uniform1f(g.u_clip, scene.clip);
-  g.Uniform1i(g.u_photo, options.style == Style::Photo ? 1 : 0);
+  g.Uniform1i(g.u_photo, style == Style::Photo ? 1 : 0);
   // light from the upper left, slightly in front: x right, y up, z away from the viewer
   const float lx = 0.45f, ly = -0.55f, lz = 0.70f, ln = std::sqrt(lx * lx + ly * ly + lz * lz);
   g.Uniform3f(g.u_light, lx / ln, ly / ln, lz / ln);
@@ -266,14 +352,6 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   glFinish();
   if (const GLenum err = glGetError(); err != GL_NO_ERROR)
     throw core::RunError("GL error " + std::to_string(err) + " while rendering");
-  st.draw_s = seconds_since(t0);
-
-  t0 = std::chrono::steady_clock::now();
-  cv::Mat3b out;
-  cv::cvtColor(cv::Mat(h, w, CV_8UC4, g.buffer.data()), out, cv::COLOR_RGBA2BGR);
-  st.readback_s = seconds_since(t0);
-  if (stats) *stats = st;
-  return out;
 }
 
 }  // namespace render

@@ -41,8 +41,10 @@ class NullRenderer final : public Renderer {
 
 // One OSMesa GL 4.5 core context for the object's lifetime. Spheres are instanced quads
 // ray-cast in the fragment shader with exact depth (gl_FragDepth), so intersecting spheres
-// cut each other where they really intersect. Throws core::RunError when no context can be
-// made. Not thread-safe: one renderer per thread.
+// cut each other where they really intersect. The context lives on a thread of the
+// renderer's own, so making it, compiling and warming up the shaders (~0.3 s) overlaps the
+// caller's work; a failure to make it (core::RunError) surfaces at the first draw().
+// draw() is not re-entrant: one caller at a time.
 class OsmesaRenderer final : public Renderer {
  public:
   OsmesaRenderer();
@@ -55,6 +57,8 @@ class OsmesaRenderer final : public Renderer {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  void init();
+  void draw_on_gl_thread(const SceneFrame& frame, const ScreenScene& scene, Style style);
 };
 
 }  // namespace render

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 
 namespace render {
 
@@ -38,60 +39,55 @@ CullStats cull_hidden(ScreenScene& scene) {
   CullStats st;
   auto& sp = scene.spheres;
   st.before = sp.size();
+  st.grid_px = 1;
   if (sp.empty()) return st;
-  // grid cells about half a typical radius wide, so a sphere wholly covers several
-  std::vector<float> radii;
-  for (std::size_t i = 0; i < sp.size(); i += std::max<std::size_t>(1, sp.size() / 1024)) radii.push_back(sp[i].r);
-  std::nth_element(radii.begin(), radii.begin() + radii.size() / 2, radii.end());
-  const float g = std::clamp(std::floor(radii[radii.size() / 2] * 0.6f), 1.0f, 64.0f);
-  st.grid_px = g;
-  const int gw = static_cast<int>(std::ceil(scene.width / g)), gh = static_cast<int>(std::ceil(scene.height / g));
+  const int w = scene.width, h = scene.height;
   const float clip = scene.clip;
-  std::vector<float> occ(static_cast<std::size_t>(gw) * gh, std::numeric_limits<float>::infinity());
-  auto cell_range = [&](const ScreenSphere& s, int& i0, int& i1, int& j0, int& j1) {
-    i0 = std::max(0, static_cast<int>(std::floor((s.x - s.r) / g)));
-    i1 = std::min(gw - 1, static_cast<int>(std::floor((s.x + s.r) / g)));
-    j0 = std::max(0, static_cast<int>(std::floor((s.y - s.r) / g)));
-    j1 = std::min(gh - 1, static_cast<int>(std::floor((s.y + s.r) / g)));
-    return i0 <= i1 && j0 <= j1;
-  };
-  // Pass 1: per cell, the nearest depth any sphere is certain to have over the whole cell.
-  // A sphere's front surface is deepest over a cell at the cell's farthest corner.
-  for (const auto& s : sp) {
-    int i0, i1, j0, j1;
-    if (!cell_range(s, i0, i1, j0, j1)) continue;
+  // a sphere within eps of the nearest surface at a pixel centre is kept (the GL depth test
+  // resolves 2^-24 of the range; CPU and GPU square roots differ by far less than eps)
+  const float eps = 1e-5f * (scene.far - scene.near);
+  // visits the pixel centres a sphere covers, with its visible depth there (front surface,
+  // or the cut plane where the sphere straddles it)
+  auto for_pixels = [&](const ScreenSphere& s, auto&& visit) {
+    const int y0 = std::max(0, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
+    const int y1 = std::min(h - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
     const float r2 = s.r * s.r;
-    for (int j = j0; j <= j1; ++j) {
-      const float dy = std::max(std::fabs(j * g - s.y), std::fabs((j + 1) * g - s.y));
-      for (int i = i0; i <= i1; ++i) {
-        const float dx = std::max(std::fabs(i * g - s.x), std::fabs((i + 1) * g - s.x));
-        const float d2 = dx * dx + dy * dy;
-        if (d2 >= r2) continue;
-        const float h = std::sqrt(r2 - d2);
-        if (s.depth + h <= clip) continue;  // wholly in front of the cut over this cell
-        float& o = occ[static_cast<std::size_t>(j) * gw + i];
-        o = std::min(o, std::max(clip, s.depth - h));
+    for (int j = y0; j <= y1; ++j) {
+      const float dy = j + 0.5f - s.y, rem = r2 - dy * dy;
+      if (rem < 0) continue;
+      const float half = std::sqrt(rem);
+      const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - half - 0.5f)));
+      const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + half - 0.5f)));
+      for (int i = x0; i <= x1; ++i) {
+        const float dx = i + 0.5f - s.x, d2 = dx * dx + dy * dy;
+        if (d2 > r2) continue;
+        const float hh = std::sqrt(r2 - d2);
+        if (s.depth + hh <= clip) continue;
+        if (visit(static_cast<std::size_t>(j) * w + i, std::max(clip, s.depth - hh))) return;
       }
     }
+  };
+  // Pass 1: a CPU depth buffer of pixel centres; each thread owns a band of rows.
+  std::vector<float> zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+#pragma omp parallel
+  {
+    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const float band_lo = float(h) * t / threads, band_hi = float(h) * (t + 1) / threads;
+    const std::size_t px_lo = static_cast<std::size_t>(std::ceil(band_lo - 0.5f)) * w;
+    const std::size_t px_hi = static_cast<std::size_t>(std::ceil(band_hi - 0.5f)) * w;
+    for (const auto& s : sp) {
+      if (s.y + s.r < band_lo - 1 || s.y - s.r > band_hi + 1) continue;
+      for_pixels(s, [&](std::size_t px, float z) {
+        if (px >= px_lo && px < px_hi) zbuf[px] = std::min(zbuf[px], z);
+        return false;
+      });
+    }
   }
-  // Pass 2: keep a sphere if some cell it touches is not certainly covered by something nearer.
+  // Pass 2: keep the spheres that are nearest (within eps) at one pixel centre at least.
   std::vector<unsigned char> keep(sp.size(), 0);
-#pragma omp parallel for schedule(static, 4096)
-  for (std::size_t k = 0; k < sp.size(); ++k) {
-    const auto& s = sp[k];
-    if (s.depth + s.r <= clip) continue;
-    int i0, i1, j0, j1;
-    if (!cell_range(s, i0, i1, j0, j1)) continue;
-    const float nearest = std::max(clip, s.depth - s.r);
-    bool visible = false;
-    for (int j = j0; j <= j1 && !visible; ++j)
-      for (int i = i0; i <= i1; ++i)
-        if (!(occ[static_cast<std::size_t>(j) * gw + i] < nearest)) {
-          visible = true;
-          break;
-        }
-    keep[k] = visible;
-  }
+#pragma omp parallel for schedule(dynamic, 4096)
+  for (std::size_t k = 0; k < sp.size(); ++k)
+    for_pixels(sp[k], [&](std::size_t px, float z) { return keep[k] = z <= zbuf[px] + eps; });
   std::size_t n = 0;
   for (std::size_t k = 0; k < sp.size(); ++k)
     if (keep[k]) sp[n++] = sp[k];

@@ -28,11 +28,11 @@ struct CullStats {
   double grid_px = 0;  // screen-grid cell side
 };
 
-// Removes spheres that cannot win any pixel's depth test, in place. Conservative by
-// construction: a sphere is dropped only when every grid cell its square touches is wholly
-// covered by another sphere whose surface over that cell is strictly nearer than the dropped
-// sphere's nearest point. So culling changes no pixel of the image, except where two
-// surfaces are within one depth-buffer step (2^-24 of the depth range) of each other.
+// Removes spheres that cannot win any pixel's depth test, in place: a CPU depth buffer of
+// the pixel centres (the only points the rasteriser samples — there is no antialiasing)
+// keeps each sphere that is nearest, within eps = 1e-5 of the depth range, at one pixel
+// centre at least. So culling changes no pixel of the image: a dropped sphere loses every
+// pixel it covers by more than eps, i.e. by ~170 steps of the 24-bit depth buffer.
 // tests/render checks that bound by rendering with and without culling.
 CullStats cull_hidden(ScreenScene& scene);
 

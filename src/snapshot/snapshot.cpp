@@ -121,9 +121,10 @@ void write_snapshot(const std::filesystem::path& file, const Snapshot& s) { core
 Snapshot read_snapshot(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw core::InputError(file.string(), "no such snapshot");
   std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return decode(ss.str(), file.string());
+  std::string bytes(std::filesystem::file_size(file), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw core::InputError(file.string(), "cannot read the snapshot");
+  return decode(bytes, file.string());
 }
 
 }  // namespace snapshot

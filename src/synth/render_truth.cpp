@@ -1,6 +1,7 @@
 #include "synth/render_truth.hpp"
 
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "analysis/heap_mask.hpp"
 #include "analysis/labels.hpp"
@@ -55,8 +56,9 @@ std::string render_truth_json(const snapshot::Snapshot& snap, const render::Rend
   try {
     stats = analysis::bin_statistics(counts, names, min_coverage);
   } catch (const core::InputError&) {
-    throw core::InputError("--truth-bin-mm", "no " + std::to_string(bin_mm) + " mm bin of the heap is covered to " +
-                                                 std::to_string(min_coverage) + "; use smaller truth bins");
+    std::ostringstream m;
+    m << "no " << bin_mm << " mm bin of the heap is covered to " << min_coverage << "; use smaller truth bins";
+    throw core::InputError("--truth-bin-mm", m.str());
   }
 
   nlohmann::json j;

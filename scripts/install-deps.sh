@@ -12,6 +12,8 @@ packages=(
   nlohmann-json3-dev     # result.json, sidecars
   libgtest-dev libgmock-dev libbenchmark-dev
   libomp-dev
+  libosmesa6-dev libgl-dev   # off-screen renderer (libOSMesa; GL headers)
+  gnuplot-nox fonts-dejavu-core   # charts and concentration maps (pngcairo)
 )
 missing=()
 for p in "${packages[@]}"; do

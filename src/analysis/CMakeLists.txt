@@ -9,9 +9,11 @@ add_library(segheap_analysis
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp
+  layer_bins.cpp
+  snapshot_bodies.cpp
   repose.cpp
   pipeline.cpp)
 target_include_directories(segheap_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_analysis
-  PUBLIC segheap_core opencv_core opencv_imgproc
+  PUBLIC segheap_core segheap_snapshot opencv_core opencv_imgproc
   PRIVATE opencv_imgcodecs GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

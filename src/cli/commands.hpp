@@ -13,5 +13,7 @@ Action add_demo(CLI::App& app);
 Action add_simulate(CLI::App& app);
 Action add_shape(CLI::App& app);
 Action add_render(CLI::App& app);
+Action add_layers(CLI::App& app);
+Action add_compare(CLI::App& app);
 
 }  // namespace cli

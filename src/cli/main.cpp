@@ -28,6 +28,8 @@ int main(int argc, char** argv) {
   reg(&cli::add_simulate);
   reg(&cli::add_shape);
   reg(&cli::add_render);
+  reg(&cli::add_layers);
+  reg(&cli::add_compare);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

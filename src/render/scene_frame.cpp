@@ -49,23 +49,15 @@ SceneFrame frame_from_snapshot(const snapshot::Snapshot& snap, const FrameOption
   if (options.background) f.background = *options.background;
 
   // species = materials; diameter = mean volume-equivalent diameter of each material's bodies
-  // (materials no shape uses, such as the walls', are not species)
-  std::vector<int> species_of(snap.materials.size(), -1);
-  for (const auto& sh : snap.shapes)
-    if (species_of[sh.material] < 0) species_of[sh.material] = 0;
+  const std::vector<int> species_of = snapshot::material_species(snap);
   for (std::size_t m = 0; m < snap.materials.size(); ++m) {
     if (species_of[m] < 0) continue;
-    species_of[m] = static_cast<int>(f.species.size());
     const auto& mi = snap.materials[m];
     f.species.push_back({mi.name, mi.has_colour ? mi.colour : kPalette[m % std::size(kPalette)], 0.0});
   }
   std::vector<double> d_sum(f.species.size(), 0.0), d_count(f.species.size(), 0.0);
   std::vector<double> shape_d(snap.shapes.size(), 0.0);
-  for (std::size_t s = 0; s < snap.shapes.size(); ++s) {
-    const auto& sh = snap.shapes[s];
-    const double rho = snap.materials[sh.material].density;
-    shape_d[s] = rho > 0 ? std::cbrt(6.0 * sh.mass / (M_PI * rho)) : 0.0;
-  }
+  for (std::size_t s = 0; s < snap.shapes.size(); ++s) shape_d[s] = snapshot::volume_equivalent_diameter(snap, s);
 
   double lo[3], hi[3];
   for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];

@@ -1,6 +1,9 @@
 add_library(segheap_report
   analysis_report.cpp
-  concentration_map.cpp)
+  concentration_map.cpp
+  gnuplot.cpp
+  layers_report.cpp
+  comparison.cpp)
 target_include_directories(segheap_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_report
   PUBLIC segheap_analysis

@@ -1,5 +1,6 @@
 #include "snapshot/snapshot.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -16,6 +17,22 @@ constexpr char kMagic[8] = {'S', 'E', 'G', 'H', 'E', 'A', 'P', 'S'};
 
 
 }  // namespace
+
+std::vector<int> material_species(const Snapshot& s) {
+  std::vector<int> species(s.materials.size(), -1);
+  for (const auto& sh : s.shapes)
+    if (sh.material < species.size()) species[sh.material] = 0;
+  int n = 0;
+  for (auto& v : species)
+    if (v == 0) v = n++;
+  return species;
+}
+
+double volume_equivalent_diameter(const Snapshot& s, std::size_t shape) {
+  const auto& sh = s.shapes[shape];
+  const double rho = s.materials[sh.material].density;
+  return rho > 0 ? std::cbrt(6.0 * sh.mass / (M_PI * rho)) : 0.0;
+}
 
 std::string encode(const Snapshot& s) {
   core::ByteWriter w;

@@ -59,6 +59,12 @@ struct Snapshot {
   std::vector<BodyInfo> bodies;
 };
 
+// Species are the materials some shape uses (a wall's material is not one), in material
+// order: the species index of each material, -1 for the others.
+std::vector<int> material_species(const Snapshot& s);
+// Diameter of the sphere with the shape's volume (mass / density), m.
+double volume_equivalent_diameter(const Snapshot& s, std::size_t shape);
+
 std::string encode(const Snapshot& s);
 // Throws core::InputError naming `where` for foreign, truncated or corrupt data.
 Snapshot decode(const std::string& bytes, const std::string& where);

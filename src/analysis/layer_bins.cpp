@@ -1,0 +1,122 @@
+#include "analysis/layer_bins.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+
+namespace analysis {
+
+LayerSpec parse_layer(const std::string& text) {
+  const auto c1 = text.find(':');
+  const auto c2 = c1 == std::string::npos ? c1 : text.find(':', c1 + 1);
+  if (c1 == 0 || c2 == std::string::npos)
+    throw core::InputError("--layer", "expected NAME:FROM_MM:TO_MM (depth from the front wall), got '" + text + "'");
+  LayerSpec s;
+  s.name = text.substr(0, c1);
+  const auto v = core::parse_doubles(text.substr(c1 + 1, c2 - c1 - 1) + "," + text.substr(c2 + 1), "--layer " + text, 2);
+  s.from_mm = v[0];
+  s.to_mm = v[1];
+  if (!(s.from_mm >= 0 && s.to_mm > s.from_mm))
+    throw core::InputError("--layer", "'" + text + "': need 0 <= FROM_MM < TO_MM");
+  return s;
+}
+
+LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector<std::string>& names,
+                       const LayerSpec& layer, const LayerOptions& o) {
+  if (!(o.bin_mm > 0)) throw core::InputError("--bin-mm", "must be > 0");
+  if (!(o.min_coverage >= 0 && o.min_coverage <= 1)) throw core::InputError("--min-coverage", "must be in [0, 1]");
+  LayerResult r;
+  r.layer = layer;
+  r.options = o;
+  r.names = names;
+  const double y0 = layer.from_mm / 1000, y1 = layer.to_mm / 1000, b = o.bin_mm / 1000;
+  std::vector<const CountedBody*> in;
+  double d_sum = 0;
+  for (const auto& p : bodies)
+    if (p.y >= y0 && p.y < y1 && p.x >= o.box_x_min && p.x < o.box_x_max) {
+      in.push_back(&p);
+      d_sum += 2 * p.radius;
+    }
+  r.bodies_in_layer = static_cast<std::int64_t>(in.size());
+  if (in.empty()) {
+    std::ostringstream m;
+    m << "layer '" << layer.name << "' (" << layer.from_mm << " to " << layer.to_mm << " mm from the front wall) holds no body";
+    throw core::InputError("--layer", m.str());
+  }
+  // the layer's free surface, column by column
+  const double col = d_sum / double(in.size());
+  const int n_cols = std::max(1, static_cast<int>(std::ceil((o.box_x_max - o.box_x_min) / col)));
+  std::vector<double> top(n_cols, o.floor_z);
+  for (const auto* p : in) {
+    const int c = std::clamp(static_cast<int>((p->x - o.box_x_min) / col), 0, n_cols - 1);
+    top[c] = std::max(top[c], p->z + p->radius);
+  }
+  std::vector<double> h(n_cols);
+  for (int c = 0; c < n_cols; ++c)
+    h[c] = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n_cols - 1)]});
+  r.column_mm = col * 1000;
+  for (double v : h) r.surface_mm.push_back((v - o.floor_z) * 1000);
+  // coverage of a bin: area under h(x) within the bin's square, integrated column piece by piece
+  auto coverage = [&](int bc, int br) {
+    const double xa = o.box_x_min + bc * b, xb = std::min(xa + b, o.box_x_max), za = o.floor_z + br * b;
+    double area = 0;
+    for (int c = std::max(0, int((xa - o.box_x_min) / col)); c < n_cols; ++c) {
+      const double ca = o.box_x_min + c * col, cb = ca + col;
+      if (ca >= xb) break;
+      const double w = std::min(cb, xb) - std::max(ca, xa);
+      if (w > 0) area += w * std::clamp(h[c] - za, 0.0, b);
+    }
+    return area / (b * b);
+  };
+  std::map<std::pair<int, int>, LayerBin> by_bin;  // (row, col) -> bin, ordered row then column
+  for (const auto* p : in) {
+    const int bc = static_cast<int>(std::floor((p->x - o.box_x_min) / b));
+    const int br = static_cast<int>(std::floor((p->z - o.floor_z) / b));
+    auto& bin = by_bin[{br, bc}];
+    if (bin.counts.empty()) {
+      bin.col = bc, bin.row = br;
+      bin.counts.assign(names.size(), 0);
+    }
+    if (p->species < names.size()) ++bin.counts[p->species];
+  }
+  for (auto& [key, bin] : by_bin) {
+    bin.coverage = coverage(bin.col, bin.row);
+    r.bins.push_back(bin);
+  }
+  for (std::size_t k = 0; k < r.bins.size(); ++k)
+    if (r.bins[k].coverage >= o.min_coverage && r.bins[k].total() > 0) r.used.push_back(k);
+  if (r.used.empty()) {
+    std::ostringstream m;
+    m << "no " << o.bin_mm << " mm bin of layer '" << layer.name << "' is filled to " << o.min_coverage
+      << " (smaller --bin-mm or --min-coverage)";
+    throw core::InputError("--min-coverage", m.str());
+  }
+  r.fraction.assign(names.size(), {});
+  std::vector<double> overall(names.size(), 0.0);
+  double all = 0;
+  for (std::size_t k : r.used) {
+    const auto& bin = r.bins[k];
+    const double n = double(bin.total());
+    r.particles.push_back(n);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      r.fraction[i].push_back(bin.counts[i] / n);
+      overall[i] += bin.counts[i];
+    }
+    all += n;
+  }
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    auto s = concentration_stats(r.fraction[i]);
+    s.name = names[i];
+    s.fraction = overall[i] / all;
+    overall[i] = s.fraction;
+    r.species.push_back(s);
+  }
+  r.baseline = random_mixture_baseline(r.particles, overall, names, o.baseline);
+  return r;
+}
+
+}  // namespace analysis

@@ -1,0 +1,77 @@
+// The paper's "particle number" method: bodies counted in 3-D bins of a thin layer of the
+// heap (a slab parallel to the front wall), C_ik as particle-number fractions, μ, σ, CoV and
+// the random-mixture baseline with each bin's own particle count.
+//
+// Rules (the same as for image bins, in volume):
+// - a body belongs to the layer and to the bin holding its centre of mass;
+// - bins are squares of bin_mm in x (from the box's left wall) and z (from the floor), the
+//   layer's full depth in y;
+// - a bin is used when the heap fills at least min_coverage of its volume and it holds a
+//   body. The heap is taken as solid below the layer's free surface h(x): the highest body
+//   top (z + r) in columns one mean body diameter wide, with the largest of each column and
+//   its two neighbours (so a missing top body does not cut a notch). Coverage is then
+//   ∫ clamp(h(x) − z_bin, 0, bin) dx / bin² over the bin's width. Bins under the surface
+//   near the peak or a flank are the ones that fall short.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/concentration_stats.hpp"
+#include "analysis/random_mixture.hpp"
+
+namespace analysis {
+
+struct CountedBody {
+  double x = 0, y = 0, z = 0;  // centre of mass, m, box frame
+  double radius = 0;           // of its volume-equivalent sphere, m
+  std::uint32_t species = 0;
+};
+
+struct LayerSpec {
+  std::string name;
+  double from_mm = 0, to_mm = 0;  // depth from the front wall (y), mm
+};
+// "NAME:FROM_MM:TO_MM"; core::InputError("--layer") when malformed.
+LayerSpec parse_layer(const std::string& text);
+
+struct LayerBin {
+  int col = 0, row = 0;
+  double coverage = 0;
+  std::vector<std::int64_t> counts;  // (n_species)
+  std::int64_t total() const {
+    std::int64_t n = 0;
+    for (auto c : counts) n += c;
+    return n;
+  }
+};
+
+struct LayerOptions {
+  double bin_mm = 10;
+  double min_coverage = 0.9;
+  double box_x_min = 0, box_x_max = 0;  // m; bins anchored at box_x_min
+  double floor_z = 0;                   // m
+  BaselineOptions baseline;
+};
+
+struct LayerResult {
+  LayerSpec layer;
+  LayerOptions options;
+  std::vector<std::string> names;
+  std::int64_t bodies_in_layer = 0;
+  std::vector<LayerBin> bins;                 // every bin holding a body of the layer, row then column
+  std::vector<std::size_t> used;              // indices into bins
+  std::vector<std::vector<double>> fraction;  // (n_species x used) C_ik
+  std::vector<SpeciesStats> species;
+  std::vector<double> particles;              // N_k per used bin
+  Baseline baseline;
+  std::vector<double> surface_mm;             // h(x) per column, mm above the floor
+  double column_mm = 0;
+};
+
+// Throws core::InputError("--layer") for an empty layer, ("--min-coverage") when no bin
+// qualifies.
+LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector<std::string>& names,
+                       const LayerSpec& layer, const LayerOptions& options);
+
+}  // namespace analysis

@@ -1,0 +1,36 @@
+#include "analysis/snapshot_bodies.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace analysis {
+
+SnapshotBodies snapshot_bodies(const snapshot::Snapshot& snap) {
+  SnapshotBodies out;
+  const auto species = snapshot::material_species(snap);
+  for (std::size_t m = 0; m < snap.materials.size(); ++m)
+    if (species[m] >= 0) out.names.push_back(snap.materials[m].name);
+  std::vector<double> radius(snap.shapes.size());
+  for (std::size_t s = 0; s < snap.shapes.size(); ++s) radius[s] = snapshot::volume_equivalent_diameter(snap, s) / 2;
+  double lo[3], hi[3];
+  for (int k = 0; k < 3; ++k) lo[k] = std::numeric_limits<double>::infinity(), hi[k] = -lo[k];
+  for (const auto& b : snap.bodies) {
+    CountedBody c;
+    c.x = b.position[0], c.y = b.position[1], c.z = b.position[2];
+    c.radius = radius[b.shape];
+    c.species = static_cast<std::uint32_t>(species[snap.shapes[b.shape].material]);
+    out.bodies.push_back(c);
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], b.position[k] - c.radius), hi[k] = std::max(hi[k], b.position[k] + c.radius);
+  }
+  if (snap.has_container) {
+    out.has_container = true;
+    out.x_min = snap.container_min[0], out.x_max = snap.container_max[0];
+    out.y_min = snap.container_min[1], out.y_max = snap.container_max[1];
+    out.floor_z = snap.container_min[2];
+  } else if (!snap.bodies.empty()) {
+    out.x_min = lo[0], out.x_max = hi[0], out.y_min = lo[1], out.y_max = hi[1], out.floor_z = std::min(0.0, lo[2]);
+  }
+  return out;
+}
+
+}  // namespace analysis

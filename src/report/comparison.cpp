@@ -1,0 +1,211 @@
+#include "report/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "report/gnuplot.hpp"
+
+namespace report {
+
+namespace {
+using nlohmann::json;
+
+CompareEntry entry_of(const json& j, const std::string& tool, const std::string& input, const std::string& where) {
+  CompareEntry e;
+  e.tool = tool;
+  e.input = input;
+  e.bin_mm = j.at("bin_mm").get<double>();
+  e.bins_used = j.at("bins_used").get<std::size_t>();
+  for (const auto& s : j.at("species")) {
+    CompareSpecies cs;
+    cs.name = s.at("name").get<std::string>();
+    cs.fraction = s.at("fraction").get<double>();
+    cs.cov = s.at("cov").get<double>();
+    e.species.push_back(cs);
+  }
+  if (j.contains("baseline") && j["baseline"].is_object() && j["baseline"].contains("species"))
+    for (const auto& b : j["baseline"]["species"])
+      for (auto& cs : e.species)
+        if (cs.name == b.at("name").get<std::string>()) {
+          cs.baseline_cov = b.at("cov").get<double>();
+          cs.baseline_sd = b.at("cov_sd").get<double>();
+        }
+  if (e.species.empty()) throw core::InputError(where, "result has no species");
+  return e;
+}
+}  // namespace
+
+std::vector<CompareEntry> load_compare_entries(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  std::ifstream in(file);
+  if (!in) throw core::InputError(where, "no such result file");
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const std::exception& e) {
+    throw core::InputError(where, std::string("not valid JSON: ") + e.what());
+  }
+  std::vector<CompareEntry> out;
+  try {
+    const std::string tool = j.value("tool", "");
+    const std::string input = j.value("input", "");
+    if (tool == "segheap layers" && j.contains("layers")) {
+      for (const auto& l : j["layers"]) {
+        auto e = entry_of(l, tool, input, where);
+        e.method = "particle number";
+        e.label = l.value("label", "layer");
+        out.push_back(e);
+      }
+    } else if (tool == "segheap layers" || tool == "segheap analyse") {
+      auto e = entry_of(j, tool, input, where);
+      e.method = tool == "segheap analyse" ? "image" : "particle number";
+      e.label = tool == "segheap analyse" ? std::filesystem::path(input).stem().string() : j.value("label", "layer");
+      out.push_back(e);
+    } else {
+      throw core::InputError(where, "not a result of segheap analyse or segheap layers");
+    }
+  } catch (const json::exception& e) {
+    throw core::InputError(where, std::string("malformed result: ") + e.what());
+  }
+  return out;
+}
+
+Comparison compare(std::vector<CompareEntry> entries, const std::optional<std::string>& experiment) {
+  Comparison c;
+  c.entries = std::move(entries);
+  if (c.entries.empty()) throw core::InputError("compare", "no results given");
+  for (const auto& e : c.entries)
+    for (const auto& s : e.species)
+      if (std::find(c.species.begin(), c.species.end(), s.name) == c.species.end()) c.species.push_back(s.name);
+  const CompareEntry* ref = &c.entries[0];
+  if (experiment) {
+    ref = nullptr;
+    for (const auto& e : c.entries)
+      if (e.label == *experiment) ref = &e;
+    if (!ref) throw core::InputError("--experiment", "no result is labelled '" + *experiment + "'");
+  }
+  auto cov_of = [](const CompareEntry& e, const std::string& sp) -> std::optional<double> {
+    for (const auto& s : e.species)
+      if (s.name == sp) return s.cov;
+    return std::nullopt;
+  };
+  auto add_ratio = [&](const CompareEntry& a, const CompareEntry& b) {
+    for (const auto& sp : c.species) {
+      const auto x = cov_of(a, sp), y = cov_of(b, sp);
+      if (x && y && *y > 0) c.ratios.push_back({a.label + " / " + b.label, sp, *x / *y});
+    }
+  };
+  for (const auto& e : c.entries)
+    if (&e != ref) add_ratio(e, *ref);
+  // middle against front, when both layers are there
+  const CompareEntry *front = nullptr, *middle = nullptr;
+  for (const auto& e : c.entries) {
+    if (e.method != "particle number") continue;
+    if (e.label.find("front") != std::string::npos) front = &e;
+    if (e.label.find("mid") != std::string::npos) middle = &e;
+  }
+  if (front && middle && front != ref) add_ratio(*middle, *front);
+  return c;
+}
+
+std::string comparison_text(const Comparison& c) {
+  std::ostringstream o;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-22s %-16s %6s %5s", "source", "method", "bin mm", "bins");
+  o << line;
+  for (const auto& sp : c.species) {
+    std::snprintf(line, sizeof line, "  %10s CoV (random)", sp.c_str());
+    o << line;
+  }
+  o << "\n";
+  for (const auto& e : c.entries) {
+    std::snprintf(line, sizeof line, "%-22s %-16s %6g %5zu", e.label.c_str(), e.method.c_str(), e.bin_mm, e.bins_used);
+    o << line;
+    for (const auto& sp : c.species) {
+      const CompareSpecies* s = nullptr;
+      for (const auto& x : e.species)
+        if (x.name == sp) s = &x;
+      if (!s) std::snprintf(line, sizeof line, "  %23s", "-");
+      else if (s->baseline_cov) std::snprintf(line, sizeof line, "  %14.4f (%.4f)", s->cov, *s->baseline_cov);
+      else std::snprintf(line, sizeof line, "  %14.4f (  -   )", s->cov);
+      o << line;
+    }
+    o << "\n";
+  }
+  if (!c.ratios.empty()) o << "ratios of CoV:\n";
+  for (const auto& r : c.ratios) {
+    std::snprintf(line, sizeof line, "  %-40s %-10s %.3f\n", r.what.c_str(), r.species.c_str(), r.value);
+    o << line;
+  }
+  return o.str();
+}
+
+std::string comparison_csv(const Comparison& c) {
+  std::ostringstream o;
+  o << "label,method,tool,input,bin_mm,bins_used,species,fraction,cov,baseline_cov,baseline_cov_sd\n";
+  for (const auto& e : c.entries)
+    for (const auto& s : e.species) {
+      o << '"' << e.label << "\"," << e.method << "," << e.tool << ",\"" << e.input << "\"," << e.bin_mm << "," << e.bins_used
+        << "," << s.name << "," << s.fraction << "," << s.cov << ",";
+      if (s.baseline_cov) o << *s.baseline_cov << "," << *s.baseline_sd;
+      else o << ",";
+      o << "\n";
+    }
+  return o.str();
+}
+
+std::string comparison_json(const Comparison& c) {
+  json j;
+  j["tool"] = "segheap compare";
+  j["version"] = SEGHEAP_VERSION;
+  j["species"] = c.species;
+  j["entries"] = json::array();
+  for (const auto& e : c.entries) {
+    json je = {{"label", e.label}, {"method", e.method}, {"tool", e.tool}, {"input", e.input},
+               {"bin_mm", e.bin_mm}, {"bins_used", e.bins_used}};
+    for (const auto& s : e.species) {
+      json js = {{"name", s.name}, {"fraction", s.fraction}, {"cov", s.cov}};
+      if (s.baseline_cov) js["baseline"] = {{"cov", *s.baseline_cov}, {"cov_sd", *s.baseline_sd}};
+      je["species"].push_back(js);
+    }
+    j["entries"].push_back(je);
+  }
+  j["ratios"] = json::array();
+  for (const auto& r : c.ratios) j["ratios"].push_back({{"what", r.what}, {"species", r.species}, {"value", r.value}});
+  return j.dump(1) + "\n";
+}
+
+std::vector<std::filesystem::path> write_comparison(const Comparison& c, const std::filesystem::path& out_dir) {
+  core::StagedOutput out(out_dir);
+  out.write("comparison.csv", comparison_csv(c));
+  out.write("comparison.json", comparison_json(c));
+  out.write("comparison.txt", comparison_text(c));
+  CovChart chart;
+  chart.title = "Segregation: CoV of each species, with the random-mixture CoV of the same bins";
+  chart.species = c.species;
+  for (const auto& e : c.entries) {
+    chart.sources.push_back(e.label + " (" + e.method + ")");
+    std::vector<double> cov, base, sd;
+    for (const auto& sp : c.species) {
+      double v = NAN, b = NAN, d = NAN;
+      for (const auto& s : e.species)
+        if (s.name == sp) {
+          v = s.cov;
+          if (s.baseline_cov) b = *s.baseline_cov, d = *s.baseline_sd;
+        }
+      cov.push_back(v), base.push_back(b), sd.push_back(d);
+    }
+    chart.cov.push_back(cov), chart.baseline.push_back(base), chart.baseline_sd.push_back(sd);
+  }
+  out.path("cov.png");
+  run_gnuplot(cov_chart_script(chart, "cov.png"), out.path("comparison.csv").parent_path());
+  return out.commit();
+}
+
+}  // namespace report

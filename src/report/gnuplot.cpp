@@ -1,0 +1,111 @@
+#include "report/gnuplot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace report {
+
+namespace {
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+// perceptually even, colour-blind safe (viridis control points)
+const char* kViridis =
+    "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n";
+const char* kColours[] = {"#4477aa", "#ee6677", "#228833", "#ccbb44", "#66ccee", "#aa3377", "#bbbbbb"};
+}  // namespace
+
+bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
+
+void run_gnuplot(const std::string& script, const std::filesystem::path& dir) {
+  const auto file = dir / "plot.gp";
+  std::ofstream(file) << script;
+  const std::string cmd = "cd " + quoted(dir.string()) + " && gnuplot plot.gp 2>gnuplot.log";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream log(dir / "gnuplot.log");
+  std::stringstream msg;
+  msg << log.rdbuf();
+  std::filesystem::remove(file);
+  std::filesystem::remove(dir / "gnuplot.log");
+  if (rc != 0) {
+    if (!gnuplot_available()) throw core::RunError("gnuplot is not installed (apt-get install gnuplot-nox)");
+    std::string m = msg.str();
+    if (auto nl = m.find('\n'); nl != std::string::npos && nl + 1 < m.size()) m = m.substr(0, 300);
+    throw core::RunError("gnuplot failed: " + m);
+  }
+}
+
+std::string bin_map_script(const BinMap& m, const std::string& png_name) {
+  int c0 = 0, c1 = 0, r1 = 0;
+  for (std::size_t k = 0; k < m.col.size(); ++k) c0 = std::min(c0, m.col[k]), c1 = std::max(c1, m.col[k]), r1 = std::max(r1, m.row[k]);
+  const double w = m.width_mm > 0 ? m.width_mm : (c1 + 1) * m.bin_mm, h = m.height_mm > 0 ? m.height_mm : (r1 + 1) * m.bin_mm;
+  std::ostringstream s;
+  const int px_w = 900, px_h = std::clamp(static_cast<int>(900 * h / w) + 120, 300, 1400);
+  s << "set terminal pngcairo size " << px_w << "," << px_h << " font 'DejaVu Sans,11'\n"
+    << "set output " << quoted(png_name) << "\n"
+    << "set title " << quoted(m.title) << "\n"
+    << "set xlabel 'x from the left wall (mm)'\nset ylabel 'height above the floor (mm)'\n"
+    << "set cblabel " << quoted(m.colour_label) << "\nset cbrange [0:1]\n"
+    << kViridis << "set size ratio -1\nset key top right\n"
+    << "set xrange [0:" << w << "]\nset yrange [0:" << h << "]\n"
+    << "set style fill solid 1.0 noborder\n";
+  s << "$bins << EOD\n";
+  for (std::size_t k = 0; k < m.col.size(); ++k)
+    s << (m.col[k] + 0.5) * m.bin_mm << " " << (m.row[k] + 0.5) * m.bin_mm << " " << m.value[k] << "\n";
+  s << "EOD\n";
+  if (!m.surface_x_mm.empty()) {
+    s << "$surface << EOD\n";
+    for (std::size_t k = 0; k < m.surface_x_mm.size(); ++k) s << m.surface_x_mm[k] << " " << m.surface_z_mm[k] << "\n";
+    s << "EOD\n";
+  }
+  const double half = m.bin_mm / 2;
+  s << "plot $bins using 1:2:(" << half << "):(" << half << "):3 with boxxyerror fillcolor palette notitle";
+  if (!m.surface_x_mm.empty()) s << ", \\\n     $surface using 1:2 with lines lw 2 lc rgb '#333333' title 'free surface'";
+  s << "\n";
+  return s.str();
+}
+
+std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
+  const std::size_t ns = c.species.size(), nb = c.sources.size();
+  std::ostringstream s;
+  s << "set terminal pngcairo size 1000,600 font 'DejaVu Sans,11'\n"
+    << "set output " << quoted(png_name) << "\n"
+    << "set title " << quoted(c.title) << "\n"
+    << "set ylabel 'CoV of the number (or area) fraction'\nset yrange [0:*]\nset grid ytics\n"
+    << "set style fill solid 0.85 border -1\nset boxwidth 0.8\nset key outside right top\n";
+  s << "set xtics (";
+  for (std::size_t i = 0; i < ns; ++i) s << (i ? ", " : "") << quoted(c.species[i]) << " " << i * (nb + 1) + (nb - 1) / 2.0;
+  s << ")\nset xrange [-1:" << ns * (nb + 1) - 1 << "]\n";
+  for (std::size_t j = 0; j < nb; ++j) {
+    s << "$src" << j << " << EOD\n";
+    for (std::size_t i = 0; i < ns; ++i) {
+      const double base = j < c.baseline.size() && i < c.baseline[j].size() ? c.baseline[j][i] : NAN;
+      const double sd = j < c.baseline_sd.size() && i < c.baseline_sd[j].size() ? c.baseline_sd[j][i] : NAN;
+      s << i * (nb + 1) + j << " " << c.cov[j][i] << " " << (std::isnan(base) ? std::string("NaN") : std::to_string(base))
+        << " " << (std::isnan(sd) ? std::string("NaN") : std::to_string(sd)) << "\n";
+    }
+    s << "EOD\n";
+  }
+  s << "plot ";
+  for (std::size_t j = 0; j < nb; ++j)
+    s << (j ? ", \\\n     " : "") << "$src" << j << " using 1:2 with boxes lc rgb '" << kColours[j % std::size(kColours)]
+      << "' title " << quoted(c.sources[j]);
+  for (std::size_t j = 0; j < nb; ++j)
+    s << ", \\\n     $src" << j << " using 1:3:4 with yerrorbars pt 2 ps 1.5 lw 2 lc rgb 'black' "
+      << (j ? "notitle" : "title 'random mixture (±sd)'");
+  s << "\n";
+  return s.str();
+}
+
+}  // namespace report

@@ -7,7 +7,3 @@ add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE segheap_scenario segheap_dem)
 set_target_properties(bench_memory PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
-# render benchmark input (bench/render_heap.sh)
-add_executable(make_heap_snapshot make_heap_snapshot.cpp)
-target_link_libraries(make_heap_snapshot PRIVATE segheap_snapshot Eigen3::Eigen)
-set_target_properties(make_heap_snapshot PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

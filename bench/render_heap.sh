@@ -6,7 +6,7 @@
 set -euo pipefail
 build=${1:-build}; runs=${2:-3}
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-"$build/bench/make_heap_snapshot" "$dir/heap.snap" 110000 1
+"$build/tests/make_heap_snapshot" "$dir/heap.snap" 110000 1
 for view in front mid; do
   for i in $(seq "$runs"); do
     start=$(date +%s.%N)

@@ -16,6 +16,7 @@ segheap_test(unit_analysis unit
   unit/test_square_bins.cpp
   unit/test_calibration.cpp
   unit/test_random_mixture.cpp
+  unit/test_layer_bins.cpp
   unit/test_repose.cpp
   unit/test_lighting.cpp
   unit/test_atomic_file.cpp)
@@ -64,3 +65,10 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS pipeline DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_render.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_render PROPERTIES LABELS pipeline)
+
+# a heap-shaped snapshot of clumps, without a DEM run (render benchmark, layers/compare tests)
+add_executable(make_heap_snapshot support/make_heap_snapshot.cpp)
+target_link_libraries(make_heap_snapshot PRIVATE segheap_snapshot Eigen3::Eigen)
+add_test(NAME cli_layers_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_layers_compare.sh $<TARGET_FILE:segheap>
+         $<TARGET_FILE:make_heap_snapshot>)
+set_tests_properties(cli_layers_compare PROPERTIES LABELS pipeline)

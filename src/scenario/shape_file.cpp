@@ -1,5 +1,7 @@
 #include "scenario/shape_file.hpp"
 
+#include "geometry/clump_fit.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -53,10 +55,30 @@ std::string shape_report(const ShapeFile& shape, double density) {
   std::snprintf(line, sizeof line, "  principal extents     L %.1f, I %.1f, S %.1f µm; elongation I/L %.3f, flatness S/I %.3f\n",
                 ext[2] * 1e6, ext[1] * 1e6, ext[0] * 1e6, ext[1] / ext[2], ext[0] / ext[1]);
   o << line;
+  const double area = geometry::union_surface_area(shape.spheres);
+  std::snprintf(line, sizeof line, "  surface area          %.6e m²; Wadell sphericity %.3f\n", area,
+                std::cbrt(M_PI) * std::pow(6 * p.volume, 2.0 / 3.0) / area);
+  o << line;
   if (p.cell > 0) {
     std::snprintf(line, sizeof line, "  integration           voxel grid, cell %.2f µm\n", p.cell * 1e6);
     o << line;
   }
+  return o.str();
+}
+
+std::string shape_file_toml(const ShapeFile& shape, const std::string& header) {
+  std::ostringstream o;
+  std::istringstream h(header);
+  for (std::string l; std::getline(h, l);) o << "# " << l << "\n";
+  o << "name = \"" << shape.name << "\"\n";
+  if (!shape.material.empty()) o << "material = \"" << shape.material << "\"\n";
+  o << "spheres = [  # x, y, z, r in metres, principal frame (centre of mass at the origin)\n";
+  char line[160];
+  for (const auto& sp : shape.spheres) {
+    std::snprintf(line, sizeof line, "  [%.9e, %.9e, %.9e, %.9e],\n", sp.centre.x(), sp.centre.y(), sp.centre.z(), sp.radius);
+    o << line;
+  }
+  o << "]\n";
   return o.str();
 }
 

@@ -17,7 +17,11 @@ struct ShapeFile {
 // Reads `name`, optional `material`, and `spheres = [[x, y, z, r], ...]` (metres).
 ShapeFile load_shape_file(const std::filesystem::path& file);
 
-// A human-readable report of a shape's union mass properties.
+// A human-readable report of a shape's union mass properties and shape descriptors
+// (volume, centre of mass, principal inertia, Zingg ratios, Wadell sphericity).
 std::string shape_report(const ShapeFile& shape, double density);
+
+// The shape as a shape file: `header` lines become the leading # comment.
+std::string shape_file_toml(const ShapeFile& shape, const std::string& header);
 
 }  // namespace scenario

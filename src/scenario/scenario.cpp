@@ -86,15 +86,55 @@ void add_mesh(dem::Model& m, const geometry::TriangleMesh& mesh, int material, c
   m.meshes.push_back(info);
 }
 
+toml::table parse(const std::string& text, const std::string& name);
+
+// `include = ["materials/paper-clumped.toml", ...]`: the [[material]], [[interaction]],
+// [[shape]] and [[wall]] tables of each file count after the scenario's own (errors in
+// them name the included file). Paths are relative to the scenario, else to assets/.
+std::vector<toml::table> load_includes(const toml::table& root, const std::string& file, const std::filesystem::path& base) {
+  std::vector<toml::table> parts;
+  const toml::node* inc = root.get("include");
+  if (!inc) return parts;
+  const std::string where = file + ":" + std::to_string(inc->source().begin.line) + ": include";
+  const auto* list = inc->as_array();
+  if (!list) throw core::InputError(where, "expected a list of file names");
+  for (const auto& e : *list) {
+    const auto name = e.value<std::string>();
+    if (!name) throw core::InputError(where, "expected file names (strings)");
+    const auto path = resolve(*name, base);
+    if (!std::filesystem::exists(path)) throw core::InputError(where, "no such file '" + *name + "'");
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    parts.push_back(parse(ss.str(), path.string()));
+    for (auto&& [k, v] : parts.back()) {
+      const std::string key(k.str());
+      if (key != "material" && key != "interaction" && key != "shape" && key != "wall")
+        throw core::InputError(path.string() + ":" + std::to_string(v.source().begin.line) + ": " + key,
+                               "an included file holds only [[material]], [[interaction]], [[shape]] and [[wall]] tables");
+      tables(parts.back(), key, path.string());  // checks they are [[key]] tables
+    }
+  }
+  return parts;
+}
+
 dem::Model compile(const toml::table& root, const std::string& file, const std::filesystem::path& base) {
   dem::Model m;
   m.source = file;
   {
     TableReader top(root, file, "");
-    for (const char* k : {"simulation", "material", "interaction", "shape", "wall", "particle", "factory", "stop", "output"})
+    for (const char* k : {"simulation", "material", "interaction", "shape", "wall", "particle", "factory", "stop", "output", "include"})
       top.node(k);
     top.reject_unknown();
   }
+  const std::vector<toml::table> included = load_includes(root, file, base);
+  // the scenario's own [[key]] tables, then those of each included file
+  auto all_tables = [&](const std::string& key) {
+    auto out = tables(root, key, file);
+    for (const auto& part : included)
+      for (const auto* t : tables(part, key, file)) out.push_back(t);
+    return out;
+  };
 
   // [simulation]
   const toml::table* sim = table(root, "simulation", file);
@@ -145,7 +185,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   // [[material]]
   std::map<std::string, int> materials;
   std::size_t idx = 0;
-  for (const auto* t : tables(root, "material", file)) {
+  for (const auto* t : all_tables("material")) {
     TableReader r(*t, file, "material[" + std::to_string(idx++) + "].");
     dem::Material mat;
     mat.name = r.text("name");
@@ -176,7 +216,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   m.pair_laws.assign(nm * nm, dem::PairLaw{});
   std::vector<char> have(nm * nm, 0);
   idx = 0;
-  for (const auto* t : tables(root, "interaction", file)) {
+  for (const auto* t : all_tables("interaction")) {
     TableReader r(*t, file, "interaction[" + std::to_string(idx++) + "].");
     const toml::node* names = r.node("materials");
     const auto* arr = names ? names->as_array() : nullptr;
@@ -208,10 +248,10 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   // [[shape]]
   std::map<std::string, int> shapes;
   idx = 0;
-  for (const auto* t : tables(root, "shape", file)) {
+  for (const auto* t : all_tables("shape")) {
     TableReader r(*t, file, "shape[" + std::to_string(idx++) + "].");
     dem::Shape shape;
-    shape.name = r.text("name");
+    shape.name = r.text("name", "");
     std::string material = r.text("material", "");
     std::vector<geometry::Sphere> spheres;
     if (r.has("file")) {
@@ -219,9 +259,11 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       const ShapeFile sf = load_shape_file(resolve(r.text("file"), base));
       spheres = sf.spheres;
       if (material.empty()) material = sf.material;
+      if (shape.name.empty()) shape.name = sf.name;
     } else {
       spheres = r.spheres("spheres");
     }
+    if (shape.name.empty()) throw core::InputError(r.where("name"), "missing (a string)");
     if (material.empty()) throw core::InputError(r.where("material"), "missing (the shape's material)");
     shape.material = material_index(materials, material, r.where("material"));
     r.reject_unknown();
@@ -247,7 +289,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   // [[wall]]
   std::set<int> wall_materials;
   idx = 0;
-  for (const auto* t : tables(root, "wall", file)) {
+  for (const auto* t : all_tables("wall")) {
     TableReader r(*t, file, "wall[" + std::to_string(idx++) + "].");
     const std::string type = r.text("type");
     const int mat = material_index(materials, r.text("material"), r.where("material"));

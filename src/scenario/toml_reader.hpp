@@ -20,8 +20,10 @@ class TableReader {
 
   std::string where(const std::string& key) const {
     const toml::node* n = t_.get(key);
-    const auto line = n ? n->source().begin.line : t_.source().begin.line;
-    return file_ + ":" + std::to_string(line) + ": " + prefix_ + key;
+    const auto& src = n ? n->source() : t_.source();
+    // a table merged in from an included file names that file
+    const std::string& file = src.path && !src.path->empty() ? *src.path : file_;
+    return file + ":" + std::to_string(src.begin.line) + ": " + prefix_ + key;
   }
   bool has(const std::string& key) {
     used_.insert(key);

@@ -1,6 +1,7 @@
 #include "analysis/snapshot_bodies.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace analysis {
@@ -30,6 +31,32 @@ SnapshotBodies snapshot_bodies(const snapshot::Snapshot& snap) {
   } else if (!snap.bodies.empty()) {
     out.x_min = lo[0], out.x_max = hi[0], out.y_min = lo[1], out.y_max = hi[1], out.floor_z = std::min(0.0, lo[2]);
   }
+  return out;
+}
+
+}  // namespace analysis
+
+namespace analysis {
+
+BodyRepose snapshot_repose(const SnapshotBodies& sb) {
+  BodyRepose out;
+  out.bodies = sb.bodies.size();
+  if (sb.bodies.empty() || !(sb.x_max > sb.x_min)) return out;
+  double d = 0;
+  for (const auto& b : sb.bodies) d += 2 * b.radius;
+  d /= double(sb.bodies.size());
+  const int n = std::max(1, static_cast<int>(std::ceil((sb.x_max - sb.x_min) / d)));
+  std::vector<double> top(n, -std::numeric_limits<double>::infinity());
+  for (const auto& b : sb.bodies) {
+    const int c = std::clamp(static_cast<int>((b.x - sb.x_min) / d), 0, n - 1);
+    top[c] = std::max(top[c], b.z + b.radius);
+  }
+  for (int c = 0; c < n; ++c) {
+    double h = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n - 1)]});
+    out.x_mm.push_back((c + 0.5) * d * 1000);
+    out.h_mm.push_back(std::isfinite(h) ? (h - sb.floor_z) * 1000 : std::numeric_limits<double>::quiet_NaN());
+  }
+  out.repose = angle_of_repose(out.x_mm, out.h_mm, 0.0, (sb.x_max - sb.x_min) * 1000);
   return out;
 }
 

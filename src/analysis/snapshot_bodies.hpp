@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "analysis/layer_bins.hpp"
+#include "analysis/repose.hpp"
 #include "snapshot/snapshot.hpp"
 
 namespace analysis {
@@ -17,5 +18,22 @@ struct SnapshotBodies {
 };
 
 SnapshotBodies snapshot_bodies(const snapshot::Snapshot& snap);
+
+}  // namespace analysis
+
+namespace analysis {
+
+// The settled heap's free surface from its bodies and the two flank angles, by the same
+// line fit as the image method (repose.hpp), so the two are comparable:
+// - image: the top edge of the heap mask, column by column of pixels;
+// - bodies: the highest body top (z + r) over the whole depth in columns one mean body
+//   diameter wide, the largest of each column and its two neighbours (no notches where a
+//   top body is missing). Walls are the container's, else the bodies' extent.
+struct BodyRepose {
+  Repose repose;
+  std::vector<double> x_mm, h_mm;  // the surface used
+  std::size_t bodies = 0;
+};
+BodyRepose snapshot_repose(const SnapshotBodies& sb);
 
 }  // namespace analysis

@@ -1,8 +1,15 @@
-// `segheap demo`: the main job end to end on a shipped sample photo.
+// `segheap demo`: the main job end to end. By default: the scaled-down paper experiment
+// (assets/scenarios/demo.toml) simulated, its angle of repose, its front and mid views
+// rendered and analysed, its front and middle layers counted, a sample photo analysed, and
+// all of it compared. `--photo-only` analyses the sample photo alone (seconds).
+// Each step runs this same executable's subcommand, so the demo prints exactly what a user
+// running them by hand would see.
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "analysis/pipeline.hpp"
 #include "cli/commands.hpp"
@@ -11,35 +18,88 @@
 
 namespace cli {
 
+namespace {
+std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+std::string self() {
+  char buf[4096];
+  const auto n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw core::RunError("cannot find the segheap executable (/proc/self/exe)");
+  return std::string(buf, static_cast<std::size_t>(n));
+}
+void step(const std::string& title, const std::string& args) {
+  std::cout << "\n== " << title << "\n$ segheap " << args << "\n" << std::flush;
+  const int rc = std::system((quoted(self()) + " " + args).c_str());
+  if (rc != 0) throw core::RunError("demo step failed: segheap " + args);
+}
+
+// The sample photo, rectified from its four box corners; returns its result.json.
+std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
+  const std::filesystem::path dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
+  const auto image = dir / "heap-perspective.jpg";
+  const auto truth_file = dir / "heap-perspective.truth.json";
+  std::ifstream in(truth_file);
+  if (!in) throw core::InputError(truth_file.string(), "sample truth file missing");
+  const auto truth = nlohmann::json::parse(in);
+  analysis::AnalyseOptions o;
+  o.image = image;
+  std::vector<cv::Point2d> corners;
+  for (const auto& c : truth["corners_px"]) corners.emplace_back(c[0].get<double>(), c[1].get<double>());
+  o.calibration.corners = corners;
+  o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
+  o.bin_sweep_mm = {5, 10, 15, 20};
+  const auto result = analysis::analyse(o);
+  report::write_analysis(result, out);
+  std::cout << report::summary_text(result);
+  std::cout << "  truth        ";
+  for (const auto& s : truth["species"]) std::cout << s["name"].get<std::string>() << " CoV " << s["cov"].get<double>() << "   ";
+  std::cout << "(from the generator's clean image)\n";
+  return out / "result.json";
+}
+}  // namespace
+
 Action add_demo(CLI::App& app) {
   auto out = std::make_shared<std::string>("out/demo");
-  auto* cmd = app.add_subcommand("demo", "Analyse a shipped sample heap photo end to end and say where the results are");
+  auto photo_only = std::make_shared<bool>(false);
+  auto* cmd = app.add_subcommand("demo", "Simulate, render, analyse and compare a small paper-style heap, and a sample photo");
   cmd->add_option("--out", *out, "output folder")->capture_default_str();
-  return [out] {
-    const std::filesystem::path dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
-    const auto image = dir / "heap-perspective.jpg";
-    const auto truth_file = dir / "heap-perspective.truth.json";
-    std::ifstream in(truth_file);
-    if (!in) throw core::InputError(truth_file.string(), "sample truth file missing");
-    const auto truth = nlohmann::json::parse(in);
+  cmd->add_flag("--photo-only", *photo_only, "only analyse the shipped sample photo (seconds instead of minutes)");
+  return [out, photo_only] {
+    const std::filesystem::path o = *out;
     std::cout << "segheap demo: a photo-like synthetic heap (BP beige + TAED blue), taken at an angle,\n"
                  "with uneven light, noise and JPEG. segheap rectifies it from the box's four corners,\n"
                  "classifies every pixel, bins it in 10 mm squares and compares with a random mixture.\n\n";
-    analysis::AnalyseOptions o;
-    o.image = image;
-    std::vector<cv::Point2d> corners;
-    for (const auto& c : truth["corners_px"]) corners.emplace_back(c[0].get<double>(), c[1].get<double>());
-    o.calibration.corners = corners;
-    o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
-    o.bin_sweep_mm = {5, 10, 15, 20};
-    const auto result = analysis::analyse(o);
-    const auto files = report::write_analysis(result, *out);
-    std::cout << report::summary_text(result);
-    std::cout << "  truth        ";
-    for (const auto& s : truth["species"]) std::cout << s["name"].get<std::string>() << " CoV " << s["cov"].get<double>() << "   ";
-    std::cout << "(from the generator's clean image)\n\n";
-    std::cout << "Results in " << std::filesystem::absolute(*out).string() << "/:\n";
-    for (const auto& f : files) std::cout << "  " << f.filename().string() << "\n";
+    const auto photo = analyse_sample_photo(*photo_only ? o : o / "photo");
+    if (*photo_only) {
+      std::cout << "\nResults in " << std::filesystem::absolute(o).string() << "/\n";
+      return 0;
+    }
+    const std::string scenario = (std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/demo.toml").string();
+    const std::string run = (o / "run").string(), snap = (o / "run/final.snap").string();
+    // the demo heap is ~5 particle diameters high: bins of 2.5 mm (the paper's 10 mm bins
+    // are ~10 diameters on a heap 100 mm high)
+    const std::string bins = " --bin-mm 2.5 --min-coverage 0.8";
+    step("Simulate the scaled-down experiment: 1,500 clumps poured through a funnel into a 50 x 16 mm box (a few minutes)",
+         "simulate " + quoted(scenario) + " --out " + quoted(run));
+    step("Angle of repose of the settled heap", "repose " + quoted(snap));
+    for (const std::string view : {"front", "mid"}) {
+      const std::string img = (o / ("render-" + view + ".png")).string();
+      step("Render the " + view + " view (sidecar carries the calibration)",
+           "render " + quoted(snap) + " --view " + view + " --px-per-mm 20 --out " + quoted(img));
+      step("Analyse the " + view + " render like a photo", "analyse " + quoted(img) + bins + " --out " + quoted((o / ("analysis-" + view)).string()));
+    }
+    step("Count particles in the front (0-2 mm) and middle (7-9 mm) layers",
+         "layers " + quoted(snap) + bins + " --layer front:0:2 --layer middle:7:9 --out " + quoted((o / "layers").string()));
+    step("Compare everything, with the random-mixture baselines",
+         "compare " + quoted(photo.string()) + " " + quoted((o / "analysis-front/result.json").string()) + " " +
+             quoted((o / "analysis-mid/result.json").string()) + " " + quoted((o / "layers/result.json").string()) +
+             " --label 'sample photo' --label 'render front' --label 'render mid' --label 'front layer' --label 'middle layer'"
+             " --experiment 'render front' --out " + quoted((o / "compare").string()));
+    std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n"
+              << "Results in " << std::filesystem::absolute(o).string() << "/ (run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
     return 0;
   };
 }

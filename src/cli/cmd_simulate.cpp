@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "cli/commands.hpp"
+#include "cli/repose_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "dem/simulation.hpp"
@@ -172,6 +173,9 @@ Action add_simulate(CLI::App& app) {
                         {"neighbour_builds", summary.neighbour_builds},
                         {"final_kinetic_energy", summary.kinetic_energy},
                         {"snapshots", record.snapshots_written}};
+    // the angle of repose, when the bodies form a heap with a flank to fit
+    const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(snapshot::from_state(model, state)));
+    if (repose.repose.left || repose.repose.right) j["angle_of_repose"] = repose_json(repose);
     core::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
     std::filesystem::remove(out / "checkpoint.bin", ec);  // the run is complete
     if (!a->quiet) {
@@ -180,6 +184,10 @@ Action add_simulate(CLI::App& app) {
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
       std::printf("  %.2f s wall on %d threads, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
                   summary.threads, summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
+      if (repose.repose.left || repose.repose.right)
+        std::printf("  repose       left %.1f°, right %.1f° (segheap repose %s/final.snap)\n",
+                    repose.repose.left ? repose.repose.left->angle_deg : NAN, repose.repose.right ? repose.repose.right->angle_deg : NAN,
+                    out.string().c_str());
       std::printf("  results      %s/ (final.csv, summary.json, final.snap, snapshots/, vtk/spheres.pvd)\n", out.string().c_str());
     }
     return 0;

@@ -15,5 +15,6 @@ Action add_shape(CLI::App& app);
 Action add_render(CLI::App& app);
 Action add_layers(CLI::App& app);
 Action add_compare(CLI::App& app);
+Action add_repose(CLI::App& app);
 
 }  // namespace cli

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_render);
   reg(&cli::add_layers);
   reg(&cli::add_compare);
+  reg(&cli::add_repose);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -33,6 +33,6 @@ assert all(0 < s["cov"] < 1 for s in r["species"])
 assert len(r["bin_sweep"]) == 3
 PY
 # the demo runs and says where its results are
-"$segheap" demo --out "$work/demo" | grep -q "Results in"
+"$segheap" demo --photo-only --out "$work/demo" | grep -q "Results in"
 [[ -s $work/demo/result.json ]]
 echo "examples ok"

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "scenario/scenario.hpp"
+#include "support/paths.hpp"
+#include <cmath>
+#include <fstream>
 #include "support/dem_cases.hpp"
 
 using namespace dem_cases;
@@ -114,4 +118,49 @@ TEST(Scenario, BoxWallFacesAndOpenSides) {
   const auto m = compile(t);
   EXPECT_EQ(m.rects.size(), 5u);
   for (const auto& r : m.rects) EXPECT_NEAR(r.normal.dot(dem::Vec3(0, 0, 0.025) - r.centre) > 0, 1, 0);
+}
+
+// The shipped paper scenarios compile, with their included materials, interactions and walls.
+TEST(Scenario, PaperScenariosCompileFromTheirIncludes) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
+  for (const char* name : {"paper-clumped.toml", "paper-rolling.toml", "demo.toml", "repose-TAED.toml", "repose-BP.toml"}) {
+    const auto m = scenario::load_scenario(dir / name);
+    EXPECT_GE(m.materials.size(), 3u) << name;
+    EXPECT_TRUE(m.has_container) << name;
+    EXPECT_FALSE(m.meshes.empty()) << name;  // the funnel
+  }
+  const auto c = scenario::load_scenario(dir / "paper-clumped.toml");
+  ASSERT_EQ(c.factories.size(), 1u);
+  EXPECT_EQ(c.factories[0].total(), 57902 + 52098);
+  // BP-TAED as the materials file documents: restitution 0.30, friction 0.69, rolling 0.01
+  int bp = -1, taed = -1;
+  for (std::size_t i = 0; i < c.materials.size(); ++i) {
+    if (c.materials[i].name == "BP") bp = int(i);
+    if (c.materials[i].name == "TAED") taed = int(i);
+  }
+  const auto& law = c.law(bp, taed);
+  EXPECT_DOUBLE_EQ(law.restitution, 0.30);
+  EXPECT_DOUBLE_EQ(law.sliding_friction, 0.69);
+  EXPECT_DOUBLE_EQ(law.rolling_friction, 0.01);
+  const auto r = scenario::load_scenario(dir / "paper-rolling.toml");
+  EXPECT_DOUBLE_EQ(r.law(bp, taed).rolling_friction, 0.073);
+  // clumps from their files: the union's volume-equivalent diameter is Table 2's
+  for (const auto& sh : c.shapes) {
+    const double d = std::cbrt(6 * sh.volume / M_PI);
+    EXPECT_NEAR(d, sh.name == "TAED-5" ? 938e-6 : 1058e-6, 3e-6) << sh.name;
+  }
+}
+
+TEST(Scenario, ErrorsInAnIncludedFileNameThatFile) {
+  const auto dir = testing_support::scratch("include");
+  std::ofstream(dir / "mats.toml") << "[[material]]\nname = \"A\"\ndensity = -1.0\nshear_modulus = 1e6\npoisson_ratio = 0.25\n";
+  std::ofstream(dir / "run.toml") << "include = [\"mats.toml\"]\n" + dem_cases::simulation(1e-6);
+  try {
+    scenario::load_scenario(dir / "run.toml");
+    FAIL() << "accepted";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mats.toml:3: material[0].density"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "run2.toml") << "include = [\"nope.toml\"]\n[simulation]\nduration = 0.1\n";
+  EXPECT_THROW(scenario::load_scenario(dir / "run2.toml"), core::InputError);
 }

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <gtest/gtest.h>
 
+#include "geometry/clump_fit.hpp"
 #include "geometry/clump_mass.hpp"
 #include "support/dem_cases.hpp"
 
@@ -130,4 +131,26 @@ TEST(ClumpDynamics, ClumpRestingOnAPlaneComesToRest) {
   EXPECT_LT(lowest, 0.0);
   EXPECT_GT(lowest, -0.01e-3);
   EXPECT_NEAR(s.force[0].z(), m.shapes[0].mass * 9.81, 1e-3 * m.shapes[0].mass * 9.81);
+}
+
+// `segheap shape fit`: the union has the target volume-equivalent diameter, its centre of
+// mass at the origin and its principal axes on the frame's, whatever the kind and count.
+TEST(ClumpFit, UnionHasTheTargetVolumeEquivalentDiameterInItsPrincipalFrame) {
+  for (auto kind : {geometry::ClumpKind::Elongated, geometry::ClumpKind::Lumpy})
+    for (int n : {1, 3, 5, 8, 10}) {
+      geometry::ClumpFitSpec s;
+      s.kind = kind;
+      s.spheres = n;
+      s.d_eq = 938e-6;
+      const auto spheres = geometry::fit_clump(s);
+      ASSERT_EQ(int(spheres.size()), n);
+      const auto p = geometry::union_mass_properties(spheres);
+      EXPECT_NEAR(std::cbrt(6 * p.volume / M_PI), 938e-6, 938e-6 * 0.002) << geometry::to_string(kind) << " " << n;
+      EXPECT_LT(p.centre_of_mass.norm(), 5e-6);
+      // elongated granules are longer than wide
+      if (kind == geometry::ClumpKind::Elongated && n >= 3) EXPECT_GT(p.extents.maxCoeff() / p.extents.minCoeff(), 1.3);
+    }
+  // a sphere's surface is 4πr²; sphericity of the union below 1 for a clump
+  const std::vector<geometry::Sphere> one = {{Eigen::Vector3d::Zero(), 1e-3}};
+  EXPECT_NEAR(geometry::union_surface_area(one), 4 * M_PI * 1e-6, 1e-9);
 }

@@ -66,7 +66,7 @@ void main() {
     float diffuse = max(dot(n, -light), 0.0);
     vec3 half_v = normalize(-light + vec3(0.0, 0.0, -1.0));
     float spec = pow(max(dot(n, half_v), 0.0), 24.0);
-    c = c * (0.30 + 0.80 * diffuse) + vec3(0.20 * spec);
+    c = c * (0.55 + 0.50 * diffuse) + vec3(0.15 * spec);
   }
   colour = vec4(clamp(c, 0.0, 1.0), 1.0);
 }

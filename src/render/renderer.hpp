@@ -44,7 +44,8 @@ class NullRenderer final : public Renderer {
 // cut each other where they really intersect. The context lives on a thread of the
 // renderer's own, so making it, compiling and warming up the shaders (~0.3 s) overlaps the
 // caller's work; a failure to make it (core::RunError) surfaces at the first draw().
-// draw() is not re-entrant: one caller at a time.
+// draw() is not re-entrant: one caller at a time. Destroy it before main returns (not as
+// a static): Mesa tears llvmpipe down in its own exit handlers.
 class OsmesaRenderer final : public Renderer {
  public:
   OsmesaRenderer();

@@ -1,6 +1,7 @@
 // The renderer on scenes whose pixels can be predicted, golden images, and the render ->
 // analyse round trip. `render_tests --update-golden` rewrites tests/golden/.
 #include <cmath>
+#include <memory>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -20,9 +21,15 @@ namespace {
 
 bool g_update_golden = false;
 
+// One renderer for the whole run, destroyed before main returns: Mesa tears llvmpipe down
+// in its own exit handlers, so a GL context must not outlive main (a static would).
+std::unique_ptr<render::OsmesaRenderer> g_renderer;
+struct RendererEnvironment : ::testing::Environment {
+  void TearDown() override { g_renderer.reset(); }
+};
 render::OsmesaRenderer& gl() {
-  static render::OsmesaRenderer r;
-  return r;
+  if (!g_renderer) g_renderer = std::make_unique<render::OsmesaRenderer>();
+  return *g_renderer;
 }
 
 render::SceneFrame frame(const snapshot::Snapshot& s, render::View v = render::View::Front, double px_per_mm = 10) {
@@ -222,6 +229,7 @@ TEST(Render, PhotoStyleTruthMatchesTheAnalysisRender) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  ::testing::AddGlobalTestEnvironment(new RendererEnvironment);
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--update-golden") g_update_golden = true;
   return RUN_ALL_TESTS();

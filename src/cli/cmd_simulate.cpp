@@ -148,7 +148,8 @@ Action add_simulate(CLI::App& app) {
       return 1;
     }
 
-    snapshot::write_snapshot(out / "final.snap", snapshot::from_state(model, state));
+    const snapshot::Snapshot final_snap = snapshot::from_state(model, state);
+    snapshot::write_snapshot(out / "final.snap", final_snap);
     core::write_file_atomic(out / "final.csv", snapshot::final_csv(model, state));
     std::size_t inserted = model.bodies.size();
     for (const auto& f : state.factories) inserted += std::size_t(f.inserted);
@@ -174,7 +175,7 @@ Action add_simulate(CLI::App& app) {
                         {"final_kinetic_energy", summary.kinetic_energy},
                         {"snapshots", record.snapshots_written}};
     // the angle of repose, when the bodies form a heap with a flank to fit
-    const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(snapshot::from_state(model, state)));
+    const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(final_snap));
     if (repose.repose.left || repose.repose.right) j["angle_of_repose"] = repose_json(repose);
     core::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
     std::filesystem::remove(out / "checkpoint.bin", ec);  // the run is complete

@@ -39,7 +39,6 @@ CullStats cull_hidden(ScreenScene& scene) {
   CullStats st;
   auto& sp = scene.spheres;
   st.before = sp.size();
-  st.grid_px = 1;
   if (sp.empty()) return st;
   const int w = scene.width, h = scene.height;
   const float clip = scene.clip;

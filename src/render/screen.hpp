@@ -25,7 +25,6 @@ ScreenScene project(const SceneFrame& frame);
 
 struct CullStats {
   std::size_t before = 0, kept = 0;
-  double grid_px = 0;  // screen-grid cell side
 };
 
 // Removes spheres that cannot win any pixel's depth test, in place: a CPU depth buffer of

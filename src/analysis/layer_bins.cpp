@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -25,6 +26,22 @@ LayerSpec parse_layer(const std::string& text) {
   return s;
 }
 
+FreeSurface free_surface(const std::vector<const CountedBody*>& bodies, double x_min, double x_max) {
+  FreeSurface s;
+  if (bodies.empty()) return s;
+  for (const auto* p : bodies) s.column += 2 * p->radius;
+  s.column /= double(bodies.size());
+  const int n = std::max(1, static_cast<int>(std::ceil((x_max - x_min) / s.column)));
+  std::vector<double> top(n, -std::numeric_limits<double>::infinity());
+  for (const auto* p : bodies) {
+    const int c = std::clamp(static_cast<int>((p->x - x_min) / s.column), 0, n - 1);
+    top[c] = std::max(top[c], p->z + p->radius);
+  }
+  s.top.resize(n);
+  for (int c = 0; c < n; ++c) s.top[c] = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n - 1)]});
+  return s;
+}
+
 LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector<std::string>& names,
                        const LayerSpec& layer, const LayerOptions& o) {
   if (!(o.bin_mm > 0)) throw core::InputError("--bin-mm", "must be > 0");
@@ -35,29 +52,20 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
   r.names = names;
   const double y0 = layer.from_mm / 1000, y1 = layer.to_mm / 1000, b = o.bin_mm / 1000;
   std::vector<const CountedBody*> in;
-  double d_sum = 0;
   for (const auto& p : bodies)
-    if (p.y >= y0 && p.y < y1 && p.x >= o.box_x_min && p.x < o.box_x_max) {
-      in.push_back(&p);
-      d_sum += 2 * p.radius;
-    }
+    if (p.y >= y0 && p.y < y1 && p.x >= o.box_x_min && p.x < o.box_x_max) in.push_back(&p);
   r.bodies_in_layer = static_cast<std::int64_t>(in.size());
   if (in.empty()) {
     std::ostringstream m;
     m << "layer '" << layer.name << "' (" << layer.from_mm << " to " << layer.to_mm << " mm from the front wall) holds no body";
     throw core::InputError("--layer", m.str());
   }
-  // the layer's free surface, column by column
-  const double col = d_sum / double(in.size());
-  const int n_cols = std::max(1, static_cast<int>(std::ceil((o.box_x_max - o.box_x_min) / col)));
-  std::vector<double> top(n_cols, o.floor_z);
-  for (const auto* p : in) {
-    const int c = std::clamp(static_cast<int>((p->x - o.box_x_min) / col), 0, n_cols - 1);
-    top[c] = std::max(top[c], p->z + p->radius);
-  }
+  // the layer's free surface, column by column (the floor where no body stands)
+  const FreeSurface surface = free_surface(in, o.box_x_min, o.box_x_max);
+  const double col = surface.column;
+  const int n_cols = static_cast<int>(surface.top.size());
   std::vector<double> h(n_cols);
-  for (int c = 0; c < n_cols; ++c)
-    h[c] = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n_cols - 1)]});
+  for (int c = 0; c < n_cols; ++c) h[c] = std::max(o.floor_z, surface.top[c]);
   r.column_mm = col * 1000;
   for (double v : h) r.surface_mm.push_back((v - o.floor_z) * 1000);
   // coverage of a bin: area under h(x) within the bin's square, integrated column piece by piece

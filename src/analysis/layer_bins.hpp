@@ -7,9 +7,8 @@
 // - bins are squares of bin_mm in x (from the box's left wall) and z (from the floor), the
 //   layer's full depth in y;
 // - a bin is used when the heap fills at least min_coverage of its volume and it holds a
-//   body. The heap is taken as solid below the layer's free surface h(x): the highest body
-//   top (z + r) in columns one mean body diameter wide, with the largest of each column and
-//   its two neighbours (so a missing top body does not cut a notch). Coverage is then
+//   body. The heap is taken as solid below the layer's free surface h(x) (free_surface
+//   below, of the layer's bodies; the floor where there are none). Coverage is then
 //   ∫ clamp(h(x) − z_bin, 0, bin) dx / bin² over the bin's width. Bins under the surface
 //   near the peak or a flank are the ones that fall short.
 #pragma once
@@ -68,6 +67,16 @@ struct LayerResult {
   std::vector<double> surface_mm;             // h(x) per column, mm above the floor
   double column_mm = 0;
 };
+
+// A heap's free surface from its bodies: the highest body top (z + r) in columns one mean
+// body diameter wide from x_min, the largest of each column and its two neighbours (so a
+// missing top body does not cut a notch); -inf where neither a column nor its neighbours
+// hold a body. Shared by the layer coverage and the bodies' angle of repose.
+struct FreeSurface {
+  double column = 0;        // column width, m
+  std::vector<double> top;  // per column, m
+};
+FreeSurface free_surface(const std::vector<const CountedBody*>& bodies, double x_min, double x_max);
 
 // Throws core::InputError("--layer") for an empty layer, ("--min-coverage") when no bin
 // qualifies.

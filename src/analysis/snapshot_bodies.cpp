@@ -42,18 +42,12 @@ BodyRepose snapshot_repose(const SnapshotBodies& sb) {
   BodyRepose out;
   out.bodies = sb.bodies.size();
   if (sb.bodies.empty() || !(sb.x_max > sb.x_min)) return out;
-  double d = 0;
-  for (const auto& b : sb.bodies) d += 2 * b.radius;
-  d /= double(sb.bodies.size());
-  const int n = std::max(1, static_cast<int>(std::ceil((sb.x_max - sb.x_min) / d)));
-  std::vector<double> top(n, -std::numeric_limits<double>::infinity());
-  for (const auto& b : sb.bodies) {
-    const int c = std::clamp(static_cast<int>((b.x - sb.x_min) / d), 0, n - 1);
-    top[c] = std::max(top[c], b.z + b.radius);
-  }
-  for (int c = 0; c < n; ++c) {
-    double h = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n - 1)]});
-    out.x_mm.push_back((c + 0.5) * d * 1000);
+  std::vector<const CountedBody*> all;
+  for (const auto& b : sb.bodies) all.push_back(&b);
+  const FreeSurface surface = free_surface(all, sb.x_min, sb.x_max);
+  for (std::size_t c = 0; c < surface.top.size(); ++c) {
+    const double h = surface.top[c];
+    out.x_mm.push_back((c + 0.5) * surface.column * 1000);
     out.h_mm.push_back(std::isfinite(h) ? (h - sb.floor_z) * 1000 : std::numeric_limits<double>::quiet_NaN());
   }
   out.repose = angle_of_repose(out.x_mm, out.h_mm, 0.0, (sb.x_max - sb.x_min) * 1000);

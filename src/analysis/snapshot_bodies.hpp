@@ -26,9 +26,8 @@ namespace analysis {
 // The settled heap's free surface from its bodies and the two flank angles, by the same
 // line fit as the image method (repose.hpp), so the two are comparable:
 // - image: the top edge of the heap mask, column by column of pixels;
-// - bodies: the highest body top (z + r) over the whole depth in columns one mean body
-//   diameter wide, the largest of each column and its two neighbours (no notches where a
-//   top body is missing). Walls are the container's, else the bodies' extent.
+// - bodies: free_surface (layer_bins.hpp) of all bodies over the whole depth. Walls are
+//   the container's, else the bodies' extent.
 struct BodyRepose {
   Repose repose;
   std::vector<double> x_mm, h_mm;  // the surface used

@@ -1,5 +1,6 @@
 #include "core/text.hpp"
 
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 
@@ -47,6 +48,12 @@ std::vector<std::vector<double>> parse_points(const std::string& text, const std
   std::vector<std::vector<double>> pts;
   for (const auto& part : split(text, ';')) pts.push_back(parse_doubles(part, where, 2));
   return pts;
+}
+
+std::string file_safe(std::string name) {
+  for (auto& c : name)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+  return name;
 }
 
 }  // namespace core

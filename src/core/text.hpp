@@ -1,4 +1,5 @@
-// Small parsing helpers for option values ("1.5,2", "x,y;x,y") with errors that name the option.
+// Small text helpers: parsing option values ("1.5,2", "x,y;x,y") with errors that name the
+// option, and names made safe for file names.
 #pragma once
 #include <string>
 #include <vector>
@@ -13,5 +14,7 @@ std::vector<double> parse_doubles(const std::string& text, const std::string& wh
                                   std::size_t expected = 0);
 // "x,y;x,y;..." -> points as {x, y} pairs.
 std::vector<std::vector<double>> parse_points(const std::string& text, const std::string& where);
+// A species or layer name as part of a file name: anything but letters, digits, - and _ becomes _.
+std::string file_safe(std::string name);
 
 }  // namespace core

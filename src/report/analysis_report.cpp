@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/text.hpp"
 #include "core/error.hpp"
 #include "report/concentration_map.hpp"
 
@@ -43,12 +44,6 @@ std::string png(const cv::Mat& img) {
   std::vector<unsigned char> buf;
   if (!cv::imencode(".png", img, buf)) throw core::RunError("PNG encoding failed");
   return {buf.begin(), buf.end()};
-}
-
-std::string file_safe(std::string s) {
-  for (auto& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return s;
 }
 
 }  // namespace
@@ -177,7 +172,7 @@ std::vector<std::filesystem::path> write_analysis(const analysis::AnalysisResult
   if (!r.sweep.empty()) out.write("sweep.csv", sweep_csv(r));
   out.write("overlay.png", png(classification_overlay(r)));
   for (std::size_t i = 0; i < r.profile.species.size(); ++i)
-    out.write("map_" + file_safe(r.profile.species[i].name) + ".png", png(concentration_map(r, i)));
+    out.write("map_" + core::file_safe(r.profile.species[i].name) + ".png", png(concentration_map(r, i)));
   if (r.profile.name == "auto") out.write("profile.toml", r.profile.to_toml());
   return out.commit();
 }

@@ -5,17 +5,13 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/text.hpp"
 #include "report/gnuplot.hpp"
 
 namespace report {
 
 namespace {
 using nlohmann::json;
-std::string file_safe(std::string s) {
-  for (auto& c : s)
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
-  return s;
-}
 json layer_json(const analysis::LayerResult& r) {
   json j;
   j["label"] = r.layer.name;
@@ -99,7 +95,7 @@ std::vector<std::filesystem::path> write_layers(const std::vector<analysis::Laye
   if (!layers.empty())
     for (const char* k : {"bin_mm", "min_coverage", "bins_used", "species", "baseline"}) all[k] = all["layers"][0][k];
   out.write("result.json", all.dump(1) + "\n");
-  for (const auto& r : layers) out.write("result_" + file_safe(r.layer.name) + ".json", layer_result_json(r, source));
+  for (const auto& r : layers) out.write("result_" + core::file_safe(r.layer.name) + ".json", layer_result_json(r, source));
   out.write("bins.csv", layers_bins_csv(layers));
   const auto staging = out.path("bins.csv").parent_path();
   for (const auto& r : layers)
@@ -122,7 +118,7 @@ std::vector<std::filesystem::path> write_layers(const std::vector<analysis::Laye
       double top = 0;
       for (double v : r.surface_mm) top = std::max(top, v);
       m.height_mm = std::ceil(top / r.options.bin_mm + 0.5) * r.options.bin_mm;
-      const std::string name = "map_" + file_safe(r.layer.name) + "_" + file_safe(r.names[i]) + ".png";
+      const std::string name = "map_" + core::file_safe(r.layer.name) + "_" + core::file_safe(r.names[i]) + ".png";
       out.path(name);  // registers the file; gnuplot writes it in the staging folder
       run_gnuplot(bin_map_script(m, name), staging);
     }

@@ -60,7 +60,7 @@ Action add_render(CLI::App& app) {
       out.replace_filename(out.stem().string() + "-" + a->view + ".png");
     }
     req.source = a->snapshot;
-    render::encode_image(cv::Mat3b(1, 1), out);  // a bad extension is refused before any work
+    render::check_image_extension(out);  // a bad extension is refused before any work
     render::OsmesaRenderer renderer;  // makes its GL context while the snapshot is read
     const auto t0 = std::chrono::steady_clock::now();
     const auto snap = snapshot::read_snapshot(a->snapshot);
@@ -70,7 +70,7 @@ Action add_render(CLI::App& app) {
     std::vector<std::pair<std::filesystem::path, std::string>> extra;
     if (req.draw.style == render::Style::Photo) {
       truth = out.filename().replace_extension(".truth.json");
-      extra.emplace_back(truth, synth::render_truth_json(snap, req, r, renderer, a->truth_bin_mm, a->min_coverage));
+      extra.emplace_back(truth, synth::render_truth_json(req, r, renderer, a->truth_bin_mm, a->min_coverage));
       truth = out.parent_path() / truth;
     }
     render::save_render(r, req, out, extra);

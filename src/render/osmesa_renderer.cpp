@@ -87,7 +87,7 @@ struct OsmesaRenderer::Impl {
   std::condition_variable wake;
   std::deque<std::packaged_task<void()>> jobs;
   bool stopping = false;
-  std::future<void> ready;  // context made and shaders compiled (or the error)
+  std::shared_future<void> ready;  // context made and shaders compiled (or the error, rethrown by every get)
 
   std::future<void> post(std::function<void()> job) {
     std::packaged_task<void()> task(std::move(job));
@@ -256,7 +256,7 @@ void OsmesaRenderer::init() {
 
 OsmesaRenderer::OsmesaRenderer() : impl_(std::make_unique<Impl>()) {
   impl_->thread = std::thread([this] { impl_->serve(); });
-  impl_->ready = impl_->post([this] { init(); });
+  impl_->ready = impl_->post([this] { init(); }).share();
 }
 
 
@@ -308,7 +308,6 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   st.cull_s = seconds_since(t0);
   sized.get();
   g.ready.get();  // rethrows a failure to make the context
-  g.ready = g.post([] {});
   t0 = std::chrono::steady_clock::now();
   g.post([&] { draw_on_gl_thread(frame, scene, options.style); }).get();
   st.draw_s = seconds_since(t0);

@@ -4,6 +4,10 @@
 
 namespace render {
 
+std::vector<cv::Point2d> box_corners(const cv::Rect2d& b) {
+  return {{b.x, b.y + b.height}, {b.x + b.width, b.y + b.height}, {b.x + b.width, b.y}, {b.x, b.y}};
+}
+
 Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
                  const PhotoOptions& o) {
   Photo p;
@@ -22,10 +26,7 @@ Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::a
     img += noise;
   }
   img.convertTo(p.image, CV_8UC3);  // saturates
-  p.corners = {{box_px.x, box_px.y + box_px.height},
-               {box_px.x + box_px.width, box_px.y + box_px.height},
-               {box_px.x + box_px.width, box_px.y},
-               {box_px.x, box_px.y}};
+  p.corners = box_corners(box_px);
   if (o.perspective > 0) {
     // a camera slightly off-axis: the top edge shrinks, the right side drops a little
     const double dx = o.perspective * p.image.cols, dy = o.perspective * p.image.rows;

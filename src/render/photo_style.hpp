@@ -22,6 +22,10 @@ struct Photo {
   std::vector<cv::Point2d> corners;  // box interior BL, BR, TR, TL in `image` (for --corners)
 };
 
+// The corners of a box interior given as a rectangle (x, y of its top-left, width,
+// height; pixels): BL, BR, TR, TL, the order --corners takes.
+std::vector<cv::Point2d> box_corners(const cv::Rect2d& box_px);
+
 // `box_px`: the box interior in the render (x, y of its top-left, width, height; pixels).
 Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
                  const PhotoOptions& options);

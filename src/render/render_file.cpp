@@ -9,12 +9,25 @@
 
 namespace render {
 
-std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality) {
+namespace {
+std::string lower_extension(const std::filesystem::path& file) {
   std::string ext = file.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+}  // namespace
+
+void check_image_extension(const std::filesystem::path& file) {
+  const std::string ext = lower_extension(file);
+  if (ext != ".png" && ext != ".jpg" && ext != ".jpeg")
+    throw core::InputError("--out", "'" + file.string() + "': images are written as .png or .jpg");
+}
+
+std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality) {
+  check_image_extension(file);
+  const std::string ext = lower_extension(file);
   std::vector<int> params;
   if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
-  else if (ext != ".png") throw core::InputError("--out", "'" + file.string() + "': images are written as .png or .jpg");
   std::vector<unsigned char> buf;
   if (!cv::imencode(ext, image, buf, params)) throw core::RunError("encoding " + file.string() + " failed");
   return std::string(buf.begin(), buf.end());
@@ -26,7 +39,7 @@ RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& r
   r.pixels = renderer.draw(r.frame, req.draw, &r.stats);
   const auto o = r.frame.camera.origin_px();
   const cv::Rect2d box(o[0], 0, r.frame.camera.width(), o[1]);
-  r.corners = {{box.x, box.y + box.height}, {box.x + box.width, box.y + box.height}, {box.x + box.width, box.y}, {box.x, box.y}};
+  r.corners = box_corners(box);
   if (req.draw.style == Style::Photo) {
     Photo p = make_photo(r.pixels, box, r.frame.background, req.photo);
     r.pixels = p.image;
@@ -52,7 +65,7 @@ void save_render(RenderedFile& r, const RenderRequest& req, const std::filesyste
 
 RenderedFile render_to_file(const snapshot::Snapshot& snap, const RenderRequest& req, const std::filesystem::path& out,
                             Renderer& renderer) {
-  encode_image(cv::Mat3b(1, 1), out);  // refuses a bad extension before any work
+  check_image_extension(out);  // before any work
   RenderedFile r = render_image(snap, req, renderer);
   save_render(r, req, out);
   return r;

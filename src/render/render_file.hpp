@@ -27,6 +27,8 @@ struct RenderedFile {
   cv::Mat3b pixels;
 };
 
+// Refuses (InputError("--out")) an image file name that is not .png, .jpg or .jpeg.
+void check_image_extension(const std::filesystem::path& file);
 // Encodes by the file's extension (.png, .jpg, .jpeg); InputError("--out") for any other.
 std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality = 92);
 

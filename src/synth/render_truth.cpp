@@ -31,13 +31,13 @@ cv::Mat1b labels_of_render(const cv::Mat3b& image, const render::SceneFrame& fra
   return labels;
 }
 
-std::string render_truth_json(const snapshot::Snapshot& snap, const render::RenderRequest& request,
-                                         const render::RenderedFile& photo, render::Renderer& renderer, double bin_mm,
-                                         double min_coverage) {
-  auto flat = request;
-  flat.draw.style = render::Style::Analysis;
-  const auto frame = render::frame_from_snapshot(snap, flat.frame, flat.source);
-  const cv::Mat1b labels = labels_of_render(renderer.draw(frame, flat.draw), frame);
+std::string render_truth_json(const render::RenderRequest& request, const render::RenderedFile& photo,
+                              render::Renderer& renderer, double bin_mm, double min_coverage) {
+  // the photo's own frame, drawn flat
+  auto flat = request.draw;
+  flat.style = render::Style::Analysis;
+  const render::SceneFrame& frame = photo.frame;
+  const cv::Mat1b labels = labels_of_render(renderer.draw(frame, flat), frame);
   double d_mm = 0;
   std::size_t n = 0;
   for (const auto& s : frame.species)

@@ -16,8 +16,7 @@ cv::Mat1b labels_of_render(const cv::Mat3b& image, const render::SceneFrame& fra
 // corners in the photo, box size, scale), species colours and sizes, and per-bin fractions
 // and CoV at bin_mm from the analysis-style render of the same frame. Throws
 // core::InputError("--truth-bin-mm") when no bin is covered to min_coverage.
-std::string render_truth_json(const snapshot::Snapshot& snap, const render::RenderRequest& request,
-                                         const render::RenderedFile& photo, render::Renderer& renderer, double bin_mm,
-                                         double min_coverage);
+std::string render_truth_json(const render::RenderRequest& request, const render::RenderedFile& photo,
+                              render::Renderer& renderer, double bin_mm, double min_coverage);
 
 }  // namespace synth

@@ -214,7 +214,7 @@ TEST(Render, PhotoStyleTruthMatchesTheAnalysisRender) {
   req.draw.style = render::Style::Photo;
   req.photo.perspective = 0.03;
   auto photo = render::render_image(s, req, gl());
-  const auto truth = nlohmann::json::parse(synth::render_truth_json(s, req, photo, gl(), 5, 0.9));
+  const auto truth = nlohmann::json::parse(synth::render_truth_json(req, photo, gl(), 5, 0.9));
   EXPECT_EQ(truth["corners_px"].size(), 4u);
   EXPECT_GT(truth["bins"].size(), 10u);
   const double fa = truth["species"][0]["fraction"], fb = truth["species"][1]["fraction"];

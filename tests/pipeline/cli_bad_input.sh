@@ -14,19 +14,11 @@ echo "this is not an image" >"$work/text.png"
 printf '\xff\xd8\xff\xe0garbage' >"$work/truncated.jpg"
 printf '[[species]]\nname = "A"\ncolour = [1, 2, 3]\nhue = 4\n' >"$work/badkey.toml"
 
-expect() {  # expect NAME PATTERN ARGS...
+source "$(dirname "$0")/expect_refusal.sh"
+expect() {  # expect NAME PATTERN ARGS...: `segheap analyse ARGS` must refuse
   local name=$1 pattern=$2
   shift 2
-  local out="$work/out-$name"
-  "$segheap" analyse "$@" --out "$out" >"$work/stdout" 2>"$work/stderr"
-  local rc=$?
-  local lines
-  lines=$(wc -l <"$work/stderr")
-  if [[ $rc -ne 2 ]]; then echo "FAIL $name: exit $rc, expected 2"; fail=1; fi
-  if [[ $lines -ne 1 ]]; then echo "FAIL $name: $lines stderr lines, expected 1"; cat "$work/stderr"; fail=1; fi
-  if ! grep -q -- "$pattern" "$work/stderr"; then echo "FAIL $name: stderr lacks '$pattern':"; cat "$work/stderr"; fail=1; fi
-  if [[ -e $out ]]; then echo "FAIL $name: left $out behind"; fail=1; fi
-  [[ $fail -eq 0 ]] && echo "ok   $name: $(cat "$work/stderr")"
+  expect_refusal "$name" "$pattern" "$work/out-$name" analyse "$@"
 }
 
 expect missing     "no such file"          "$work/nope.jpg" --mm-per-px 0.1

@@ -20,25 +20,14 @@ if "$segheap" compare "$work/front/result.json" "$work/layers/result.json" --lab
 else
   echo "FAIL compare"; cat "$work/log"; fail=1
 fi
-expect() {  # expect NAME PATTERN OUT COMMAND ARGS...
-  local name=$1 pattern=$2 out=$3
-  shift 3
-  "$segheap" "$@" --out "$out" >"$work/stdout" 2>"$work/stderr"
-  local rc=$? lines
-  lines=$(wc -l <"$work/stderr")
-  if [[ $rc -ne 2 ]]; then echo "FAIL $name: exit $rc, expected 2"; fail=1; fi
-  if [[ $lines -ne 1 ]]; then echo "FAIL $name: $lines stderr lines"; cat "$work/stderr"; fail=1; fi
-  if ! grep -q -- "$pattern" "$work/stderr"; then echo "FAIL $name: stderr lacks '$pattern'"; cat "$work/stderr"; fail=1; fi
-  if [[ -e $out ]]; then echo "FAIL $name: left $out behind"; fail=1; fi
-  echo "ok   $name: $(cat "$work/stderr")"
-}
+source "$(dirname "$0")/expect_refusal.sh"
 echo '{"tool": "something else"}' >"$work/other.json"
-expect layer-syntax  "--layer"        "$work/o1" layers "$work/heap.snap" --layer front
-expect layer-empty   "holds no body"  "$work/o2" layers "$work/heap.snap" --layer deep:30:40
-expect bins          "--min-coverage" "$work/o3" layers "$work/heap.snap" --bin-mm 80
-expect draw          "--baseline-draw" "$work/o4" layers "$work/heap.snap" --baseline-draw poisson
-expect foreign       "other.json"     "$work/o5" compare "$work/other.json"
-expect missing       "no such result" "$work/o6" compare "$work/nope.json"
-expect labels        "--label"        "$work/o7" compare "$work/layers/result.json" --label one
-expect experiment    "--experiment"   "$work/o8" compare "$work/layers/result.json" --experiment photo
+expect_refusal layer-syntax  "--layer"        "$work/o1" layers "$work/heap.snap" --layer front
+expect_refusal layer-empty   "holds no body"  "$work/o2" layers "$work/heap.snap" --layer deep:30:40
+expect_refusal bins          "--min-coverage" "$work/o3" layers "$work/heap.snap" --bin-mm 80
+expect_refusal draw          "--baseline-draw" "$work/o4" layers "$work/heap.snap" --baseline-draw poisson
+expect_refusal foreign       "other.json"     "$work/o5" compare "$work/other.json"
+expect_refusal missing       "no such result" "$work/o6" compare "$work/nope.json"
+expect_refusal labels        "--label"        "$work/o7" compare "$work/layers/result.json" --label one
+expect_refusal experiment    "--experiment"   "$work/o8" compare "$work/layers/result.json" --experiment photo
 exit $fail

@@ -28,17 +28,11 @@ fi
   [[ -s $work/photo.jpg && -s $work/photo.truth.json && ! -e $work/photo.json ]] && echo "ok   photo style with truth" ||
   { echo "FAIL photo style"; fail=1; }
 
-expect() {  # expect NAME PATTERN OUT ARGS...
+source "$(dirname "$0")/expect_refusal.sh"
+expect() {  # expect NAME PATTERN OUT ARGS...: `segheap render ARGS` must refuse
   local name=$1 pattern=$2 out=$3
   shift 3
-  "$segheap" render "$@" --out "$out" >"$work/stdout" 2>"$work/stderr"
-  local rc=$? lines
-  lines=$(wc -l <"$work/stderr")
-  if [[ $rc -ne 2 ]]; then echo "FAIL $name: exit $rc, expected 2"; fail=1; fi
-  if [[ $lines -ne 1 ]]; then echo "FAIL $name: $lines stderr lines"; cat "$work/stderr"; fail=1; fi
-  if ! grep -q -- "$pattern" "$work/stderr"; then echo "FAIL $name: stderr lacks '$pattern'"; cat "$work/stderr"; fail=1; fi
-  if [[ -e $out ]]; then echo "FAIL $name: left $out behind"; fail=1; fi
-  echo "ok   $name: $(cat "$work/stderr")"
+  expect_refusal "$name" "$pattern" "$out" render "$@"
 }
 head -c 300 "$work/run/final.snap" >"$work/cut.snap"
 expect missing   "no such snapshot"   "$work/x.png" "$work/nope.snap"

@@ -50,7 +50,7 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
   r.layer = layer;
   r.options = o;
   r.names = names;
-  const double y0 = layer.from_mm / 1000, y1 = layer.to_mm / 1000, b = o.bin_mm / 1000;
+  const double y0 = o.front_y + layer.from_mm / 1000, y1 = o.front_y + layer.to_mm / 1000, b = o.bin_mm / 1000;
   std::vector<const CountedBody*> in;
   for (const auto& p : bodies)
     if (p.y >= y0 && p.y < y1 && p.x >= o.box_x_min && p.x < o.box_x_max) in.push_back(&p);

@@ -49,6 +49,7 @@ struct LayerOptions {
   double bin_mm = 10;
   double min_coverage = 0.9;
   double box_x_min = 0, box_x_max = 0;  // m; bins anchored at box_x_min
+  double front_y = 0;                   // m; the front wall, where layer depths start
   double floor_z = 0;                   // m
   BaselineOptions baseline;
 };

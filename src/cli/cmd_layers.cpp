@@ -48,16 +48,13 @@ Action add_layers(CLI::App& app) {
     analysis::LayerOptions o;
     o.bin_mm = a->bin_mm;
     o.min_coverage = a->min_coverage;
-    o.box_x_min = sb.x_min, o.box_x_max = sb.x_max, o.floor_z = sb.floor_z;
+    o.box_x_min = sb.x_min, o.box_x_max = sb.x_max, o.floor_z = sb.floor_z, o.front_y = sb.y_min;
     o.baseline.realisations = a->realisations;
     o.baseline.seed = a->seed;
     if (a->draw == "normal") o.baseline.draw = analysis::BaselineDraw::Normal;
     else if (a->draw != "binomial") throw core::InputError("--baseline-draw", "expected binomial or normal, got '" + a->draw + "'");
-    // depths are from the front wall: shift by the box's y origin
-    std::vector<analysis::CountedBody> bodies = sb.bodies;
-    for (auto& b : bodies) b.y -= sb.y_min;
     std::vector<analysis::LayerResult> results;
-    for (const auto& s : specs) results.push_back(analysis::layer_bins(bodies, sb.names, s, o));
+    for (const auto& s : specs) results.push_back(analysis::layer_bins(sb.bodies, sb.names, s, o));
     std::filesystem::path out = a->out;
     if (out.empty()) out = std::filesystem::path(a->snapshot).parent_path() / "layers";
     const auto files = report::write_layers(results, out, a->snapshot, (sb.x_max - sb.x_min) * 1000);

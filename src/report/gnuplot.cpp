@@ -40,9 +40,17 @@ void run_gnuplot(const std::string& script, const std::filesystem::path& dir) {
   std::filesystem::remove(dir / "gnuplot.log");
   if (rc != 0) {
     if (!gnuplot_available()) throw core::RunError("gnuplot is not installed (apt-get install gnuplot-nox)");
-    std::string m = msg.str();
-    if (auto nl = m.find('\n'); nl != std::string::npos && nl + 1 < m.size()) m = m.substr(0, 300);
-    throw core::RunError("gnuplot failed: " + m);
+    // one line, as every segheap error: gnuplot's lines joined, the first 300 characters
+    std::string m;
+    for (char c : msg.str()) {
+      if (c == '\n') {
+        if (!m.empty() && m.back() != ' ') m += "; ";
+      } else {
+        m += c;
+      }
+    }
+    while (!m.empty() && (m.back() == ' ' || m.back() == ';')) m.pop_back();
+    throw core::RunError("gnuplot failed: " + m.substr(0, 300));
   }
 }
 

@@ -16,5 +16,7 @@ Action add_render(CLI::App& app);
 Action add_layers(CLI::App& app);
 Action add_compare(CLI::App& app);
 Action add_repose(CLI::App& app);
+Action add_export(CLI::App& app);
+Action add_import(CLI::App& app);
 
 }  // namespace cli

@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
   reg(&cli::add_layers);
   reg(&cli::add_compare);
   reg(&cli::add_repose);
+  reg(&cli::add_export);
+  reg(&cli::add_import);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,234 @@
+#include "snapshot/liggghts_dump.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+
+#include "core/error.hpp"
+
+namespace snapshot {
+
+namespace {
+
+double to_double(const std::string& tok, const std::string& where) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(tok, &used);
+    if (used == tok.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw core::InputError(where, "expected a number, found \"" + tok + "\"");
+}
+
+// Columns segheap needs from a dump, by name; -1 where absent.
+struct Columns {
+  int id = -1, type = -1, mol = -1, radius = -1;
+  std::array<int, 3> x{-1, -1, -1}, v{-1, -1, -1}, omega{-1, -1, -1};
+  static Columns of(const std::vector<std::string>& names) {
+    Columns c;
+    for (int k = 0; k < int(names.size()); ++k) {
+      const auto& n = names[k];
+      if (n == "id") c.id = k;
+      else if (n == "type") c.type = k;
+      else if (n == "mol") c.mol = k;
+      else if (n == "radius") c.radius = k;
+      for (int a = 0; a < 3; ++a) {
+        const std::string axis(1, char('x' + a));
+        if (n == axis || n == axis + "u" || n == axis + "s") c.x[a] = k;  // x, xu (unwrapped); xs is refused below
+        if (n == "v" + axis) c.v[a] = k;
+        if (n == "omega" + axis) c.omega[a] = k;
+      }
+    }
+    return c;
+  }
+};
+
+void require_columns(const Columns& c, const std::vector<std::string>& names, const std::string& where) {
+  for (int a = 0; a < 3; ++a)
+    if (c.x[a] >= 0 && names[c.x[a]].size() == 2 && names[c.x[a]][1] == 's')
+      throw core::InputError(where, "scaled coordinates (xs ys zs) are not supported: dump x y z");
+  std::string missing;
+  if (c.id < 0) missing += " id";
+  if (c.type < 0) missing += " type";
+  for (int a = 0; a < 3; ++a)
+    if (c.x[a] < 0) missing += std::string(" ") + char('x' + a);
+  if (c.radius < 0) missing += " radius";
+  if (!missing.empty()) throw core::InputError(where, "the dump lacks the column(s)" + missing + " (segheap export liggghts writes them)");
+}
+
+bool all3(const std::array<int, 3>& a) { return a[0] >= 0 && a[1] >= 0 && a[2] >= 0; }
+
+// --- dump custom (text): ITEM: TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS / ATOMS columns...
+std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file) {
+  std::vector<DumpFrame> frames;
+  std::string line;
+  int lineno = 0;
+  auto next = [&](const char* what) -> std::string& {
+    if (!std::getline(in, line)) throw core::InputError(file, std::string("cut short: expected ") + what + " after line " + std::to_string(lineno));
+    ++lineno;
+    return line;
+  };
+  auto where = [&] { return file + ":" + std::to_string(lineno); };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (line.rfind("ITEM: TIMESTEP", 0) != 0)
+      throw core::InputError(where(), "expected \"ITEM: TIMESTEP\" (not a LIGGGHTS dump custom file?)");
+    DumpFrame f;
+    f.step = std::int64_t(to_double(next("the timestep"), where()));
+    if (next("ITEM: NUMBER OF ATOMS").rfind("ITEM: NUMBER OF ATOMS", 0) != 0)
+      throw core::InputError(where(), "expected \"ITEM: NUMBER OF ATOMS\"");
+    const double n_atoms = to_double(next("the number of atoms"), where());
+    if (!(n_atoms >= 0) || n_atoms != std::floor(n_atoms)) throw core::InputError(where(), "bad number of atoms");
+    if (next("ITEM: BOX BOUNDS").rfind("ITEM: BOX BOUNDS", 0) != 0) throw core::InputError(where(), "expected \"ITEM: BOX BOUNDS\"");
+    for (int k = 0; k < 3; ++k) next("the box bounds");
+    if (next("ITEM: ATOMS").rfind("ITEM: ATOMS", 0) != 0) throw core::InputError(where(), "expected \"ITEM: ATOMS ...\"");
+    std::vector<std::string> names;
+    {
+      std::istringstream h(line.substr(11));
+      for (std::string w; h >> w;) names.push_back(w);
+    }
+    const Columns c = Columns::of(names);
+    require_columns(c, names, where());
+    f.has_mol = c.mol >= 0;
+    f.has_velocity = all3(c.v);
+    f.has_omega = all3(c.omega);
+    f.atoms.reserve(std::size_t(n_atoms));
+    std::vector<double> vals(names.size());
+    for (std::int64_t i = 0; i < std::int64_t(n_atoms); ++i) {
+      std::istringstream row(next("an atom row"));
+      std::string tok;
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        if (!(row >> tok)) throw core::InputError(where(), "row has " + std::to_string(k) + " values, the header names " + std::to_string(names.size()));
+        vals[k] = to_double(tok, where());
+      }
+      DumpAtom a;
+      a.id = std::int64_t(vals[c.id]);
+      a.type = int(vals[c.type]);
+      if (f.has_mol) a.mol = std::int64_t(vals[c.mol]);
+      a.radius = vals[c.radius];
+      for (int k = 0; k < 3; ++k) {
+        a.x[k] = vals[c.x[k]];
+        if (f.has_velocity) a.v[k] = vals[c.v[k]];
+        if (f.has_omega) a.omega[k] = vals[c.omega[k]];
+      }
+      f.atoms.push_back(a);
+    }
+    frames.push_back(std::move(f));
+  }
+  if (frames.empty()) throw core::InputError(file, "holds no frames");
+  return frames;
+}
+
+// --- custom/vtk legacy (ASCII POLYDATA): POINTS, then POINT_DATA fields (FIELD or SCALARS/VECTORS)
+DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
+  std::vector<std::string> tok;
+  for (std::string w; in >> w;) tok.push_back(w);
+  std::size_t i = 0;
+  auto need = [&](std::size_t n) {
+    if (i + n > tok.size()) throw core::InputError(file, "cut short");
+  };
+  auto find = [&](const std::string& w) {
+    while (i < tok.size() && tok[i] != w) ++i;
+    if (i == tok.size()) throw core::InputError(file, "no " + w + " section (not a LIGGGHTS custom/vtk particle file?)");
+  };
+  find("POINTS");
+  need(3);
+  const std::size_t n = std::size_t(to_double(tok[i + 1], file));
+  i += 3;
+  need(3 * n);
+  std::vector<double> points(3 * n);
+  for (std::size_t k = 0; k < 3 * n; ++k) points[k] = to_double(tok[i + k], file);
+  i += 3 * n;
+  if (n == 0) throw core::InputError(file, "holds no particles");
+  find("POINT_DATA");
+  i += 2;
+  std::map<std::string, std::vector<double>> fields;
+  auto read_values = [&](const std::string& name, std::size_t count) {
+    need(count);
+    auto& v = fields[name];
+    v.resize(count);
+    for (std::size_t k = 0; k < count; ++k) v[k] = to_double(tok[i + k], file + ": field " + name);
+    i += count;
+  };
+  while (i < tok.size()) {
+    if (tok[i] == "FIELD") {
+      need(3);
+      const int k_fields = int(to_double(tok[i + 2], file));
+      i += 3;
+      for (int f = 0; f < k_fields; ++f) {
+        need(4);
+        const std::string name = tok[i];
+        const std::size_t comps = std::size_t(to_double(tok[i + 1], file)), tuples = std::size_t(to_double(tok[i + 2], file));
+        if (tuples != n) throw core::InputError(file, "field " + name + " has " + std::to_string(tuples) + " values for " + std::to_string(n) + " points");
+        i += 4;
+        read_values(name + (comps == 3 ? "#3" : ""), comps * tuples);
+      }
+    } else if (tok[i] == "SCALARS" || tok[i] == "VECTORS") {
+      need(3);
+      const bool vec = tok[i] == "VECTORS";
+      const std::string name = tok[i + 1];
+      i += 3;
+      if (!vec && i < tok.size() && tok[i] != "LOOKUP_TABLE" && tok[i].find_first_not_of("0123456789") == std::string::npos) ++i;
+      if (!vec && i < tok.size() && tok[i] == "LOOKUP_TABLE") i += 2;
+      read_values(name + (vec ? "#3" : ""), (vec ? 3 : 1) * n);
+    } else {
+      ++i;  // sections segheap does not use
+    }
+  }
+  auto field = [&](const std::string& name) -> const std::vector<double>* {
+    auto it = fields.find(name);
+    return it == fields.end() ? nullptr : &it->second;
+  };
+  const auto *id = field("id"), *type = field("type"), *radius = field("radius"), *mol = field("mol");
+  const auto* v = field("v#3");
+  const auto* omega = field("omega#3");
+  std::string missing;
+  if (!id) missing += " id";
+  if (!type) missing += " type";
+  if (!radius) missing += " radius";
+  if (!missing.empty()) throw core::InputError(file, "the VTK file lacks the field(s)" + missing + " (dump custom/vtk ... id type mol x y z vx vy vz radius)");
+  DumpFrame f;
+  const std::string stem = std::filesystem::path(file).stem().string();
+  std::smatch m;
+  static const std::regex last_number(R"((\d+)\D*$)");
+  if (std::regex_search(stem, m, last_number)) f.step = std::stoll(m[1]);
+  f.has_mol = mol != nullptr;
+  f.has_velocity = v != nullptr;
+  f.has_omega = omega != nullptr;
+  f.atoms.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    auto& a = f.atoms[k];
+    a.id = std::int64_t((*id)[k]);
+    a.type = int((*type)[k]);
+    a.radius = (*radius)[k];
+    if (mol) a.mol = std::int64_t((*mol)[k]);
+    for (int c = 0; c < 3; ++c) {
+      a.x[c] = points[3 * k + c];
+      if (v) a.v[c] = (*v)[3 * k + c];
+      if (omega) a.omega[c] = (*omega)[3 * k + c];
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+std::vector<DumpFrame> read_dump(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw core::InputError(file, "cannot open the dump");
+  std::string first;
+  std::getline(in, first);
+  in.seekg(0);
+  if (first.rfind("# vtk DataFile", 0) == 0) {
+    if (file.find("boundingBox") != std::string::npos)
+      throw core::InputError(file, "a LIGGGHTS bounding-box file, not particles: give the particle .vtk files");
+    return {read_vtk_dump(in, file)};
+  }
+  return read_text_dump(in, file);
+}
+
+}  // namespace snapshot

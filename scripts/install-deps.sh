@@ -14,6 +14,7 @@ packages=(
   libomp-dev
   libosmesa6-dev libgl-dev   # off-screen renderer (libOSMesa; GL headers)
   gnuplot-nox fonts-dejavu-core   # charts and concentration maps (pngcairo)
+  liggghts mpi-default-bin   # LIGGGHTS interop test (export -> mpirun -np 2 liggghts -> import)
 )
 missing=()
 for p in "${packages[@]}"; do

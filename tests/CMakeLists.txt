@@ -50,7 +50,8 @@ segheap_dem_test(validation_dem validation
 
 segheap_dem_test(unit_dem unit
   unit/test_scenario.cpp
-  unit/test_snapshot.cpp)
+  unit/test_snapshot.cpp
+  unit/test_liggghts.cpp)
 add_test(NAME cli_simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_simulate.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)
@@ -72,3 +73,9 @@ target_link_libraries(make_heap_snapshot PRIVATE segheap_snapshot Eigen3::Eigen)
 add_test(NAME cli_layers_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_layers_compare.sh $<TARGET_FILE:segheap>
          $<TARGET_FILE:make_heap_snapshot>)
 set_tests_properties(cli_layers_compare PROPERTIES LABELS pipeline)
+
+# LIGGGHTS interop: export -> mpirun -np 2 liggghts -> import -> render -> analyse (skips when
+# liggghts is not installed)
+add_test(NAME cli_liggghts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_liggghts.sh $<TARGET_FILE:segheap>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_liggghts PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

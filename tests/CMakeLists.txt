@@ -79,3 +79,11 @@ set_tests_properties(cli_layers_compare PROPERTIES LABELS pipeline)
 add_test(NAME cli_liggghts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_liggghts.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_liggghts PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+# segheap vs LIGGGHTS on the same pour: bed height, packing fraction, angle of repose (slow)
+add_executable(validation_liggghts validation/test_liggghts_crosscheck.cpp)
+target_link_libraries(validation_liggghts PRIVATE segheap_analysis segheap_snapshot GTest::gtest_main Eigen3::Eigen)
+target_include_directories(validation_liggghts PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(validation_liggghts PRIVATE SEGHEAP_BIN="$<TARGET_FILE:segheap>")
+add_dependencies(validation_liggghts segheap)
+gtest_discover_tests(validation_liggghts PROPERTIES LABELS slow RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60 TIMEOUT 1800)

@@ -29,14 +29,32 @@ LayerSpec parse_layer(const std::string& text) {
 FreeSurface free_surface(const std::vector<const CountedBody*>& bodies, double x_min, double x_max) {
   FreeSurface s;
   if (bodies.empty()) return s;
-  for (const auto* p : bodies) s.column += 2 * p->radius;
+  double floor = std::numeric_limits<double>::infinity();
+  for (const auto* p : bodies) s.column += 2 * p->radius, floor = std::min(floor, p->z - p->radius);
   s.column /= double(bodies.size());
   const int n = std::max(1, static_cast<int>(std::ceil((x_max - x_min) / s.column)));
+  std::vector<std::vector<double>> tops(n);  // body tops per column, highest first
+  for (const auto* p : bodies) tops[std::clamp(static_cast<int>((p->x - x_min) / s.column), 0, n - 1)].push_back(p->z + p->radius);
+  for (auto& c : tops) std::sort(c.begin(), c.end(), std::greater<>());
+  // A top counts when something holds it up: the floor, or another body's top in its column
+  // or the next within 1.5 diameters below it. Bodies still in flight (a late bounce when
+  // the run is called settled) are passed over instead of raising a spike.
+  const double reach = 1.5 * s.column;
+  auto supported = [&](int c, std::size_t k) {
+    const double t = tops[c][k];
+    if (t - floor <= reach) return true;
+    for (int d = std::max(c - 1, 0); d <= std::min(c + 1, n - 1); ++d)
+      for (std::size_t j = 0; j < tops[d].size(); ++j)
+        if ((d != c || j != k) && tops[d][j] < t + 1e-12 && tops[d][j] >= t - reach) return true;
+    return false;
+  };
   std::vector<double> top(n, -std::numeric_limits<double>::infinity());
-  for (const auto* p : bodies) {
-    const int c = std::clamp(static_cast<int>((p->x - x_min) / s.column), 0, n - 1);
-    top[c] = std::max(top[c], p->z + p->radius);
-  }
+  for (int c = 0; c < n; ++c)
+    for (std::size_t k = 0; k < tops[c].size(); ++k)
+      if (supported(c, k)) {
+        top[c] = tops[c][k];
+        break;
+      }
   s.top.resize(n);
   for (int c = 0; c < n; ++c) s.top[c] = std::max({top[c], top[std::max(c - 1, 0)], top[std::min(c + 1, n - 1)]});
   return s;

@@ -72,7 +72,9 @@ struct LayerResult {
 // A heap's free surface from its bodies: the highest body top (z + r) in columns one mean
 // body diameter wide from x_min, the largest of each column and its two neighbours (so a
 // missing top body does not cut a notch); -inf where neither a column nor its neighbours
-// hold a body. Shared by the layer coverage and the bodies' angle of repose.
+// hold a body. A body counts only when the floor or another body within 1.5 diameters
+// below it (same or next column) holds it up, so one still in flight makes no spike.
+// Shared by the layer coverage and the bodies' angle of repose.
 struct FreeSurface {
   double column = 0;        // column width, m
   std::vector<double> top;  // per column, m

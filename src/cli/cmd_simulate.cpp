@@ -185,10 +185,15 @@ Action add_simulate(CLI::App& app) {
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
       std::printf("  %.2f s wall on %d threads, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
                   summary.threads, summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
+      auto flank = [](const auto& f) {
+        char b[32];
+        if (!f) return std::string("none");
+        std::snprintf(b, sizeof b, "%.1f°", f->angle_deg);
+        return std::string(b);
+      };
       if (repose.repose.left || repose.repose.right)
-        std::printf("  repose       left %.1f°, right %.1f° (segheap repose %s/final.snap)\n",
-                    repose.repose.left ? repose.repose.left->angle_deg : NAN, repose.repose.right ? repose.repose.right->angle_deg : NAN,
-                    out.string().c_str());
+        std::printf("  repose       left %s, right %s (segheap repose %s/final.snap)\n", flank(repose.repose.left).c_str(),
+                    flank(repose.repose.right).c_str(), out.string().c_str());
       std::printf("  results      %s/ (final.csv, summary.json, final.snap, snapshots/, vtk/spheres.pvd)\n", out.string().c_str());
     }
     return 0;

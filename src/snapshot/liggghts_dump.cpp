@@ -1,6 +1,7 @@
 #include "snapshot/liggghts_dump.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -12,14 +13,14 @@ namespace snapshot {
 
 namespace {
 
+// strtod, not stod: LIGGGHTS writes denormals (6.5e-319) for velocities that decayed to
+// nothing, and stod throws on those.
 double to_double(const std::string& tok, const std::string& where) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(tok, &used);
-    if (used == tok.size()) return v;
-  } catch (const std::exception&) {
-  }
-  throw core::InputError(where, "expected a number, found \"" + tok + "\"");
+  char* end = nullptr;
+  const double v = std::strtod(tok.c_str(), &end);
+  if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(v))
+    throw core::InputError(where, "expected a number, found \"" + tok + "\"");
+  return v;
 }
 
 // Columns segheap needs from a dump, by name; -1 where absent.

@@ -107,3 +107,20 @@ TEST(LayerBins, BaselineWithUnequalBinCountsMatchesTheAnalyticExpectation) {
   const auto again = random_mixture_baseline(n, {P, 1 - P}, {"A", "B"}, o);
   EXPECT_EQ(b.species[0].cov, again.species[0].cov);  // reproducible by seed
 }
+
+TEST(FreeSurface, BodiesInFlightMakeNoSpike) {
+  // a 10 mm bed, one body resting on it and one still in flight 6 mm above it
+  auto bodies = bed([](double, double, double) { return 0u; }, 10);
+  bodies.push_back({0.0305, 0.008, 0.0105, 0.5e-3, 0});  // resting: top 11 mm
+  bodies.push_back({0.0705, 0.008, 0.0165, 0.5e-3, 0});  // in flight: top 17 mm
+  std::vector<const CountedBody*> ptrs;
+  for (const auto& b : bodies) ptrs.push_back(&b);
+  const auto s = free_surface(ptrs, 0, 0.1);
+  ASSERT_GE(s.top.size(), 100u);
+  EXPECT_NEAR(s.top[30], 0.011, 1e-12);  // the resting body is surface
+  EXPECT_NEAR(s.top[70], 0.010, 1e-12);  // the flying one is not
+  EXPECT_NEAR(s.top[50], 0.010, 1e-12);
+  // a lone body on the floor is held up by the floor
+  const CountedBody lone{0.05, 0.008, 0.0005, 0.5e-3, 0};
+  EXPECT_NEAR(free_surface({&lone}, 0, 0.1).top[50], 0.001, 1e-12);
+}

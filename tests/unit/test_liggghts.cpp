@@ -334,3 +334,18 @@ TEST(LiggghtsImport, RefusesDumpsThatDoNotFit) {
   EXPECT_NE(why({nm}).find("no mol column"), std::string::npos);
   for (const auto& p : {good, bent, radii, junk, nm}) std::filesystem::remove(p);
 }
+
+TEST(LiggghtsImport, ReadsDenormalsAsLiggghtsWritesThem) {
+  const auto map = snapshot::decode_map(deck_text(snapshot::export_liggghts(compile(clump_scenario()), "case.toml"), snapshot::kMapFile), "map");
+  auto bodies = random_bodies(2);
+  bodies[0].v = bodies[0].w = Eigen::Vector3d::Zero();
+  std::string text = text_dump(map, bodies, 5);
+  // LIGGGHTS prints velocities that decayed to nothing as denormals
+  text = std::regex_replace(text, std::regex("(\n1 1 1 [^ ]+ [^ ]+ [^ ]+ )0 "), "$016.465392448e-319 ");
+  ASSERT_NE(text.find("6.465392448e-319"), std::string::npos);
+  const auto file = write_temp("denormal.liggghts", text);
+  const auto r = snapshot::import_liggghts({file}, map);
+  EXPECT_EQ(r.snapshot.bodies.size(), 2u);
+  EXPECT_LT(std::abs(r.snapshot.bodies[0].velocity[0]), 1e-300);
+  std::filesystem::remove(file);
+}

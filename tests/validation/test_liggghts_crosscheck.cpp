@@ -75,6 +75,10 @@ TEST(LiggghtsCrossCheck, SamePourSameHeap) {
               ours.time, a.height_mm, a.packing, a.angle_deg, a.flanks);
   std::printf("LIGGGHTS: %zu bodies, t = %.3f s, bed height %.2f mm, packing %.3f, repose %.1f° (%d flanks)\n", theirs.bodies.size(),
               theirs.time, b.height_mm, b.packing, b.angle_deg, b.flanks);
+  // measured 2026-12-14 (2 threads / 2 ranks): segheap 10.89 mm, 0.576, 25.9° (flanks 24.3°
+  // and 27.5°); LIGGGHTS 11.13 mm, 0.575, 27.2° (27.0°, 27.5°). The tolerances are the
+  // scatter of one pour: ~1 diameter in height, ±0.03 in packing, ±3° in angle (the two
+  // flanks of one heap differ by 3° in segheap).
   EXPECT_EQ(ours.bodies.size(), theirs.bodies.size());
   EXPECT_NEAR(a.height_mm, b.height_mm, 0.10 * b.height_mm);  // 10 % (one diameter is ~9 % of it)
   EXPECT_NEAR(a.packing, b.packing, 0.03);

@@ -35,13 +35,10 @@ Action add_export(CLI::App& app) {
     core::StagedOutput out(a->out);
     for (const auto& [name, content] : deck.files) out.write(name, content);
     out.commit();
-    std::printf("wrote %s/%s (+ %zu files): %zu bodies to insert, time step %.3g s, %.3g s simulated\n", a->out.c_str(),
-                snapshot::kDeckFile, deck.files.size() - 1, std::size_t([&] {
-                  std::int64_t n = 0;
-                  for (const auto& f : model.factories) n += f.total();
-                  return n;
-                }()),
-                model.time_step, model.duration);
+    std::int64_t bodies = 0;
+    for (const auto& f : model.factories) bodies += f.total();
+    std::printf("wrote %s/%s (+ %zu files): %lld bodies to insert, time step %.3g s, %.3g s simulated\n", a->out.c_str(),
+                snapshot::kDeckFile, deck.files.size() - 1, static_cast<long long>(bodies), model.time_step, model.duration);
     for (const auto& n : deck.notes) std::printf("  note: %s\n", n.c_str());
     std::printf("run:  (cd %s && mpirun -np RANKS liggghts -in %s)\nback: segheap import liggghts %s/post/final.liggghts --out final.snap\n",
                 a->out.c_str(), snapshot::kDeckFile, a->out.c_str());

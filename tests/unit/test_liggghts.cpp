@@ -137,6 +137,15 @@ TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
   EXPECT_FALSE(snapshot::decode_map(deck_text(deck, snapshot::kMapFile), "map").multisphere);
 }
 
+TEST(LiggghtsExport, EpsdCarriesItsRollingDamping) {
+  std::string text = clump_scenario();
+  for (auto p = text.find("\"cdt\""); p != std::string::npos; p = text.find("\"cdt\"")) text.replace(p, 5, "\"epsd\"");
+  const std::string& d = deck_text(snapshot::export_liggghts(compile(text), "e.toml"), snapshot::kDeckFile);
+  EXPECT_NE(d.find("rolling_friction epsd"), std::string::npos);
+  // the default damping ratio 0.3 for every pair (LIGGGHTS 3.8 runs this deck: checked by hand)
+  EXPECT_NE(d.find("coefficientRollingViscousDamping peratomtypepair 3 0.3 0.3 0.3 0.3 0.3 0.3 0.3 0.3 0.3"), std::string::npos);
+}
+
 TEST(LiggghtsExport, RefusesWhatLiggghtsCannotReproduce) {
   const std::string base = simulation(2e-6, 0, 0, -9.81, 0.05) + two_materials() + kClump3 + sphere_shape("ball", "A", 5e-4);
   EXPECT_NE(refusal(base + box() + factory("[{ shape = \"tri\", count = 3 }, { shape = \"ball\", count = 3 }]", "\"once\""))

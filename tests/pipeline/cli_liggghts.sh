@@ -63,6 +63,18 @@ print(("ok  " if ok else "FAIL") + f" render -> analyse: species {names}, means 
 sys.exit(0 if ok else 1)
 PY
 
+"$segheap" layers "$work/final.snap" --bin-mm 2 --layer front:0:3 --layer back:3:6 --min-coverage 0.5 --out "$work/layers" \
+  >"$work/layers.log" 2>&1 || { echo "FAIL layers"; cat "$work/layers.log"; fail=1; }
+python3 - "$work/layers/result.json" <<'PY' || fail=1
+import json, sys
+r = json.load(open(sys.argv[1]))
+layers = r["layers"] if "layers" in r else [r]
+n = sum(l["bodies_in_layer"] for l in layers)
+ok = n == 240
+print(("ok  " if ok else "FAIL") + f" layers on the imported snapshot: {n} bodies in the two layers (240 expected)")
+sys.exit(0 if ok else 1)
+PY
+
 # a dump that does not fit the map is refused with one line
 source "$(dirname "$0")/expect_refusal.sh"
 sed 's/^\([0-9]* \)1 /\17 /' "$work/deck/post/final.liggghts" >"$work/deck/post/badtype.liggghts"

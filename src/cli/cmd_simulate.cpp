@@ -122,15 +122,19 @@ Action add_simulate(CLI::App& app) {
     };
     opt.on_checkpoint_due = checkpoint;
     opt.should_stop = [](const dem::State&) { return g_signal.load() != 0; };
+    // rates and ETA from this process's share of the run (a resumed run started part way)
+    const std::int64_t steps_at_start = state.steps;
+    const double time_at_start = state.time;
     if (!a->quiet)
-      opt.on_progress = [&](const dem::State& s, double wall) {
+      opt.on_progress = [&, steps_at_start, time_at_start](const dem::State& s, double wall) {
         const double pct = 100.0 * s.time / model.duration;
-        const double eta = pct > 0 ? wall * (100 - pct) / std::max(pct - 0.0, 1e-9) : 0;
+        const double done = s.time - time_at_start;
+        const double eta = done > 0 ? wall * (model.duration - s.time) / done : 0;
         std::size_t inserted = 0;
         for (const auto& f : s.factories) inserted += std::size_t(f.inserted);
         char line[256];
         std::snprintf(line, sizeof line, "t = %.4f s (%.1f %%), %zu bodies in the domain (%zu inserted), %.0f steps/s, ETA %.0f s",
-                      s.time, pct, s.n_alive(), inserted + model.bodies.size(), double(s.steps) / wall, eta);
+                      s.time, pct, s.n_alive(), inserted + model.bodies.size(), double(s.steps - steps_at_start) / wall, eta);
         if (tty) std::cerr << "\r" << line << "   " << std::flush;
         else std::cerr << line << "\n";
       };

@@ -46,8 +46,10 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
     if (o.on_snapshot) o.on_snapshot(s);
   }
   auto last_progress = t0, last_checkpoint = t0;
+  double sphere_steps = 0;  // summed step by step: a pour's sphere count grows as it runs
   while (s.steps < end_step) {
     step(model, s);
+    sphere_steps += double(s.n_spheres());
     const bool settled = model.settled.enabled && s.steps % kSettledCheckEvery == 0 && settled_now(model, s);
     const bool last = s.steps == end_step || settled;
     if (o.on_snapshot && (last || (snapshot_steps && s.steps % snapshot_steps == 0))) o.on_snapshot(s);
@@ -78,7 +80,7 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.bodies = s.n_alive();
   r.spheres = s.n_spheres();
-  r.sphere_steps_per_s = r.wall_s > 0 ? double(r.spheres) * double(r.steps) / r.wall_s : 0;
+  r.sphere_steps_per_s = r.wall_s > 0 ? sphere_steps / r.wall_s : 0;
   r.bodies_lost = s.bodies_lost;
   r.neighbour_builds = s.neighbours.builds;
   r.kinetic_energy = kinetic_energy(model, s);

@@ -17,10 +17,8 @@ std::vector<std::size_t> by_id(const dem::State& s) {
 }
 }  // namespace
 
-Snapshot from_state(const dem::Model& model, const dem::State& s) {
+Snapshot skeleton(const dem::Model& model) {
   Snapshot snap;
-  snap.time = s.time;
-  snap.step = s.steps;
   snap.has_container = model.has_container;
   for (int k = 0; k < 3; ++k) {
     snap.container_min[k] = model.container_min[k];
@@ -37,6 +35,13 @@ Snapshot from_state(const dem::Model& model, const dem::State& s) {
       info.spheres.push_back({sh.offsets[k].x(), sh.offsets[k].y(), sh.offsets[k].z(), sh.radii[k]});
     snap.shapes.push_back(info);
   }
+  return snap;
+}
+
+Snapshot from_state(const dem::Model& model, const dem::State& s) {
+  Snapshot snap = skeleton(model);
+  snap.time = s.time;
+  snap.step = s.steps;
   for (std::size_t b : by_id(s)) {
     BodyInfo info;
     info.id = s.body_id[b];

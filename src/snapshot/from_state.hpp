@@ -8,6 +8,10 @@
 
 namespace snapshot {
 
+// The model's container, materials and shapes, with no bodies: what every snapshot of its
+// runs shares (and what an exported LIGGGHTS deck's type map carries).
+Snapshot skeleton(const dem::Model& model);
+
 // The live bodies of `state`, with the model's materials and shapes.
 Snapshot from_state(const dem::Model& model, const dem::State& state);
 

@@ -11,6 +11,7 @@
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "geometry/mesh.hpp"
+#include "snapshot/from_state.hpp"
 #include "snapshot/liggghts_map.hpp"
 
 namespace snapshot {
@@ -136,21 +137,14 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
   map.scenario = scenario_name;
   map.time_step = dt;
   map.multisphere = multisphere;
+  // the model's skeleton, keeping only the shapes the factories insert
   Snapshot& skel = map.skeleton;
-  skel.has_container = m.has_container;
-  for (int k = 0; k < 3; ++k) skel.container_min[k] = m.container_min[k], skel.container_max[k] = m.container_max[k];
-  for (const auto& mat : m.materials) skel.materials.push_back({mat.name, mat.density, mat.has_colour, mat.colour});
+  skel = skeleton(m);
+  std::vector<ShapeInfo> all_shapes = std::move(skel.shapes);
+  skel.shapes.clear();
   std::map<int, int> template_of;  // shape index -> template type
   for (int s : used) {
-    const auto& sh = m.shapes[s];
-    ShapeInfo info;
-    info.name = sh.name;
-    info.material = std::uint32_t(sh.material);
-    info.mass = sh.mass;
-    info.inertia = {sh.inertia.x(), sh.inertia.y(), sh.inertia.z()};
-    for (std::size_t k = 0; k < sh.radii.size(); ++k)
-      info.spheres.push_back({sh.offsets[k].x(), sh.offsets[k].y(), sh.offsets[k].z(), sh.radii[k]});
-    skel.shapes.push_back(info);
+    skel.shapes.push_back(all_shapes[s]);
     template_of[s] = int(skel.shapes.size());
   }
 

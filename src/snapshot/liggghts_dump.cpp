@@ -1,27 +1,17 @@
 #include "snapshot/liggghts_dump.hpp"
 
 #include <cmath>
-#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace snapshot {
 
 namespace {
-
-// strtod, not stod: LIGGGHTS writes denormals (6.5e-319) for velocities that decayed to
-// nothing, and stod throws on those.
-double to_double(const std::string& tok, const std::string& where) {
-  char* end = nullptr;
-  const double v = std::strtod(tok.c_str(), &end);
-  if (tok.empty() || end != tok.c_str() + tok.size() || !std::isfinite(v))
-    throw core::InputError(where, "expected a number, found \"" + tok + "\"");
-  return v;
-}
 
 // Columns segheap needs from a dump, by name; -1 where absent.
 struct Columns {
@@ -78,10 +68,10 @@ std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file)
     if (line.rfind("ITEM: TIMESTEP", 0) != 0)
       throw core::InputError(where(), "expected \"ITEM: TIMESTEP\" (not a LIGGGHTS dump custom file?)");
     DumpFrame f;
-    f.step = std::int64_t(to_double(next("the timestep"), where()));
+    f.step = std::int64_t(core::parse_double(next("the timestep"), where()));
     if (next("ITEM: NUMBER OF ATOMS").rfind("ITEM: NUMBER OF ATOMS", 0) != 0)
       throw core::InputError(where(), "expected \"ITEM: NUMBER OF ATOMS\"");
-    const double n_atoms = to_double(next("the number of atoms"), where());
+    const double n_atoms = core::parse_double(next("the number of atoms"), where());
     if (!(n_atoms >= 0) || n_atoms != std::floor(n_atoms)) throw core::InputError(where(), "bad number of atoms");
     if (next("ITEM: BOX BOUNDS").rfind("ITEM: BOX BOUNDS", 0) != 0) throw core::InputError(where(), "expected \"ITEM: BOX BOUNDS\"");
     for (int k = 0; k < 3; ++k) next("the box bounds");
@@ -103,7 +93,7 @@ std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file)
       std::string tok;
       for (std::size_t k = 0; k < names.size(); ++k) {
         if (!(row >> tok)) throw core::InputError(where(), "row has " + std::to_string(k) + " values, the header names " + std::to_string(names.size()));
-        vals[k] = to_double(tok, where());
+        vals[k] = core::parse_double(tok, where());  // strtod: LIGGGHTS's denormals (6.5e-319) read
       }
       DumpAtom a;
       a.id = std::int64_t(vals[c.id]);
@@ -137,11 +127,11 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
   };
   find("POINTS");
   need(3);
-  const std::size_t n = std::size_t(to_double(tok[i + 1], file));
+  const std::size_t n = std::size_t(core::parse_double(tok[i + 1], file));
   i += 3;
   need(3 * n);
   std::vector<double> points(3 * n);
-  for (std::size_t k = 0; k < 3 * n; ++k) points[k] = to_double(tok[i + k], file);
+  for (std::size_t k = 0; k < 3 * n; ++k) points[k] = core::parse_double(tok[i + k], file);
   i += 3 * n;
   if (n == 0) throw core::InputError(file, "holds no particles");
   find("POINT_DATA");
@@ -151,18 +141,18 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
     need(count);
     auto& v = fields[name];
     v.resize(count);
-    for (std::size_t k = 0; k < count; ++k) v[k] = to_double(tok[i + k], file + ": field " + name);
+    for (std::size_t k = 0; k < count; ++k) v[k] = core::parse_double(tok[i + k], file + ": field " + name);
     i += count;
   };
   while (i < tok.size()) {
     if (tok[i] == "FIELD") {
       need(3);
-      const int k_fields = int(to_double(tok[i + 2], file));
+      const int k_fields = int(core::parse_double(tok[i + 2], file));
       i += 3;
       for (int f = 0; f < k_fields; ++f) {
         need(4);
         const std::string name = tok[i];
-        const std::size_t comps = std::size_t(to_double(tok[i + 1], file)), tuples = std::size_t(to_double(tok[i + 2], file));
+        const std::size_t comps = std::size_t(core::parse_double(tok[i + 1], file)), tuples = std::size_t(core::parse_double(tok[i + 2], file));
         if (tuples != n) throw core::InputError(file, "field " + name + " has " + std::to_string(tuples) + " values for " + std::to_string(n) + " points");
         i += 4;
         read_values(name + (comps == 3 ? "#3" : ""), comps * tuples);

@@ -7,13 +7,13 @@
 #include <gtest/gtest.h>
 #include <random>
 #include <regex>
-#include <unistd.h>
 
 #include "core/error.hpp"
 #include "snapshot/liggghts_export.hpp"
 #include "snapshot/liggghts_import.hpp"
 #include "snapshot/liggghts_map.hpp"
 #include "support/dem_cases.hpp"
+#include "support/paths.hpp"
 
 using namespace dem_cases;
 
@@ -250,7 +250,8 @@ std::vector<TrueBody> random_bodies(int n) {
 }
 
 std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("segheap-test-" + std::to_string(::getpid()) + "-" + name);
+  static const auto dir = testing_support::scratch("liggghts-import");
+  const auto p = dir / name;
   std::ofstream(p) << text;
   return p;
 }

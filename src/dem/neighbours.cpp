@@ -3,6 +3,8 @@
 #include "dem/mesh_contacts.hpp"
 
 #include <algorithm>
+#include <array>
+#include <limits>
 #include <cmath>
 #include <type_traits>
 
@@ -13,11 +15,13 @@ struct Grid {
   Vec3 origin;
   double cell = 0;
   int nx = 1, ny = 1, nz = 1;
+  std::array<int, 3> coords(const Vec3& p) const {
+    return {std::clamp(int((p.x() - origin.x()) / cell), 0, nx - 1), std::clamp(int((p.y() - origin.y()) / cell), 0, ny - 1),
+            std::clamp(int((p.z() - origin.z()) / cell), 0, nz - 1)};
+  }
   int index(const Vec3& p) const {
-    const int i = std::clamp(int((p.x() - origin.x()) / cell), 0, nx - 1);
-    const int j = std::clamp(int((p.y() - origin.y()) / cell), 0, ny - 1);
-    const int k = std::clamp(int((p.z() - origin.z()) / cell), 0, nz - 1);
-    return (k * ny + j) * nx + i;
+    const auto c = coords(p);
+    return (c[2] * ny + c[1]) * nx + c[0];
   }
 };
 
@@ -70,8 +74,24 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
   const std::size_t nb = s.n_bodies();
   thread_local std::vector<std::int64_t> key;
   thread_local std::vector<std::int32_t> order, first;
+  // cells slowest along the bodies' longest extent: the threads' shares (contiguous runs of
+  // this order) are then slabs across it, whose boundaries with each other are small
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+  for (std::size_t b = 0; b < nb; ++b)
+    if (s.alive[b]) lo = lo.cwiseMin(s.position[b]), hi = hi.cwiseMax(s.position[b]);
+  std::array<int, 3> axis{0, 1, 2};
+  const Vec3 extent = hi - lo;
+  std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return extent[a] > extent[b]; });
+  const std::array<int, 3> cells{g.nx, g.ny, g.nz};
   key.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) key[b] = s.alive[b] ? g.index(s.position[b]) : std::int64_t(1) << 40;
+  for (std::size_t b = 0; b < nb; ++b) {
+    if (!s.alive[b]) {
+      key[b] = std::int64_t(1) << 40;
+      continue;
+    }
+    const auto c = g.coords(s.position[b]);
+    key[b] = (std::int64_t(c[axis[0]]) * cells[axis[1]] + c[axis[1]]) * cells[axis[2]] + c[axis[2]];
+  }
   order.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) order[b] = std::int32_t(b);
   std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
@@ -260,6 +280,71 @@ void rebuild_neighbours(const Model& model, State& s) {
     nl.wall_mask[i] = mask;
   }
   ++nl.builds;
+}
+
+void ensure_shares(State& s, int threads) {
+  auto& nl = s.neighbours;
+  if (nl.shares_at_build == nl.builds && nl.share_body.size() == std::size_t(threads) + 1) return;
+  const auto nb = static_cast<std::int32_t>(s.n_bodies());
+  const bool listed = nl.start.size() == s.n_spheres() + 1 && nl.touching.size() == nl.partner.size() &&
+                      nl.wall_mask.size() == s.n_spheres();
+  // cost of a sphere, in units of a listed pair's distance check (~5 ns; fitted to per-thread
+  // timings of the bench pours): its own drift, gather and kick, its listed pairs, a touching
+  // pair's force law, and the walls within reach
+  auto cost = [&](std::int32_t b) {
+    if (!s.alive[b]) return 0.0;
+    double c = 0;
+    for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+      c += 20;
+      if (!listed) continue;
+      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) c += nl.touching[p] ? 9 : 1;
+      c += __builtin_popcountll(nl.wall_mask[i]);
+    }
+    return c;
+  };
+  double total = 0;
+  for (std::int32_t b = 0; b < nb; ++b) total += cost(b);
+  nl.share_body.assign(std::size_t(threads) + 1, nb);
+  nl.share_body[0] = 0;
+  double done = 0;
+  int t = 1;
+  for (std::int32_t b = 0; b < nb && t < threads; ++b) {
+    while (t < threads && done >= total * t / threads) nl.share_body[t++] = b;
+    done += cost(b);
+  }
+  // the boundary of share t: up to the last of its spheres that a sphere of an earlier share
+  // lists as a partner (partners j > i, so only later shares have a boundary)
+  nl.share_inner_body.assign(nl.share_body.begin(), nl.share_body.end() - 1);
+  if (listed) {
+    std::vector<std::int32_t> last_partner(std::size_t(threads), -1);
+    int owner = 0;
+    for (std::int32_t b = 0; b < nb; ++b) {
+      while (owner + 1 < threads && b >= nl.share_body[owner + 1]) ++owner;
+      for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i)
+        for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
+          const std::int32_t j = nl.partner[p];
+          const std::int32_t bj = s.sphere_body[j];
+          if (bj < nl.share_body[owner + 1]) continue;  // own share
+          const int t = int(std::upper_bound(nl.share_body.begin(), nl.share_body.end() - 1, bj) - nl.share_body.begin()) - 1;
+          last_partner[t] = std::max(last_partner[t], bj);
+        }
+    }
+    for (int t = 1; t < threads; ++t)
+      if (last_partner[t] >= 0) nl.share_inner_body[t] = last_partner[t] + 1;
+  }
+  nl.shares_at_build = nl.builds;
+}
+
+WorkShare share_of(const State& s, int t, int threads) {
+  const auto& shares = s.neighbours.share_body;
+  WorkShare w;
+  w.body_begin = shares[t];
+  w.body_end = t + 1 == threads ? std::int64_t(s.n_bodies()) : shares[t + 1];
+  w.inner_body = std::min<std::int64_t>(s.neighbours.share_inner_body[t], w.body_end);
+  w.sphere_begin = s.first_sphere[w.body_begin];
+  w.inner_sphere = s.first_sphere[w.inner_body];
+  w.sphere_end = s.first_sphere[w.body_end];
+  return w;
 }
 
 }  // namespace dem

@@ -11,4 +11,22 @@ namespace dem {
 bool needs_rebuild(const Model& model, const State& state);
 void rebuild_neighbours(const Model& model, State& state);
 
+// The step's work split between threads: each thread owns a contiguous run of whole bodies
+// and their spheres (cell order, so a compact block of space), balanced by listed pairs, and
+// the same thread handles them in every loop of the step. Data then stays in the cache of the
+// core that writes it; only the spheres at a share's boundary are read across cores.
+// Dynamic scheduling handed the same sphere to a random thread each loop and step, and the
+// cache lines moving between the cores cost more than the second core gained.
+// Bodies [inner_body, body_end) of a share are its interior: no sphere of an earlier share
+// has one of theirs as a list partner, so their forces are complete once this thread's own
+// pairs are; only the boundary bodies [body_begin, inner_body) wait for the other threads.
+struct WorkShare {
+  std::int64_t body_begin = 0, inner_body = 0, body_end = 0;
+  std::int64_t sphere_begin = 0, inner_sphere = 0, sphere_end = 0;
+};
+// Recomputes the shares for this many threads if the list was rebuilt or the count changed.
+void ensure_shares(State& state, int threads);
+// Share t of `threads`; the last one extends to bodies added since the shares were made.
+WorkShare share_of(const State& state, int t, int threads);
+
 }  // namespace dem

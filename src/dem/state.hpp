@@ -11,8 +11,6 @@ namespace dem {
 
 // Below this many spheres (or bodies) a loop runs on one thread: forking costs more than it saves.
 constexpr std::size_t kParallelMin = 512;
-// Body loops carry more work per item (rotation, several spheres): they fork earlier.
-constexpr std::size_t kParallelMinBodies = 128;
 // Mesh contacts a sphere can keep history for at once (more are evaluated without history).
 constexpr int kMeshSlots = 6;
 
@@ -54,6 +52,12 @@ struct NeighbourList {
   std::vector<std::int32_t> next_start, next_partner;
   std::vector<ContactHistory> next_history;
   std::vector<char> next_touching;
+  // each thread's share of the step's work (see neighbours.hpp): share_body[t] is the first
+  // body of thread t's share; recomputed after each build and when the thread count changes
+  // and share_inner_body[t] its first body none of whose spheres is a partner of a sphere
+  // in an earlier share (its forces need nothing from another thread)
+  std::vector<std::int32_t> share_body, share_inner_body;
+  std::int64_t shares_at_build = -1;
 };
 
 struct FactoryState {

@@ -1,6 +1,7 @@
 #include "dem/step.hpp"
 
 #include <cmath>
+#include <omp.h>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -51,6 +52,18 @@ Vec3 closest_on_rect(const RectWall& w, const Vec3& p) {
   return w.centre + a * w.u + b * w.v;
 }
 
+// Threads for this step's loops: one below kParallelMin spheres, where forking costs more
+// than it saves.
+int threads_for(const State& s) { return s.n_spheres() > kParallelMin ? omp_get_max_threads() : 1; }
+
+// Runs f on each share this thread owns: share t on thread t, or in turn if OpenMP gave
+// the region fewer threads than asked for.
+template <class F>
+void for_my_shares(const State& s, int nt, F&& f) {
+  const int got = omp_get_num_threads();
+  for (int t = omp_get_thread_num(); t < nt; t += got) f(share_of(s, t, nt));
+}
+
 }  // namespace
 
 namespace {
@@ -60,25 +73,29 @@ namespace {
 StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) {
   auto& nl = s.neighbours;
   if (rebuild) rebuild_neighbours(model, s);
-  const std::int64_t n = static_cast<std::int64_t>(s.n_spheres());
   const double dt = model.time_step;
   const std::size_t n_walls = model.planes.size() + model.rects.size();
   double worst = 0;
   std::int64_t worst_sphere = -1;
   int contacts = 0;
 
-  const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
-  // one parallel region: sphere pairs (each pair once, results kept per pair), the gather
-  // per sphere with the walls, then the bodies' sums and kick; the for loops' barriers order them
-  // spheres are in cell order (see neighbours.cpp): chunks of consecutive spheres are compact
-  // blocks of space; handed out dynamically, since the floor and walls load some blocks more
-#pragma omp parallel if (n > std::int64_t(kParallelMin))
+  const int nt = threads_for(s);
+  ensure_shares(s, nt);
+  // One parallel region, each thread on its own share throughout (neighbours.hpp): the
+  // sphere pairs (each pair once, results kept per pair), then per sphere the gather of its
+  // pairs in a fixed order and its walls, then per body the sum and the kick. The interior
+  // of a share needs only this thread's pairs; the barrier waits for the other threads'
+  // pairs before the boundary bodies are finished.
+#pragma omp parallel num_threads(nt) if (nt > 1)
   {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t i = 0; i < n; ++i) {
+    auto note_overlap = [&](double ratio, std::int64_t i) {
+      if (std::isnan(ratio)) ratio = 1e9;
+      if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
+    };
+    auto pairs_of = [&](std::int64_t i) {
       const std::int32_t bi = s.sphere_body[i];
       const Vec3 pos_i = s.sphere_position[i];
       const double ri = s.sphere_radius[i];
@@ -102,8 +119,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         const double overlap = reach - dist;
         ++my_contacts;
         nl.touching[p] = 1;
-        const double ratio = overlap / std::min(ri, rj);
-        if (ratio > my_worst || std::isnan(ratio)) my_worst = std::isnan(ratio) ? 1e9 : ratio, my_sphere = i;
+        note_overlap(overlap / std::min(ri, rj), i);
         const double mi = s.body_mass[bi], mj = s.body_mass[bj];
         ContactInput in;
         in.normal = d / dist;
@@ -129,10 +145,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       }
       s.sphere_force[i] = f_i;
       s.sphere_torque[i] = t_i;
-    }
-    // then gather per sphere in a fixed order, and walls (the for's barrier orders them)
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t i = 0; i < n; ++i) {
+    };
+    // the pairs in which sphere i is the partner, in a fixed order, and its walls
+    auto gather_and_walls = [&](std::int64_t i) {
       Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
       for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
         const std::int32_t p = nl.gather[g];
@@ -168,25 +183,16 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
             continue;
           }
           ++my_contacts;
-          if (overlap / r > my_worst) my_worst = overlap / r, my_sphere = i;
+          note_overlap(overlap / r, i);
           add_wall_contact(model, s, i, normal, overlap, material, h, f, t);
         }
       }
       if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
       s.sphere_force[i] = f;
       s.sphere_torque[i] = t;
-    }
-#pragma omp critical
-    {
-      contacts += my_contacts;
-      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
-        worst = my_worst;
-        worst_sphere = my_sphere;
-      }
-    }
-    // bodies: sum their spheres' forces; torque about the centre of mass; then the kick
-#pragma omp for schedule(static)
-    for (std::int64_t b = 0; b < nb; ++b) {
+    };
+    // body b: its spheres' forces summed, torque about the centre of mass, then the kick
+    auto finish_body = [&](std::int64_t b) {
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
         f += s.sphere_force[i];
@@ -198,6 +204,24 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
         s.angular_momentum[b] += t * kick;
         s.angular_velocity[b] = angular_velocity_of(model, s, b);
+      }
+    };
+    auto finish = [&](std::int64_t sphere_begin, std::int64_t sphere_end, std::int64_t body_begin, std::int64_t body_end) {
+      for (std::int64_t i = sphere_begin; i < sphere_end; ++i) gather_and_walls(i);
+      for (std::int64_t b = body_begin; b < body_end; ++b) finish_body(b);
+    };
+    for_my_shares(s, nt, [&](const WorkShare& w) {
+      for (std::int64_t i = w.sphere_begin; i < w.sphere_end; ++i) pairs_of(i);
+      finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
+    });
+#pragma omp barrier
+    for_my_shares(s, nt, [&](const WorkShare& w) { finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body); });
+#pragma omp critical
+    {
+      contacts += my_contacts;
+      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
+        worst = my_worst;
+        worst_sphere = my_sphere;
       }
     }
   }
@@ -222,9 +246,13 @@ StepDiagnostics step(const Model& model, State& s) {
   const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1;
   const double limit2 = 0.25 * model.skin * model.skin;
   bool moved_far = !list_current, leaving = false;
-  // first half kick and drift; notes whether the list must be rebuilt and who left
-#pragma omp parallel for schedule(static) if (nb > std::int64_t(kParallelMinBodies)) reduction(|| : moved_far, leaving)
-  for (std::int64_t b = 0; b < nb; ++b) {
+  const int nt = threads_for(s);
+  ensure_shares(s, nt);
+  // first half kick and drift, each thread on its share; notes whether the list must be
+  // rebuilt and who left
+#pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
+  for_my_shares(s, nt, [&](const WorkShare& share) {
+  for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
     if (!s.alive[b]) continue;
     const Shape& sh = model.shapes[s.body_shape[b]];
     s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
@@ -253,6 +281,7 @@ StepDiagnostics step(const Model& model, State& s) {
     if (!p.allFinite() || (p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any())
       leaving = true;
   }
+  });
   // bodies that left the domain are removed (and counted); a NaN is an unstable run
   for (std::int64_t b = 0; b < nb && leaving; ++b) {
     if (!s.alive[b]) continue;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "dem/neighbours.hpp"
 #include "dem/simulation.hpp"
 #include "snapshot/from_state.hpp"
 #include "support/dem_cases.hpp"
@@ -37,9 +38,49 @@ TEST(Engine, SameThreadCountGivesIdenticalResultsAndThreadsAgree) {
     dem::run(m, s, o);
     return snapshot::final_csv(m, s);
   };
-  const std::string a = run(2), b = run(2), c = run(1);
+  const std::string a = run(2), b = run(2), c = run(1), d = run(3);
   EXPECT_EQ(a, b);
   EXPECT_EQ(a, c);  // per-pair forces gathered in a fixed order: independent of the thread count
+  EXPECT_EQ(a, d);  // three shares: two boundaries, one share with neighbours on both sides
+}
+
+// The threads' shares cover every body once, in order, and a share's interior has no list
+// partner in an earlier share, which is what lets its forces be finished before the barrier.
+TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
+  const auto m = compile(pile());
+  dem::State s = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = 0.02;  // the lattice has fallen into contact
+  o.threads = 1;
+  dem::run(m, s, o);
+  dem::rebuild_neighbours(m, s);
+  std::size_t crossing = 0;  // listed pairs between two shares
+  for (int threads : {2, 3, 5}) {
+    dem::ensure_shares(s, threads);
+    std::vector<int> owner(s.n_bodies(), -1);
+    std::int64_t next = 0;
+    for (int t = 0; t < threads; ++t) {
+      const dem::WorkShare w = dem::share_of(s, t, threads);
+      EXPECT_EQ(w.body_begin, next);
+      EXPECT_LE(w.body_begin, w.inner_body);
+      EXPECT_LE(w.inner_body, w.body_end);
+      EXPECT_GT(w.body_end - w.body_begin, std::int64_t(s.n_bodies() / threads / 3)) << "share " << t << " of " << threads;
+      EXPECT_EQ(w.sphere_begin, s.first_sphere[w.body_begin]);
+      for (std::int64_t b = w.body_begin; b < w.body_end; ++b) owner[b] = t;
+      next = w.body_end;
+    }
+    EXPECT_EQ(next, std::int64_t(s.n_bodies()));
+    const auto& nl = s.neighbours;
+    for (std::size_t i = 0; i < s.n_spheres(); ++i)
+      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
+        const int bi = s.sphere_body[i], bj = s.sphere_body[nl.partner[p]];
+        if (owner[bi] == owner[bj]) continue;
+        ++crossing;
+        ASSERT_LT(owner[bi], owner[bj]);  // partners come later in the order
+        EXPECT_LT(bj, dem::share_of(s, owner[bj], threads).inner_body) << "body " << bj << " has a partner in share " << owner[bi];
+      }
+  }
+  EXPECT_GT(crossing, 0u);
 }
 
 TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {

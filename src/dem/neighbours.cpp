@@ -284,7 +284,12 @@ void rebuild_neighbours(const Model& model, State& s) {
 
 void ensure_shares(State& s, int threads) {
   auto& nl = s.neighbours;
-  if (nl.shares_at_build == nl.builds && nl.share_body.size() == std::size_t(threads) + 1) return;
+  if (nl.shares_at_build == nl.builds && nl.share_body.size() == std::size_t(threads) + 1) {
+    // no rebuild (a settled bed goes thousands of steps without one): rebalance anyway once
+    // the threads have a tenth of a second of work on record and it is uneven by over 5 %
+    const auto [lo, hi] = std::minmax_element(nl.share_seconds.begin(), nl.share_seconds.end());
+    if (nl.share_seconds.empty() || *hi < 0.1 || *lo > 0.95 * *hi) return;
+  }
   const auto nb = static_cast<std::int32_t>(s.n_bodies());
   const bool listed = nl.start.size() == s.n_spheres() + 1 && nl.touching.size() == nl.partner.size() &&
                       nl.wall_mask.size() == s.n_spheres();
@@ -302,14 +307,32 @@ void ensure_shares(State& s, int threads) {
     }
     return c;
   };
-  double total = 0;
+  // each share's fraction of the cost: equal at first, then in proportion to the speed its
+  // thread showed (fraction per second), half way from the old fractions to damp the noise
+  std::vector<double>& fraction = nl.share_fraction;
+  const bool measured = fraction.size() == std::size_t(threads) && nl.share_seconds.size() == std::size_t(threads) &&
+                        *std::min_element(nl.share_seconds.begin(), nl.share_seconds.end()) > 0;
+  if (measured) {
+    double sum = 0;
+    std::vector<double> speed(static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) sum += speed[t] = fraction[t] / nl.share_seconds[t];
+    for (int t = 0; t < threads; ++t) fraction[t] = std::max(0.5 * fraction[t] + 0.5 * speed[t] / sum, 0.1 / threads);
+  } else if (fraction.size() != std::size_t(threads)) {
+    fraction.assign(std::size_t(threads), 1.0 / threads);
+  }
+  nl.share_seconds.assign(std::size_t(threads), 0.0);
+  double total = 0, sum_fraction = 0;
   for (std::int32_t b = 0; b < nb; ++b) total += cost(b);
+  for (double f : fraction) sum_fraction += f;
   nl.share_body.assign(std::size_t(threads) + 1, nb);
   nl.share_body[0] = 0;
-  double done = 0;
+  double done = 0, target = total * fraction[0] / sum_fraction;
   int t = 1;
   for (std::int32_t b = 0; b < nb && t < threads; ++b) {
-    while (t < threads && done >= total * t / threads) nl.share_body[t++] = b;
+    while (t < threads && done >= target) {
+      nl.share_body[t] = b;
+      target += total * fraction[t++] / sum_fraction;
+    }
     done += cost(b);
   }
   // the boundary of share t: up to the last of its spheres that a sphere of an earlier share

@@ -25,6 +25,10 @@ struct WorkShare {
   std::int64_t sphere_begin = 0, inner_sphere = 0, sphere_end = 0;
 };
 // Recomputes the shares for this many threads if the list was rebuilt or the count changed.
+// The modelled cost (pairs listed and touching, walls in reach) is corrected by the time each
+// thread measured on its share since the last partition (state.neighbours.share_seconds): a
+// cost model alone left one thread 40 % busier on the settled bench bed, and a core shared
+// with another process is slower whatever the model says. Where a body goes changes no result.
 void ensure_shares(State& state, int threads);
 // Share t of `threads`; the last one extends to bodies added since the shares were made.
 WorkShare share_of(const State& state, int t, int threads);

@@ -58,6 +58,9 @@ struct NeighbourList {
   // in an earlier share (its forces need nothing from another thread)
   std::vector<std::int32_t> share_body, share_inner_body;
   std::int64_t shares_at_build = -1;
+  // the fraction of the modelled cost each share was given, and the seconds each thread has
+  // spent working on its share since: the next partition moves work towards the faster ones
+  std::vector<double> share_fraction, share_seconds;
 };
 
 struct FactoryState {

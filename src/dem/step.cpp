@@ -64,6 +64,30 @@ void for_my_shares(const State& s, int nt, F&& f) {
   for (int t = omp_get_thread_num(); t < nt; t += got) f(share_of(s, t, nt));
 }
 
+// Adds the seconds this thread works on its share, between resume() and pause(), to the
+// share's account (neighbours.hpp, ensure_shares); only when each thread has one share.
+class ShareClock {
+ public:
+  ShareClock(State& s, int nt) : s_(s), on_(nt > 1 && omp_get_num_threads() == nt), running_(on_) {
+    if (on_) start_ = omp_get_wtime();
+  }
+  void pause() {
+    if (running_) busy_ += omp_get_wtime() - start_, running_ = false;
+  }
+  void resume() {
+    if (on_) start_ = omp_get_wtime(), running_ = true;
+  }
+  ~ShareClock() {
+    pause();
+    if (on_) s_.neighbours.share_seconds[omp_get_thread_num()] += busy_;
+  }
+
+ private:
+  State& s_;
+  bool on_, running_;
+  double start_ = 0, busy_ = 0;
+};
+
 }  // namespace
 
 namespace {
@@ -210,12 +234,16 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (std::int64_t i = sphere_begin; i < sphere_end; ++i) gather_and_walls(i);
       for (std::int64_t b = body_begin; b < body_end; ++b) finish_body(b);
     };
+    ShareClock clock(s, nt);
     for_my_shares(s, nt, [&](const WorkShare& w) {
       for (std::int64_t i = w.sphere_begin; i < w.sphere_end; ++i) pairs_of(i);
       finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
     });
+    clock.pause();
 #pragma omp barrier
+    clock.resume();
     for_my_shares(s, nt, [&](const WorkShare& w) { finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body); });
+    clock.pause();
 #pragma omp critical
     {
       contacts += my_contacts;
@@ -251,6 +279,8 @@ StepDiagnostics step(const Model& model, State& s) {
   // first half kick and drift, each thread on its share; notes whether the list must be
   // rebuilt and who left
 #pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
+  {
+  ShareClock clock(s, nt);
   for_my_shares(s, nt, [&](const WorkShare& share) {
   for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
     if (!s.alive[b]) continue;
@@ -282,6 +312,7 @@ StepDiagnostics step(const Model& model, State& s) {
       leaving = true;
   }
   });
+  }
   // bodies that left the domain are removed (and counted); a NaN is an unstable run
   for (std::int64_t b = 0; b < nb && leaving; ++b) {
     if (!s.alive[b]) continue;

@@ -24,9 +24,10 @@ struct ContactInput {
   double m_star = 0;    // effective mass (m_j -> ∞ for a wall)
   Vec3 v_rel;           // velocity of i's surface minus j's at the contact point
   Vec3 w_rel;           // angular velocity of i minus j
+  // rolling inertias, only the one the law's rolling model uses need be set:
   double i_roll = 0;    // effective rolling inertia (Iwashita & Oda): epsd damping
   double i_cap = 0;     // (1/I_i + 1/I_j)^-1: cdt may not reverse the relative spin in a step
-  double dt = 0;
+  double dt = 0, inv_dt = 0;
 };
 
 struct ContactOutput {
@@ -65,7 +66,7 @@ struct ContactOutput {
   if (ft_len2 > ft_max * ft_max) {
     // sliding: the force sits on the Coulomb limit and the spring holds exactly that
     ft *= ft_max / std::sqrt(ft_len2);
-    h.tangential = kt > 0 ? Vec3(-ft / kt) : Vec3::Zero();
+    h.tangential = kt > 0 ? Vec3(ft * (-1.0 / kt)) : Vec3::Zero();
   }
   out.force = fn * n + ft;
 
@@ -75,11 +76,9 @@ struct ContactOutput {
   const Vec3 w_roll = in.w_rel - n * n.dot(in.w_rel);
   const double torque_max = law.rolling_friction * in.r_star * fn_elastic;
   if (law.rolling_model == RollingModel::Cdt) {
-    const double w_len = w_roll.norm();
-    if (w_len > 0) {
-      const double t = std::min(torque_max, in.i_cap * w_len / in.dt);
-      out.rolling_torque = -t / w_len * w_roll;
-    }
+    // |torque| = min(torque_max, i_cap |ω| / dt), against ω
+    const double w_len2 = w_roll.squaredNorm();
+    if (w_len2 > 0) out.rolling_torque = -std::min(torque_max / std::sqrt(w_len2), in.i_cap * in.inv_dt) * w_roll;
   } else {  // epsd: elastic-plastic spring-dashpot
     const double kr = 2.25 * kn * law.rolling_friction * law.rolling_friction * in.r_star * in.r_star;
     h.rolling -= n * n.dot(h.rolling);
@@ -114,6 +113,7 @@ struct ContactOutput {
   in.i_roll = s.body_inertia_min[b] + s.body_mass[b] * r * r;
   in.i_cap = s.body_inertia_min[b];
   in.dt = model.time_step;
+  in.inv_dt = 1 / model.time_step;
   const auto out = hertz_mindlin(model.law(s.sphere_material[i], wall_material), in, h);
   f += out.force;
   t += (contact - x).cross(out.force) + out.rolling_torque;

@@ -115,20 +115,28 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
-    auto note_overlap = [&](double ratio, std::int64_t i) {
-      if (std::isnan(ratio)) ratio = 1e9;
+    // overlap / radius beyond the worst so far (NaN counts as the worst of all); the first
+    // test multiplies, with a margin, so that the common case divides nothing
+    auto note_overlap = [&](double overlap, double radius, std::int64_t i) {
+      if (overlap < my_worst * radius * (1 - 1e-9)) return;
+      const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
+    const std::size_t n_materials = model.materials.size();
+    const double inv_dt = 1 / dt;
     auto pairs_of = [&](std::int64_t i) {
+      // sphere i's and its body's values, once (the stores below could alias them)
       const std::int32_t bi = s.sphere_body[i];
-      const Vec3 pos_i = s.sphere_position[i];
-      const double ri = s.sphere_radius[i];
+      const Vec3 pos_i = s.sphere_position[i], x_bi = s.position[bi], v_bi = s.velocity[bi], w_bi = s.angular_velocity[bi];
+      const double ri = s.sphere_radius[i], mi = s.body_mass[bi], ii = s.body_inertia_min[bi];
       const bool alive_i = s.alive[bi];
+      const PairLaw* laws_i = &model.pair_laws[std::size_t(s.sphere_material[i]) * n_materials];
       Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
       for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
         const std::int32_t j = nl.partner[p];
         const std::int32_t bj = s.sphere_body[j];
-        const Vec3 d = pos_i - s.sphere_position[j];
+        const Vec3 pos_j = s.sphere_position[j];
+        const Vec3 d = pos_i - pos_j;
         const double rj = s.sphere_radius[j];
         const double reach = ri + rj, d2 = d.squaredNorm();
         if (d2 >= reach * reach || !alive_i || !s.alive[bj]) {
@@ -143,29 +151,36 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         const double overlap = reach - dist;
         ++my_contacts;
         nl.touching[p] = 1;
-        note_overlap(overlap / std::min(ri, rj), i);
-        const double mi = s.body_mass[bi], mj = s.body_mass[bj];
+        note_overlap(overlap, std::min(ri, rj), i);
+        const double mj = s.body_mass[bj];
+        const PairLaw& law = laws_i[s.sphere_material[j]];
         ContactInput in;
-        in.normal = d / dist;
+        in.normal = d * (1 / dist);
         in.overlap = overlap;
-        in.r_star = ri * rj / (ri + rj);
-        in.m_star = mi * mj / (mi + mj);
+        // r* = ri rj / (ri + rj) and m* = mi mj / (mi + mj) from one division
+        const double q = 1 / (reach * (mi + mj));
+        in.r_star = ri * rj * (mi + mj) * q;
+        in.m_star = mi * mj * reach * q;
         const Vec3 contact = pos_i - in.normal * (ri - overlap / 2);
-        const Vec3 arm_i = contact - s.position[bi], arm_j = contact - s.position[bj];
-        in.v_rel = s.velocity[bi] + s.angular_velocity[bi].cross(arm_i) - s.velocity[bj] -
-                   s.angular_velocity[bj].cross(arm_j);
-        in.w_rel = s.angular_velocity[bi] - s.angular_velocity[bj];
-        const double ii = s.body_inertia_min[bi], ij = s.body_inertia_min[bj];
-        in.i_roll = 1.0 / (1.0 / (ii + mi * ri * ri) + 1.0 / (ij + mj * rj * rj));
-        in.i_cap = 1.0 / (1.0 / ii + 1.0 / ij);
+        const Vec3 w_bj = s.angular_velocity[bj];
+        in.v_rel = v_bi + w_bi.cross(contact - x_bi) - s.velocity[bj] - w_bj.cross(contact - s.position[bj]);
+        in.w_rel = w_bi - w_bj;
+        if (law.rolling_model == RollingModel::Cdt) {
+          const double ij = s.body_inertia_min[bj];
+          in.i_cap = ii * ij / (ii + ij);
+        } else if (law.rolling_model == RollingModel::Epsd) {
+          const double ij = s.body_inertia_min[bj];
+          const double a = ii + mi * ri * ri, b = ij + mj * rj * rj;
+          in.i_roll = a * b / (a + b);
+        }
         in.dt = dt;
-        const auto out = hertz_mindlin(model.law(s.sphere_material[i], s.sphere_material[j]), in, nl.history[p]);
+        in.inv_dt = inv_dt;
+        const auto out = hertz_mindlin(law, in, nl.history[p]);
         nl.force[p] = out.force;
         // torques about the spheres' own centres; the body sum adds the lever arms
-        const Vec3 ci = contact - pos_i, cj = contact - s.sphere_position[j];
         f_i += out.force;
-        t_i += ci.cross(out.force) + out.rolling_torque;
-        nl.torque_j[p] = cj.cross(-out.force) - out.rolling_torque;
+        t_i += (contact - pos_i).cross(out.force) + out.rolling_torque;
+        nl.torque_j[p] = (contact - pos_j).cross(-out.force) - out.rolling_torque;
       }
       s.sphere_force[i] = f_i;
       s.sphere_torque[i] = t_i;
@@ -207,7 +222,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
             continue;
           }
           ++my_contacts;
-          note_overlap(overlap / r, i);
+          note_overlap(overlap, r, i);
           add_wall_contact(model, s, i, normal, overlap, material, h, f, t);
         }
       }

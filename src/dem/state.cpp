@@ -10,14 +10,6 @@ std::size_t State::n_alive() const {
   return n;
 }
 
-Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t b) {
-  const Shape& shape = model.shapes[s.body_shape[b]];
-  if (shape.isotropic) return s.angular_momentum[b] / shape.inertia.x();
-  const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
-  const Vec3 body_l = r.transpose() * s.angular_momentum[b];
-  return r * body_l.cwiseQuotient(shape.inertia);
-}
-
 void add_body(const Model& model, State& s, const InitialBody& init, std::int64_t id) {
   const Shape& shape = model.shapes[init.shape];
   if (s.first_sphere.empty()) s.first_sphere.push_back(0);

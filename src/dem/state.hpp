@@ -110,8 +110,15 @@ State initial_state(const Model& model);
 void reserve_state(State& state, std::size_t bodies, std::size_t spheres);
 // Adds one body (the initial bodies, and factories while running).
 void add_body(const Model& model, State& state, const InitialBody& body, std::int64_t id);
-// World angular velocity of body b from its angular momentum.
-Vec3 angular_velocity_of(const Model& model, const State& state, std::size_t b);
+// World angular velocity of body b from its angular momentum (inline: the step calls it for
+// every body twice).
+inline Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t b) {
+  const Shape& shape = model.shapes[s.body_shape[b]];
+  if (shape.isotropic) return s.angular_momentum[b] / shape.inertia.x();
+  const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+  const Vec3 body_l = r.transpose() * s.angular_momentum[b];
+  return r * body_l.cwiseQuotient(shape.inertia);
+}
 // Bytes held by the state's arrays (capacity, neighbour list and work buffers included).
 std::size_t state_bytes(const State& state);
 // Kinetic energy (translational + rotational) of the live bodies.

@@ -13,11 +13,12 @@
 namespace dem {
 namespace {
 
-// The rotation by the rotation vector v (angle |v|); Taylor series for small angles, where
-// the truncation (θ⁴/3840) is far below double rounding.
-Quat rotation_by(const Vec3& v) {
+// The rotation by the rotation vector v (angle |v|). Below |v| = 0.01 rad (a sphere spinning
+// at 5,000 rad/s for 2 µs) the Taylor series to fourth order is exact to double rounding: the
+// first term left out, θ⁶/46080, is under 2.2e-17; above it the trigonometric form.
+[[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
   const double a2 = v.squaredNorm();
-  if (a2 < 1e-6) {
+  if (a2 < 1e-4) [[likely]] {
     const double c = 1 - a2 / 8 + a2 * a2 / 384, k = 0.5 - a2 / 48 + a2 * a2 / 3840;
     return Quat(c, k * v.x(), k * v.y(), k * v.z());
   }

@@ -27,22 +27,45 @@ namespace {
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
-// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes.
-void free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
+// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes; returns
+// the body-frame angular momentum at the end. Each sub-rotation turns about one body axis,
+// so it is written out: a 2-D rotation of the momentum and a sparse quaternion product
+// (half the multiplications of the general ones, and no division in the chain).
+Vec3 free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
   Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
-  auto rotate_about = [&](int axis, double h) {
-    Vec3 v = Vec3::Zero();
-    v[axis] = h * pi[axis] / inertia[axis];
-    const Quat r = rotation_by(v);
-    pi = r.conjugate() * pi;
-    q = q * r;
+  const Vec3 inv_inertia = inertia.cwiseInverse();
+  double w = q.w();
+  Vec3 x = q.vec();
+  auto rotate_about = [&](int a, double h) {
+    // r = (c, sn e_a), the rotation by theta about axis a; (u, v) the other two, cyclic
+    const double theta = h * pi[a] * inv_inertia[a], a2 = theta * theta;
+    double c, sn;
+    if (a2 < 1e-4) [[likely]] {  // as rotation_by: exact to double rounding there
+      c = 1 - a2 / 8 + a2 * a2 / 384;
+      sn = theta * (0.5 - a2 / 48 + a2 * a2 / 3840);
+    } else {
+      c = std::cos(theta / 2);
+      sn = std::sin(theta / 2);
+    }
+    const int u = (a + 1) % 3, v = (a + 2) % 3;
+    // π ← r⁻¹ π: by -theta about a
+    const double cos_t = c * c - sn * sn, sin_t = 2 * c * sn, pu = pi[u], pv = pi[v];
+    pi[u] = cos_t * pu + sin_t * pv;
+    pi[v] = cos_t * pv - sin_t * pu;
+    // q ← q r
+    const double xa = x[a], xu = x[u], xv = x[v];
+    x[a] = w * sn + c * xa;
+    x[u] = c * xu + sn * xv;
+    x[v] = c * xv - sn * xu;
+    w = w * c - sn * xa;
   };
   rotate_about(0, dt / 2);
   rotate_about(1, dt / 2);
   rotate_about(2, dt);
   rotate_about(1, dt / 2);
   rotate_about(0, dt / 2);
-  q.normalize();
+  q = Quat(w, x.x(), x.y(), x.z()).normalized();
+  return pi;
 }
 
 // Closest point of a rectangle wall to p.
@@ -309,15 +332,19 @@ StepDiagnostics step(const Model& model, State& s) {
       const Vec3 w = s.angular_momentum[b] / sh.inertia.x();
       s.orientation[b] = (rotation_by(w * dt) * s.orientation[b]).normalized();
       s.angular_velocity[b] = w;
-    } else {
-      free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
-      s.angular_velocity[b] = angular_velocity_of(model, s, b);
     }
     const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
-    if (last - first == 1 && sh.offsets[0].isZero()) {
+    if (sh.isotropic && last - first == 1 && sh.offsets[0].isZero()) {
       s.sphere_position[first] = s.position[b];
     } else {
-      const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+      Eigen::Matrix3d r;
+      if (sh.isotropic) {
+        r = s.orientation[b].toRotationMatrix();
+      } else {
+        const Vec3 body_l = free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
+        r = s.orientation[b].toRotationMatrix();
+        s.angular_velocity[b] = r * body_l.cwiseQuotient(sh.inertia);
+      }
       for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
     }
     if (list_current && !moved_far)

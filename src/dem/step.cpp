@@ -13,13 +13,17 @@
 namespace dem {
 namespace {
 
+// Taylor coefficients of cos(θ/2) and sin(θ/2)/θ as multipliers: without -ffast-math a
+// division by a constant stays a division, and these sit in the rotor's dependency chain.
+constexpr double kInv8 = 1.0 / 8, kInv48 = 1.0 / 48, kInv384 = 1.0 / 384, kInv3840 = 1.0 / 3840;
+
 // The rotation by the rotation vector v (angle |v|). Below |v| = 0.01 rad (a sphere spinning
 // at 5,000 rad/s for 2 µs) the Taylor series to fourth order is exact to double rounding: the
 // first term left out, θ⁶/46080, is under 2.2e-17; above it the trigonometric form.
 [[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
   const double a2 = v.squaredNorm();
   if (a2 < 1e-4) [[likely]] {
-    const double c = 1 - a2 / 8 + a2 * a2 / 384, k = 0.5 - a2 / 48 + a2 * a2 / 3840;
+    const double c = 1 - a2 * kInv8 + a2 * a2 * kInv384, k = 0.5 - a2 * kInv48 + a2 * a2 * kInv3840;
     return Quat(c, k * v.x(), k * v.y(), k * v.z());
   }
   const double a = std::sqrt(a2);
@@ -41,8 +45,8 @@ Vec3 free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
     const double theta = h * pi[a] * inv_inertia[a], a2 = theta * theta;
     double c, sn;
     if (a2 < 1e-4) [[likely]] {  // as rotation_by: exact to double rounding there
-      c = 1 - a2 / 8 + a2 * a2 / 384;
-      sn = theta * (0.5 - a2 / 48 + a2 * a2 / 3840);
+      c = 1 - a2 * kInv8 + a2 * a2 * kInv384;
+      sn = theta * (0.5 - a2 * kInv48 + a2 * a2 * kInv3840);
     } else {
       c = std::cos(theta / 2);
       sn = std::sin(theta / 2);

@@ -355,6 +355,12 @@ void ensure_shares(State& s, int threads) {
     for (int t = 1; t < threads; ++t)
       if (last_partner[t] >= 0) nl.share_inner_body[t] = last_partner[t] + 1;
   }
+  // the per-sphere flag the pair loop reads: boundary spheres keep the per-pair slots
+  nl.boundary.assign(s.n_spheres(), 0);
+  for (int t = 1; t < threads; ++t)
+    std::fill(nl.boundary.begin() + s.first_sphere[nl.share_body[t]], nl.boundary.begin() + s.first_sphere[nl.share_inner_body[t]], 1);
+  nl.partner_force.resize(s.n_spheres(), Vec3::Zero());
+  nl.partner_torque.resize(s.n_spheres(), Vec3::Zero());
   nl.shares_at_build = nl.builds;
 }
 

@@ -32,6 +32,11 @@ struct NeighbourList {
   std::vector<Vec3> torque_j;          // (n_pairs) on j, about its centre
   // reverse lists: for sphere j, the pairs p in which it is the partner
   std::vector<std::int32_t> gather_start, gather;
+  // a sphere in a share's interior (see neighbours.hpp) has its partner-side forces added
+  // straight into these by the pair loop, in pair order, instead of through the per-pair
+  // slots and the gather; zero between steps (each sphere's finish clears its own)
+  std::vector<Vec3> partner_force, partner_torque;  // (n_spheres)
+  std::vector<char> boundary;                       // (n_spheres) 1: gathered from the slots
   // wall contacts: per sphere, one history slot per wall (few walls), kept every step
   std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
   std::vector<std::uint64_t> wall_mask;      // (n_spheres) walls within reach at the last build (bit w)

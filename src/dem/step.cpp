@@ -151,6 +151,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
     const std::size_t n_materials = model.materials.size();
+    const char* boundary = nl.boundary.data();
     const double inv_dt = 1 / dt;
     auto pairs_of = [&](std::int64_t i) {
       // sphere i's and its body's values, once (the stores below could alias them)
@@ -204,24 +205,38 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         in.dt = dt;
         in.inv_dt = inv_dt;
         const auto out = hertz_mindlin(law, in, nl.history[p]);
-        nl.force[p] = out.force;
         // torques about the spheres' own centres; the body sum adds the lever arms
         f_i += out.force;
         t_i += (contact - pos_i).cross(out.force) + out.rolling_torque;
-        nl.torque_j[p] = (contact - pos_j).cross(-out.force) - out.rolling_torque;
+        const Vec3 torque_j = (contact - pos_j).cross(-out.force) - out.rolling_torque;
+        if (boundary[j]) {
+          nl.force[p] = out.force;
+          nl.torque_j[p] = torque_j;
+        } else {
+          nl.partner_force[j] -= out.force;
+          nl.partner_torque[j] += torque_j;
+        }
       }
       s.sphere_force[i] = f_i;
       s.sphere_torque[i] = t_i;
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
+    // (a boundary sphere sums its slots from zero in pair order, as the pair loop sums an
+    // interior sphere's: the same operations, so the result is the same for any split)
     auto gather_and_walls = [&](std::int64_t i) {
-      Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
-      for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
-        const std::int32_t p = nl.gather[g];
-        if (!nl.touching[p]) continue;
-        f -= nl.force[p];
-        t += nl.torque_j[p];
+      Vec3 fp = nl.partner_force[i], tp = nl.partner_torque[i];
+      if (boundary[i]) {
+        for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
+          const std::int32_t p = nl.gather[g];
+          if (!nl.touching[p]) continue;
+          fp -= nl.force[p];
+          tp += nl.torque_j[p];
+        }
+      } else {
+        nl.partner_force[i].setZero();
+        nl.partner_torque[i].setZero();
       }
+      Vec3 f = s.sphere_force[i] + fp, t = s.sphere_torque[i] + tp;
       const std::int32_t b = s.sphere_body[i];
       if (s.alive[b] && n_walls) {
         const double r = s.sphere_radius[i];

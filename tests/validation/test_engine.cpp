@@ -50,7 +50,7 @@ TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
   const auto m = compile(pile());
   dem::State s = dem::initial_state(m);
   dem::RunOptions o;
-  o.duration = 0.02;  // the lattice has fallen into contact
+  o.duration = 0.05;  // the lattice has fallen and packed
   o.threads = 1;
   dem::run(m, s, o);
   dem::rebuild_neighbours(m, s);
@@ -81,6 +81,33 @@ TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
       }
   }
   EXPECT_GT(crossing, 0u);
+
+  // from this state, with touching pairs reaching into share boundaries (summed from the
+  // per-pair slots) while interiors take theirs straight from the pair loop, 1 thread and
+  // that many must still agree bit for bit
+  // the fewest threads with a boundary sphere touched by two or more earlier spheres (with
+  // one, any order of summation gives the same bits)
+  int split = 0;
+  for (int threads = 2; threads <= 12 && !split; ++threads) {
+    dem::ensure_shares(s, threads);
+    std::vector<int> touched(s.n_spheres(), 0);
+    for (std::size_t i = 0; i < s.n_spheres() && !split; ++i)
+      for (std::int32_t p = s.neighbours.start[i]; p < s.neighbours.start[i + 1]; ++p) {
+        const std::int32_t j = s.neighbours.partner[p];
+        if (s.neighbours.touching[p] && s.neighbours.boundary[j] && ++touched[j] == 2) split = threads;
+      }
+  }
+  ASSERT_GT(split, 0) << "no boundary sphere is touched twice from earlier spheres";
+  auto go_on = [&](int threads) {
+    dem::State copy = s;
+    dem::RunOptions more;
+    more.duration = s.time + 0.002;
+    more.threads = threads;
+    more.resumed = true;
+    dem::run(m, copy, more);
+    return snapshot::final_csv(m, copy);
+  };
+  EXPECT_EQ(go_on(1), go_on(split)) << split << " threads";
 }
 
 TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {

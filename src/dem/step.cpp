@@ -338,42 +338,42 @@ StepDiagnostics step(const Model& model, State& s) {
   // rebuilt and who left
 #pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
   {
-  ShareClock clock(s, nt);
-  for_my_shares(s, nt, [&](const WorkShare& share) {
-  for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
-    if (!s.alive[b]) continue;
-    const Shape& sh = model.shapes[s.body_shape[b]];
-    s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
-    s.angular_momentum[b] += s.torque[b] * half;
-    s.position[b] += s.velocity[b] * dt;
-    if (sh.isotropic) {
-      // ω is constant during the drift of a body with equal moments: one exact rotation
-      const Vec3 w = s.angular_momentum[b] / sh.inertia.x();
-      s.orientation[b] = (rotation_by(w * dt) * s.orientation[b]).normalized();
-      s.angular_velocity[b] = w;
-    }
-    const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
-    if (sh.isotropic && last - first == 1 && sh.offsets[0].isZero()) {
-      s.sphere_position[first] = s.position[b];
-    } else {
-      Eigen::Matrix3d r;
-      if (sh.isotropic) {
-        r = s.orientation[b].toRotationMatrix();
-      } else {
-        const Vec3 body_l = free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
-        r = s.orientation[b].toRotationMatrix();
-        s.angular_velocity[b] = r * body_l.cwiseQuotient(sh.inertia);
+    ShareClock clock(s, nt);
+    for_my_shares(s, nt, [&](const WorkShare& share) {
+      for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
+        if (!s.alive[b]) continue;
+        const Shape& sh = model.shapes[s.body_shape[b]];
+        s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
+        s.angular_momentum[b] += s.torque[b] * half;
+        s.position[b] += s.velocity[b] * dt;
+        if (sh.isotropic) {
+          // ω is constant during the drift of a body with equal moments: one exact rotation
+          const Vec3 w = s.angular_momentum[b] / sh.inertia.x();
+          s.orientation[b] = (rotation_by(w * dt) * s.orientation[b]).normalized();
+          s.angular_velocity[b] = w;
+        }
+        const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
+        if (sh.isotropic && last - first == 1 && sh.offsets[0].isZero()) {
+          s.sphere_position[first] = s.position[b];
+        } else {
+          Eigen::Matrix3d r;
+          if (sh.isotropic) {
+            r = s.orientation[b].toRotationMatrix();
+          } else {
+            const Vec3 body_l = free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
+            r = s.orientation[b].toRotationMatrix();
+            s.angular_velocity[b] = r * body_l.cwiseQuotient(sh.inertia);
+          }
+          for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
+        }
+        if (list_current && !moved_far)
+          for (std::int32_t i = first; i < last; ++i)
+            if ((s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) moved_far = true;
+        const Vec3& p = s.position[b];
+        if (!p.allFinite() || (p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any())
+          leaving = true;
       }
-      for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
-    }
-    if (list_current && !moved_far)
-      for (std::int32_t i = first; i < last; ++i)
-        if ((s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) moved_far = true;
-    const Vec3& p = s.position[b];
-    if (!p.allFinite() || (p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any())
-      leaving = true;
-  }
-  });
+    });
   }
   // bodies that left the domain are removed (and counted); a NaN is an unstable run
   for (std::int64_t b = 0; b < nb && leaving; ++b) {

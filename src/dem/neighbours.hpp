@@ -12,8 +12,8 @@ bool needs_rebuild(const Model& model, const State& state);
 void rebuild_neighbours(const Model& model, State& state);
 
 // The step's work split between threads: each thread owns a contiguous run of whole bodies
-// and their spheres (cell order, so a compact block of space), balanced by listed pairs, and
-// the same thread handles them in every loop of the step. Data then stays in the cache of the
+// and their spheres (cell order, so a compact block of space), balanced as ensure_shares
+// says, and the same thread handles them in every loop of the step. Data then stays in the cache of the
 // core that writes it; only the spheres at a share's boundary are read across cores.
 // Dynamic scheduling handed the same sphere to a random thread each loop and step, and the
 // cache lines moving between the cores cost more than the second core gained.

@@ -58,9 +58,10 @@ struct NeighbourList {
   std::vector<ContactHistory> next_history;
   std::vector<char> next_touching;
   // each thread's share of the step's work (see neighbours.hpp): share_body[t] is the first
-  // body of thread t's share; recomputed after each build and when the thread count changes
-  // and share_inner_body[t] its first body none of whose spheres is a partner of a sphere
-  // in an earlier share (its forces need nothing from another thread)
+  // body of thread t's share, and share_inner_body[t] its first body none of whose spheres
+  // is a partner of a sphere in an earlier share (its forces need nothing from another
+  // thread); recomputed after each build, when the thread count changes and when the
+  // threads' measured times drift apart
   std::vector<std::int32_t> share_body, share_inner_body;
   std::int64_t shares_at_build = -1;
   // the fraction of the modelled cost each share was given, and the seconds each thread has

@@ -17,17 +17,23 @@ namespace {
 // division by a constant stays a division, and these sit in the rotor's dependency chain.
 constexpr double kInv8 = 1.0 / 8, kInv48 = 1.0 / 48, kInv384 = 1.0 / 384, kInv3840 = 1.0 / 3840;
 
-// The rotation by the rotation vector v (angle |v|). Below |v| = 0.01 rad (a sphere spinning
+// cos(θ/2) and sin(θ/2)/θ of an angle given as a2 = θ². Below θ = 0.01 rad (a sphere spinning
 // at 5,000 rad/s for 2 µs) the Taylor series to fourth order is exact to double rounding: the
 // first term left out, θ⁶/46080, is under 2.2e-17; above it the trigonometric form.
-[[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
-  const double a2 = v.squaredNorm();
-  if (a2 < 1e-4) [[likely]] {
-    const double c = 1 - a2 * kInv8 + a2 * a2 * kInv384, k = 0.5 - a2 * kInv48 + a2 * a2 * kInv3840;
-    return Quat(c, k * v.x(), k * v.y(), k * v.z());
-  }
+struct HalfAngle {
+  double c, k;
+};
+[[gnu::always_inline]] inline HalfAngle half_angle(double a2) {
+  if (a2 < 1e-4) [[likely]]
+    return {1 - a2 * kInv8 + a2 * a2 * kInv384, 0.5 - a2 * kInv48 + a2 * a2 * kInv3840};
   const double a = std::sqrt(a2);
-  return Quat(Eigen::AngleAxisd(a, v / a));
+  return {std::cos(a / 2), std::sin(a / 2) / a};
+}
+
+// The rotation by the rotation vector v (angle |v|).
+[[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
+  const HalfAngle h = half_angle(v.squaredNorm());
+  return Quat(h.c, h.k * v.x(), h.k * v.y(), h.k * v.z());
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -42,15 +48,9 @@ Vec3 free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
   Vec3 x = q.vec();
   auto rotate_about = [&](int a, double h) {
     // r = (c, sn e_a), the rotation by theta about axis a; (u, v) the other two, cyclic
-    const double theta = h * pi[a] * inv_inertia[a], a2 = theta * theta;
-    double c, sn;
-    if (a2 < 1e-4) [[likely]] {  // as rotation_by: exact to double rounding there
-      c = 1 - a2 * kInv8 + a2 * a2 * kInv384;
-      sn = theta * (0.5 - a2 * kInv48 + a2 * a2 * kInv3840);
-    } else {
-      c = std::cos(theta / 2);
-      sn = std::sin(theta / 2);
-    }
+    const double theta = h * pi[a] * inv_inertia[a];
+    const HalfAngle half = half_angle(theta * theta);
+    const double c = half.c, sn = theta * half.k;
     const int u = (a + 1) % 3, v = (a + 2) % 3;
     // π ← r⁻¹ π: by -theta about a
     const double cos_t = c * c - sn * sn, sin_t = 2 * c * sn, pu = pi[u], pv = pi[v];
@@ -150,7 +150,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
-    const std::size_t n_materials = model.materials.size();
     const char* boundary = nl.boundary.data();
     const double inv_dt = 1 / dt;
     auto pairs_of = [&](std::int64_t i) {
@@ -159,7 +158,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const Vec3 pos_i = s.sphere_position[i], x_bi = s.position[bi], v_bi = s.velocity[bi], w_bi = s.angular_velocity[bi];
       const double ri = s.sphere_radius[i], mi = s.body_mass[bi], ii = s.body_inertia_min[bi];
       const bool alive_i = s.alive[bi];
-      const PairLaw* laws_i = &model.pair_laws[std::size_t(s.sphere_material[i]) * n_materials];
+      const int material_i = s.sphere_material[i];
       Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
       for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
         const std::int32_t j = nl.partner[p];
@@ -182,7 +181,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         nl.touching[p] = 1;
         note_overlap(overlap, std::min(ri, rj), i);
         const double mj = s.body_mass[bj];
-        const PairLaw& law = laws_i[s.sphere_material[j]];
+        const PairLaw& law = model.law(material_i, s.sphere_material[j]);
         ContactInput in;
         in.normal = d * (1 / dist);
         in.overlap = overlap;

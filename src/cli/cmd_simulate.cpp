@@ -55,7 +55,7 @@ Action add_simulate(CLI::App& app) {
   cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, see ../shared/DESIGN.md)");
   cmd->add_option("--resume", a->resume, "continue the run whose output folder this is, from its checkpoint");
   cmd->add_option("--out", a->out, "output folder (default: the scenario's output.directory)");
-  cmd->add_option("--duration", a->duration, "simulated seconds (default: simulation.duration)");
+  cmd->add_option("--duration", a->duration, "simulated seconds from the start (default: simulation.duration; with --resume, a new end)");
   cmd->add_option("--threads", a->threads, "OpenMP threads (default: simulation.threads, 0 = all cores)");
   cmd->add_option("--checkpoint-every", a->checkpoint_every, "wall seconds between checkpoints (default: output.checkpoint_every)");
   cmd->add_flag("--quiet", a->quiet, "no progress lines");
@@ -80,6 +80,13 @@ Action add_simulate(CLI::App& app) {
     dem::Model model = scenario::compile_scenario_text(record.scenario_text, record.scenario_path,
                                                        std::filesystem::path(record.scenario_path).parent_path());
     if (resumed) {
+      if (cmd->count("--out")) throw core::InputError("--out", "a resumed run continues in its own folder (--resume DIR)");
+      // --duration on a resume moves the end of the run (simulated seconds from its start)
+      if (cmd->count("--duration")) {
+        if (!(a->duration > state.time))
+          throw core::InputError("--duration", "must be beyond the checkpoint's time (" + std::to_string(state.time) + " s)");
+        record.duration = a->duration;
+      }
       model.duration = record.duration;
       if (state.n_bodies() && std::size_t(*std::max_element(state.body_shape.begin(), state.body_shape.end())) >= model.shapes.size())
         throw core::InputError(a->resume, "checkpoint does not match its scenario");

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
 # run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
-# run; a corrupt checkpoint is refused.
+# run; --duration on a resume moves the end; a corrupt checkpoint is refused.
 set -u
 segheap=$1
 root=$2
@@ -33,9 +33,19 @@ wait "$pid"
 rc=$?
 [[ $rc -eq 1 ]] || fail "SIGINT run exited $rc"
 grep -q "checkpoint written" "$work/err" || fail "$(cat "$work/err")"
+cp -r "$work/int" "$work/longer"
 "$segheap" simulate --resume "$work/int" --quiet --threads 2 || fail "resume after SIGINT exited $?"
 cmp -s "$work/whole/final.csv" "$work/int/final.csv" || fail "final.csv after SIGINT and resume differs"
 [[ ! -e $work/int/checkpoint.bin ]] || fail "a finished run should remove its checkpoint"
+
+# --duration on a resume moves the end; one before the checkpoint, or --out, is refused
+"$segheap" simulate --resume "$work/longer" --duration 1e-6 2>"$work/err"
+[[ $? -eq 2 ]] && grep -q -- "--duration.*beyond the checkpoint" "$work/err" || fail "early --duration: $(cat "$work/err")"
+"$segheap" simulate --resume "$work/longer" --out "$work/elsewhere" 2>"$work/err"
+[[ $? -eq 2 ]] && grep -q -- "--out" "$work/err" || fail "--out with --resume: $(cat "$work/err")"
+"$segheap" simulate --resume "$work/longer" --duration 0.12 --quiet --threads 2 || fail "resume with --duration exited $?"
+python3 -c "import json,sys; s=json.load(open('$work/longer/summary.json')); sys.exit(not 0 <= s['simulated_s']-0.12 < s['time_step'])" ||
+  fail "resume with --duration 0.12 ended at $(grep simulated_s "$work/longer/summary.json")"
 
 # a corrupt checkpoint is refused with exit 2
 "$segheap" simulate "$scenario" --out "$work/bad" --quiet --threads 2 2>/dev/null &

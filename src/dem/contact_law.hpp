@@ -12,6 +12,7 @@
 #pragma once
 #include <cmath>
 
+#include "dem/contact_lane.hpp"
 #include "dem/model.hpp"
 #include "dem/state.hpp"
 
@@ -36,63 +37,45 @@ struct ContactOutput {
   double normal_force = 0;
 };
 
-[[gnu::always_inline]] inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+// The lane form of a pair's law (contact_lane.hpp): no rolling resistance is a zero
+// rolling friction.
+[[gnu::always_inline]] inline LaneLaw lane_law(const PairLaw& law) {
   constexpr double k_damp = 1.8257418583505538;  // 2 sqrt(5/6)
-  ContactOutput out;
-  const Vec3& n = in.normal;
-  const double sqrt_rd = std::sqrt(in.r_star * in.overlap);
-  const double kn = 2.0 * law.e_star * sqrt_rd;                  // S_n
-  const double fn_elastic = (2.0 / 3.0) * kn * in.overlap;       // 4/3 E* sqrt(R*) δ^3/2
-  const double vn = in.v_rel.dot(n);
-  const double cn = -k_damp * law.beta * std::sqrt(kn * in.m_star);
-  const double ct = cn * law.tangential_damping_ratio;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
-  const double fn = fn_elastic - cn * vn;
-  out.normal_force = fn_elastic;
+  const bool rolling = law.rolling_model != RollingModel::None && law.rolling_friction > 0;
+  LaneLaw l;
+  l.e_star = law.e_star;
+  l.g_star = law.g_star;
+  l.damping = -k_damp * law.beta;
+  l.tangential_damping_ratio = law.tangential_damping_ratio;
+  l.sliding_friction = law.sliding_friction;
+  l.rolling_friction = rolling ? law.rolling_friction : 0.0;
+  l.rolling_damping = law.rolling_damping;
+  l.epsd = rolling && law.rolling_model == RollingModel::Epsd ? 1.0 : 0.0;
+  return l;
+}
 
-  // tangential spring: history rotated into the current contact plane, length kept
-  const Vec3 vt = in.v_rel - vn * n;
-  const double len2 = h.tangential.squaredNorm();
-  if (len2 > 0) {
-    const double normal_part = n.dot(h.tangential);
-    h.tangential -= n * normal_part;
-    const double proj2 = len2 - normal_part * normal_part;
-    if (proj2 > 0) h.tangential *= std::sqrt(len2 / proj2);
-  }
-  h.tangential += vt * in.dt;
-  const double kt = 8.0 * law.g_star * sqrt_rd;                  // S_t
-  Vec3 ft = -kt * h.tangential - ct * vt;
-  const double ft_max = law.sliding_friction * fn_elastic;
-  const double ft_len2 = ft.squaredNorm();
-  if (ft_len2 > ft_max * ft_max) {
-    // sliding: the force sits on the Coulomb limit and the spring holds exactly that
-    ft *= ft_max / std::sqrt(ft_len2);
-    h.tangential = kt > 0 ? Vec3(ft * (-1.0 / kt)) : Vec3::Zero();
-  }
-  out.force = fn * n + ft;
+[[gnu::always_inline]] inline Lane3 lane(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+[[gnu::always_inline]] inline Vec3 vec(const Lane3& v) { return {v.x, v.y, v.z}; }
 
-  // rolling resistance, on the relative rotation with its twist about the normal removed
-  out.rolling_torque.setZero();
-  if (law.rolling_model == RollingModel::None || law.rolling_friction <= 0) return out;
-  const Vec3 w_roll = in.w_rel - n * n.dot(in.w_rel);
-  const double torque_max = law.rolling_friction * in.r_star * fn_elastic;
-  if (law.rolling_model == RollingModel::Cdt) {
-    // |torque| = min(torque_max, i_cap |ω| / dt), against ω
-    const double w_len2 = w_roll.squaredNorm();
-    if (w_len2 > 0) out.rolling_torque = -std::min(torque_max / std::sqrt(w_len2), in.i_cap * in.inv_dt) * w_roll;
-  } else {  // epsd: elastic-plastic spring-dashpot
-    const double kr = 2.25 * kn * law.rolling_friction * law.rolling_friction * in.r_star * in.r_star;
-    h.rolling -= n * n.dot(h.rolling);
-    h.rolling -= kr * w_roll * in.dt;
-    const double len = h.rolling.norm();
-    if (len > torque_max) {
-      h.rolling *= torque_max / len;  // fully mobilised: no damping
-      out.rolling_torque = h.rolling;
-    } else {
-      const double cr = law.rolling_damping * 2.0 * std::sqrt(in.i_roll * kr);
-      out.rolling_torque = h.rolling - cr * w_roll;
-    }
-  }
-  return out;
+// One contact through the lane law (the pair loop evaluates whole batches of them,
+// contact_batch.hpp).
+[[gnu::always_inline]] inline ContactOutput hertz_mindlin(const PairLaw& law, const ContactInput& in, ContactHistory& h) {
+  LaneInput li;
+  li.normal = lane(in.normal);
+  li.overlap = in.overlap;
+  li.r_star = in.r_star;
+  li.m_star = in.m_star;
+  li.v_rel = lane(in.v_rel);
+  li.w_rel = lane(in.w_rel);
+  li.i_cap = in.i_cap;
+  li.i_roll = in.i_roll;
+  li.dt = in.dt;
+  li.inv_dt = in.inv_dt;
+  Lane3 tangential = lane(h.tangential), rolling = lane(h.rolling);
+  const LaneOutput lo = hertz_mindlin_lane<true>(lane_law(law), li, tangential, rolling);
+  h.tangential = vec(tangential);
+  h.rolling = vec(rolling);
+  return {vec(lo.force), vec(lo.rolling_torque), lo.normal_force};
 }
 
 // Sphere i against a rigid, immobile surface (plane, box face, mesh feature: R_j, m_j -> ∞);

@@ -46,6 +46,8 @@ struct Shape {
   double volume = 0;          // of the union of the spheres
   double mass = 0;
   Vec3 inertia;               // principal moments, kg m²
+  double inv_mass = 0;        // 1 / mass and 1 / inertia, for the step's multiplications
+  Vec3 inv_inertia = Vec3::Zero();
   double bounding_radius = 0; // from the centre of mass to the farthest sphere surface
   bool isotropic = false;     // equal principal moments (a sphere): rotation needs no splitting
   Quat written_frame = Quat::Identity();  // principal frame -> the frame the spheres were written in

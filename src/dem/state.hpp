@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/contact_batch.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -67,6 +68,8 @@ struct NeighbourList {
   // the fraction of the modelled cost each share was given, and the seconds each thread has
   // spent working on its share since: the next partition moves work towards the faster ones
   std::vector<double> share_fraction, share_seconds;
+  // each thread's batch of touching pairs for the force law (contact_batch.hpp)
+  std::vector<ContactBatch> batches;
 };
 
 struct FactoryState {
@@ -120,10 +123,10 @@ void add_body(const Model& model, State& state, const InitialBody& body, std::in
 // every body twice).
 inline Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t b) {
   const Shape& shape = model.shapes[s.body_shape[b]];
-  if (shape.isotropic) return s.angular_momentum[b] / shape.inertia.x();
+  if (shape.isotropic) return s.angular_momentum[b] * shape.inv_inertia.x();
   const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
   const Vec3 body_l = r.transpose() * s.angular_momentum[b];
-  return r * body_l.cwiseQuotient(shape.inertia);
+  return r * body_l.cwiseProduct(shape.inv_inertia);
 }
 // Bytes held by the state's arrays (capacity, neighbour list and work buffers included).
 std::size_t state_bytes(const State& state);

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.hpp"
+#include "dem/contact_batch.hpp"
 #include "dem/contact_law.hpp"
 #include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
@@ -30,6 +31,14 @@ struct HalfAngle {
   return {std::cos(a / 2), std::sin(a / 2) / a};
 }
 
+// q scaled back to unit length by one Newton step for 1/|q|: a quaternion the step keeps
+// within rounding of unit length comes back exact to rounding, with no square root or
+// division (q · (3 - |q|²) / 2 leaves an error of O((|q|² - 1)²)).
+[[gnu::always_inline]] inline Quat unit(const Quat& q) {
+  const double k = 1.5 - 0.5 * q.squaredNorm();
+  return Quat(k * q.w(), k * q.x(), k * q.y(), k * q.z());
+}
+
 // The rotation by the rotation vector v (angle |v|).
 [[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
   const HalfAngle h = half_angle(v.squaredNorm());
@@ -41,9 +50,8 @@ struct HalfAngle {
 // the body-frame angular momentum at the end. Each sub-rotation turns about one body axis,
 // so it is written out: a 2-D rotation of the momentum and a sparse quaternion product
 // (half the multiplications of the general ones, and no division in the chain).
-Vec3 free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
+Vec3 free_rotor(const Vec3& inv_inertia, const Vec3& world_l, Quat& q, double dt) {
   Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
-  const Vec3 inv_inertia = inertia.cwiseInverse();
   double w = q.w();
   Vec3 x = q.vec();
   auto rotate_about = [&](int a, double h) {
@@ -68,7 +76,7 @@ Vec3 free_rotor(const Vec3& inertia, const Vec3& world_l, Quat& q, double dt) {
   rotate_about(2, dt);
   rotate_about(1, dt / 2);
   rotate_about(0, dt / 2);
-  q = Quat(w, x.x(), x.y(), x.z()).normalized();
+  q = unit(Quat(w, x.x(), x.y(), x.z()));
   return pi;
 }
 
@@ -133,6 +141,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
 
   const int nt = threads_for(s);
   ensure_shares(s, nt);
+  if (nl.batches.size() < std::size_t(nt)) nl.batches.resize(std::size_t(nt));
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, results kept per pair), then per sphere the gather of its
   // pairs in a fixed order and its walls, then per body the sum and the kick. The interior
@@ -150,74 +159,103 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
-    const char* boundary = nl.boundary.data();
-    const double inv_dt = 1 / dt;
+    // raw arrays, taken once: the loop's stores (char flags among them) could otherwise
+    // alias the vectors' own data pointers, and every access would load them again
+    const Vec3* const pos = s.sphere_position.data();
+    const double* const radius = s.sphere_radius.data();
+    const std::int32_t* const body = s.sphere_body.data();
+    const int* const material = s.sphere_material.data();
+    const Vec3 *const x = s.position.data(), *const v = s.velocity.data(), *const w = s.angular_velocity.data();
+    const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
+    const char* const alive = s.alive.data();
+    const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
+    char* const touching = nl.touching.data();
+    ContactHistory* const history = nl.history.data();
+    Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
+    Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
+    const char* const boundary = nl.boundary.data();
+    const PairLaw* const laws = model.pair_laws.data();
+    const std::size_t n_materials = model.materials.size();
+    Vec3* const sphere_force = s.sphere_force.data();
+    Vec3* const sphere_torque = s.sphere_torque.data();
+    ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
+    batch.n = 0;
+    batch.epsd = false;
+    // the batch's law, then its results added in batch order (= pair order): sphere i's
+    // from zero, an interior partner's straight into its sums, a boundary partner's to the
+    // pair's slots for its gather
+    auto flush = [&] {
+      evaluate_contacts(batch, dt);
+      for (int k = 0; k < batch.n; ++k) {
+        const std::int32_t p = batch.pair[k], i = batch.sphere_i[k], j = batch.sphere_j[k];
+        const Vec3 f(batch.fx[k], batch.fy[k], batch.fz[k]);
+        const Vec3 t_j(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
+        ContactHistory& h = history[p];
+        h.tangential = Vec3(batch.tx[k], batch.ty[k], batch.tz[k]);
+        if (batch.epsd) h.rolling = Vec3(batch.rx[k], batch.ry[k], batch.rz[k]);
+        sphere_force[i] += f;
+        sphere_torque[i] += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
+        note_overlap(batch.overlap[k], std::min(batch.ri[k], batch.rj[k]), i);
+        if (boundary[j]) {
+          slot_force[p] = f;
+          slot_torque[p] = t_j;
+        } else {
+          partner_force[j] -= f;
+          partner_torque[j] += t_j;
+        }
+      }
+      batch.n = 0;
+      batch.epsd = false;
+    };
+    // sphere i's listed pairs: those touching go to the batch with what the law needs
     auto pairs_of = [&](std::int64_t i) {
-      // sphere i's and its body's values, once (the stores below could alias them)
-      const std::int32_t bi = s.sphere_body[i];
-      const Vec3 pos_i = s.sphere_position[i], x_bi = s.position[bi], v_bi = s.velocity[bi], w_bi = s.angular_velocity[bi];
-      const double ri = s.sphere_radius[i], mi = s.body_mass[bi], ii = s.body_inertia_min[bi];
-      const bool alive_i = s.alive[bi];
-      const int material_i = s.sphere_material[i];
-      Vec3 f_i = Vec3::Zero(), t_i = Vec3::Zero();
-      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
-        const std::int32_t j = nl.partner[p];
-        const std::int32_t bj = s.sphere_body[j];
-        const Vec3 pos_j = s.sphere_position[j];
+      const std::int32_t bi = body[i];
+      const Vec3 pos_i = pos[i], x_bi = x[bi], v_bi = v[bi], w_bi = w[bi];
+      const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
+      const double ri = radius[i], mi = mass[bi], ii = inertia[bi];
+      const bool alive_i = alive[bi];
+      const PairLaw* const laws_i = laws + std::size_t(material[i]) * n_materials;
+      sphere_force[i].setZero();
+      sphere_torque[i].setZero();
+      for (std::int32_t p = start[i], end = start[i + 1]; p < end; ++p) {
+        const std::int32_t j = partner[p];
+        const Vec3 pos_j = pos[j];
         const Vec3 d = pos_i - pos_j;
-        const double rj = s.sphere_radius[j];
+        const double rj = radius[j];
         const double reach = ri + rj, d2 = d.squaredNorm();
-        if (d2 >= reach * reach || !alive_i || !s.alive[bj]) {
+        const std::int32_t bj = body[j];
+        if (d2 >= reach * reach || !alive_i || !alive[bj]) {
           // not touching: only a contact that just ended needs its memory cleared
-          if (nl.touching[p]) {
-            nl.touching[p] = 0;
-            nl.history[p] = ContactHistory{};
+          if (touching[p]) {
+            touching[p] = 0;
+            history[p] = ContactHistory{};
           }
           continue;
         }
-        const double dist = std::sqrt(d2);
-        const double overlap = reach - dist;
         ++my_contacts;
-        nl.touching[p] = 1;
-        note_overlap(overlap, std::min(ri, rj), i);
-        const double mj = s.body_mass[bj];
-        const PairLaw& law = model.law(material_i, s.sphere_material[j]);
-        ContactInput in;
-        in.normal = d * (1 / dist);
-        in.overlap = overlap;
-        // r* = ri rj / (ri + rj) and m* = mi mj / (mi + mj) from one division
-        const double q = 1 / (reach * (mi + mj));
-        in.r_star = ri * rj * (mi + mj) * q;
-        in.m_star = mi * mj * reach * q;
-        const Vec3 contact = pos_i - in.normal * (ri - overlap / 2);
-        const Vec3 w_bj = s.angular_velocity[bj];
-        in.v_rel = v_bi + w_bi.cross(contact - x_bi) - s.velocity[bj] - w_bj.cross(contact - s.position[bj]);
-        in.w_rel = w_bi - w_bj;
-        if (law.rolling_model == RollingModel::Cdt) {
-          const double ij = s.body_inertia_min[bj];
-          in.i_cap = ii * ij / (ii + ij);
-        } else if (law.rolling_model == RollingModel::Epsd) {
-          const double ij = s.body_inertia_min[bj];
-          const double a = ii + mi * ri * ri, b = ij + mj * rj * rj;
-          in.i_roll = a * b / (a + b);
-        }
-        in.dt = dt;
-        in.inv_dt = inv_dt;
-        const auto out = hertz_mindlin(law, in, nl.history[p]);
-        // torques about the spheres' own centres; the body sum adds the lever arms
-        f_i += out.force;
-        t_i += (contact - pos_i).cross(out.force) + out.rolling_torque;
-        const Vec3 torque_j = (contact - pos_j).cross(-out.force) - out.rolling_torque;
-        if (boundary[j]) {
-          nl.force[p] = out.force;
-          nl.torque_j[p] = torque_j;
-        } else {
-          nl.partner_force[j] -= out.force;
-          nl.partner_torque[j] += torque_j;
-        }
+        touching[p] = 1;
+        if (batch.n == ContactBatch::kSize) flush();
+        const int k = batch.n++;
+        batch.pair[k] = p, batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = j;
+        batch.dx[k] = d.x(), batch.dy[k] = d.y(), batch.dz[k] = d.z();
+        batch.ri[k] = ri, batch.rj[k] = rj, batch.mi[k] = mi, batch.mj[k] = mass[bj];
+        batch.ii[k] = ii, batch.ij[k] = inertia[bj];
+        const Vec3 dv = v_bi - v[bj], w_bj = w[bj], lever_j = pos_j - x[bj];
+        batch.dvx[k] = dv.x(), batch.dvy[k] = dv.y(), batch.dvz[k] = dv.z();
+        batch.wix[k] = w_bi.x(), batch.wiy[k] = w_bi.y(), batch.wiz[k] = w_bi.z();
+        batch.wjx[k] = w_bj.x(), batch.wjy[k] = w_bj.y(), batch.wjz[k] = w_bj.z();
+        batch.lix[k] = lever_i.x(), batch.liy[k] = lever_i.y(), batch.liz[k] = lever_i.z();
+        batch.ljx[k] = lever_j.x(), batch.ljy[k] = lever_j.y(), batch.ljz[k] = lever_j.z();
+        const LaneLaw law = lane_law(laws_i[material[j]]);
+        batch.e_star[k] = law.e_star, batch.g_star[k] = law.g_star, batch.damping[k] = law.damping;
+        batch.tangential_damping_ratio[k] = law.tangential_damping_ratio;
+        batch.sliding_friction[k] = law.sliding_friction, batch.rolling_friction[k] = law.rolling_friction;
+        batch.rolling_damping[k] = law.rolling_damping, batch.law_epsd[k] = law.epsd;
+        const ContactHistory& h = history[p];
+        batch.tx[k] = h.tangential.x(), batch.ty[k] = h.tangential.y(), batch.tz[k] = h.tangential.z();
+        batch.rx[k] = h.rolling.x(), batch.ry[k] = h.rolling.y(), batch.rz[k] = h.rolling.z();
+        batch.epsd = batch.epsd || law.epsd != 0;
       }
-      s.sphere_force[i] = f_i;
-      s.sphere_torque[i] = t_i;
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
     // (a boundary sphere sums its slots from zero in pair order, as the pair loop sums an
@@ -294,6 +332,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     ShareClock clock(s, nt);
     for_my_shares(s, nt, [&](const WorkShare& w) {
       for (std::int64_t i = w.sphere_begin; i < w.sphere_end; ++i) pairs_of(i);
+      flush();
       finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
     });
     clock.pause();
@@ -342,13 +381,13 @@ StepDiagnostics step(const Model& model, State& s) {
       for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
         if (!s.alive[b]) continue;
         const Shape& sh = model.shapes[s.body_shape[b]];
-        s.velocity[b] += (s.force[b] / sh.mass + model.gravity) * half;
+        s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
         s.angular_momentum[b] += s.torque[b] * half;
         s.position[b] += s.velocity[b] * dt;
         if (sh.isotropic) {
           // ω is constant during the drift of a body with equal moments: one exact rotation
-          const Vec3 w = s.angular_momentum[b] / sh.inertia.x();
-          s.orientation[b] = (rotation_by(w * dt) * s.orientation[b]).normalized();
+          const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
+          s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
           s.angular_velocity[b] = w;
         }
         const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
@@ -359,9 +398,9 @@ StepDiagnostics step(const Model& model, State& s) {
           if (sh.isotropic) {
             r = s.orientation[b].toRotationMatrix();
           } else {
-            const Vec3 body_l = free_rotor(sh.inertia, s.angular_momentum[b], s.orientation[b], dt);
+            const Vec3 body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);
             r = s.orientation[b].toRotationMatrix();
-            s.angular_velocity[b] = r * body_l.cwiseQuotient(sh.inertia);
+            s.angular_velocity[b] = r * body_l.cwiseProduct(sh.inv_inertia);
           }
           for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
         }

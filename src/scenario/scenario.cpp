@@ -274,6 +274,8 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     shape.volume = props.volume;
     shape.mass = props.volume * rho;
     shape.inertia = props.principal_inertia * rho;
+    shape.inv_mass = 1 / shape.mass;
+    shape.inv_inertia = shape.inertia.cwiseInverse();
     for (const auto& sp : principal) {
       shape.offsets.push_back(sp.centre);
       shape.radii.push_back(sp.radius);

@@ -12,43 +12,38 @@ template <bool kEpsd>
 [[gnu::always_inline]] inline void evaluate(ContactBatch& b, double dt) {
   const double inv_dt = 1 / dt;
   const int n = b.n;
+  const LaneLaw* const laws = b.laws.data();
 #pragma GCC ivdep
   for (int k = 0; k < n; ++k) {
     const Lane3 d{b.dx[k], b.dy[k], b.dz[k]};
     const double ri = b.ri[k], rj = b.rj[k], mi = b.mi[k], mj = b.mj[k], ii = b.ii[k], ij = b.ij[k];
+    const bool wall = b.wall[k] != 0;
     const double dist = std::sqrt(dot(d, d));
-    const double reach = ri + rj, overlap = reach - dist;
+    const double reach = ri + rj, overlap = wall ? b.wall_overlap[k] : reach - dist;
     LaneInput in;
     in.normal = scaled(1 / dist, d);
     in.overlap = overlap;
     // r* = ri rj / (ri + rj) and m* = mi mj / (mi + mj) from one division
     const double q = 1 / (reach * (mi + mj));
-    in.r_star = ri * rj * (mi + mj) * q;
-    in.m_star = mi * mj * reach * q;
+    in.r_star = wall ? ri : ri * rj * (mi + mj) * q;
+    in.m_star = wall ? mi : mi * mj * reach * q;
     // the contact point sits a_i inside sphere i along -n and a_j inside j along +n
     const double a_i = ri - overlap / 2, a_j = rj - overlap / 2;
     const Lane3 arm_i = axpy(-a_i, in.normal, {b.lix[k], b.liy[k], b.liz[k]});
     const Lane3 arm_j = axpy(a_j, in.normal, {b.ljx[k], b.ljy[k], b.ljz[k]});
-    const Lane3 wi{b.wix[k], b.wiy[k], b.wiz[k]}, wj{b.wjx[k], b.wjy[k], b.wjz[k]};
+    const Lane3 wi{b.wix[k], b.wiy[k], b.wiz[k]};
+    const Lane3 wj = pick(wall, Lane3{}, {b.wjx[k], b.wjy[k], b.wjz[k]});
     const Lane3 spin_i = cross(wi, arm_i), spin_j = cross(wj, arm_j);
     in.v_rel = {b.dvx[k] + spin_i.x - spin_j.x, b.dvy[k] + spin_i.y - spin_j.y, b.dvz[k] + spin_i.z - spin_j.z};
     in.w_rel = {wi.x - wj.x, wi.y - wj.y, wi.z - wj.z};
-    in.i_cap = ii * ij / (ii + ij);
+    in.i_cap = wall ? ii : ii * ij / (ii + ij);
     if constexpr (kEpsd) {
       const double a = ii + mi * ri * ri, c = ij + mj * rj * rj;
-      in.i_roll = a * c / (a + c);
+      in.i_roll = wall ? a : a * c / (a + c);
     }
     in.dt = dt;
     in.inv_dt = inv_dt;
-    LaneLaw law;
-    law.e_star = b.e_star[k];
-    law.g_star = b.g_star[k];
-    law.damping = b.damping[k];
-    law.tangential_damping_ratio = b.tangential_damping_ratio[k];
-    law.sliding_friction = b.sliding_friction[k];
-    law.rolling_friction = b.rolling_friction[k];
-    law.rolling_damping = b.rolling_damping[k];
-    law.epsd = b.law_epsd[k];
+    const LaneLaw& law = laws[b.law[k]];
     Lane3 t{b.tx[k], b.ty[k], b.tz[k]}, r{b.rx[k], b.ry[k], b.rz[k]};
     const LaneOutput out = hertz_mindlin_lane<kEpsd>(law, in, t, r);
     // torques about the spheres' own centres (the body sum adds the lever arms): the arms

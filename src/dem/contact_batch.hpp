@@ -1,18 +1,31 @@
-// Sphere–sphere contacts in columns, a batch at a time: the pair loop (step.cpp) finds the
-// touching pairs and copies what the law needs into a batch; evaluate_contacts runs the force
-// law over the whole batch in SIMD lanes; the pair loop then adds the results to the spheres
-// in the batch's order (pair order, so sums are the same however the batches fall).
+// Contacts in columns, a batch at a time: the pair loop (step.cpp) finds the touching sphere
+// pairs, and the wall loop the spheres touching walls, and copies what the law needs into a
+// batch; evaluate_contacts runs the force law over the whole batch in SIMD lanes; the loops
+// then add the results to the spheres in the batch's order (pair order, then wall order, so
+// the sums are the same however the batches fall).
+//
+// A wall lane is a contact with an immobile partner of infinite radius and mass: its normal
+// and overlap come from the wall's geometry, r* = R_i, m* = m_i, and the partner's columns
+// (rj, mj, ij, wj, lj) are not used.
 #pragma once
 #include <cstdint>
+#include <vector>
+
+#include "dem/contact_lane.hpp"
 
 namespace dem {
 
 struct ContactBatch {
   static constexpr int kSize = 64;
   int n = 0;
-  bool epsd = false;  // some contact in the batch has an epsd rolling law
-  // who: the pair and its spheres (the pair loop's bookkeeping; the kernel reads none of it)
+  // the laws (PairLaw::lane for each pair of materials, as Model::law indexes them) and
+  // whether any is epsd (the rolling-spring columns are then read and written)
+  std::vector<LaneLaw> laws;
+  bool epsd = false;
+  // who: the pair and its spheres, or for a wall lane -1 - its wall history slot and -1
+  // (the loops' bookkeeping; the kernel reads none of it)
   std::int32_t pair[kSize], sphere_i[kSize], sphere_j[kSize];
+  std::int32_t law[kSize];  // index into laws
   // in: centre i minus centre j, radii, body masses and smallest moments of inertia, body
   // velocity i minus j, body angular velocities, each sphere's centre from its body's
   alignas(64) double dx[kSize], dy[kSize], dz[kSize];
@@ -20,9 +33,8 @@ struct ContactBatch {
   alignas(64) double dvx[kSize], dvy[kSize], dvz[kSize];
   alignas(64) double wix[kSize], wiy[kSize], wiz[kSize], wjx[kSize], wjy[kSize], wjz[kSize];
   alignas(64) double lix[kSize], liy[kSize], liz[kSize], ljx[kSize], ljy[kSize], ljz[kSize];
-  // in: the pair's law (LaneLaw's fields)
-  alignas(64) double e_star[kSize], g_star[kSize], damping[kSize], tangential_damping_ratio[kSize];
-  alignas(64) double sliding_friction[kSize], rolling_friction[kSize], rolling_damping[kSize], law_epsd[kSize];
+  // in: 1 for a wall lane, whose d is the unit normal and whose overlap is given
+  alignas(64) double wall[kSize], wall_overlap[kSize];
   // in and out: the tangential spring and the epsd rolling spring
   alignas(64) double tx[kSize], ty[kSize], tz[kSize], rx[kSize], ry[kSize], rz[kSize];
   // out: force on i at the contact, torques on i and on j about their own centres, overlap

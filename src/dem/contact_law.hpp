@@ -37,23 +37,6 @@ struct ContactOutput {
   double normal_force = 0;
 };
 
-// The lane form of a pair's law (contact_lane.hpp): no rolling resistance is a zero
-// rolling friction.
-[[gnu::always_inline]] inline LaneLaw lane_law(const PairLaw& law) {
-  constexpr double k_damp = 1.8257418583505538;  // 2 sqrt(5/6)
-  const bool rolling = law.rolling_model != RollingModel::None && law.rolling_friction > 0;
-  LaneLaw l;
-  l.e_star = law.e_star;
-  l.g_star = law.g_star;
-  l.damping = -k_damp * law.beta;
-  l.tangential_damping_ratio = law.tangential_damping_ratio;
-  l.sliding_friction = law.sliding_friction;
-  l.rolling_friction = rolling ? law.rolling_friction : 0.0;
-  l.rolling_damping = law.rolling_damping;
-  l.epsd = rolling && law.rolling_model == RollingModel::Epsd ? 1.0 : 0.0;
-  return l;
-}
-
 [[gnu::always_inline]] inline Lane3 lane(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 [[gnu::always_inline]] inline Vec3 vec(const Lane3& v) { return {v.x, v.y, v.z}; }
 
@@ -72,7 +55,8 @@ struct ContactOutput {
   li.dt = in.dt;
   li.inv_dt = in.inv_dt;
   Lane3 tangential = lane(h.tangential), rolling = lane(h.rolling);
-  const LaneOutput lo = hertz_mindlin_lane<true>(lane_law(law), li, tangential, rolling);
+  const LaneOutput lo = law.lane.epsd != 0 ? hertz_mindlin_lane<true>(law.lane, li, tangential, rolling)
+                                           : hertz_mindlin_lane<false>(law.lane, li, tangential, rolling);
   h.tangential = vec(tangential);
   h.rolling = vec(rolling);
   return {vec(lo.force), vec(lo.rolling_torque), lo.normal_force};

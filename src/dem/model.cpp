@@ -24,6 +24,17 @@ void convert_pair_law(PairLaw& law, const Material& a, const Material& b) {
   const double le = std::log(law.restitution);
   law.beta = le / std::sqrt(le * le + M_PI * M_PI);
   law.tangential_damping_ratio = std::sqrt(4 * law.g_star / law.e_star);
+  // the lane form: no rolling resistance is a zero rolling friction
+  constexpr double k_damp = 1.8257418583505538;  // 2 sqrt(5/6)
+  const bool rolling = law.rolling_model != RollingModel::None && law.rolling_friction > 0;
+  law.lane.e_star = law.e_star;
+  law.lane.g_star = law.g_star;
+  law.lane.damping = -k_damp * law.beta;
+  law.lane.tangential_damping_ratio = law.tangential_damping_ratio;
+  law.lane.sliding_friction = law.sliding_friction;
+  law.lane.rolling_friction = rolling ? law.rolling_friction : 0.0;
+  law.lane.rolling_damping = law.rolling_damping;
+  law.lane.epsd = rolling && law.rolling_model == RollingModel::Epsd ? 1.0 : 0.0;
 }
 
 }  // namespace dem

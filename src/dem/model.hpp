@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "dem/contact_lane.hpp"
+
 namespace dem {
 
 using Vec3 = Eigen::Vector3d;
@@ -35,6 +37,7 @@ struct PairLaw {
   double g_star = 0;             // 1/G* = 2(2-ν_i)(1+ν_i)/E_i + 2(2-ν_j)(1+ν_j)/E_j
   double beta = 0;               // ln e / sqrt(ln² e + π²)
   double tangential_damping_ratio = 0;  // sqrt(S_t / S_n) = sqrt(4 G* / E*)
+  LaneLaw lane;                  // all of the above as the force law reads it (contact_lane.hpp)
 };
 
 // A rigid body shape: spheres in the principal frame (centre of mass at the origin).
@@ -50,6 +53,7 @@ struct Shape {
   Vec3 inv_inertia = Vec3::Zero();
   double bounding_radius = 0; // from the centre of mass to the farthest sphere surface
   bool isotropic = false;     // equal principal moments (a sphere): rotation needs no splitting
+  bool ball = false;          // one sphere at the centre of mass (the step's fast path)
   Quat written_frame = Quat::Identity();  // principal frame -> the frame the spheres were written in
   Vec3 written_com = Vec3::Zero();        // centre of mass in the written frame
 };
@@ -167,7 +171,8 @@ struct Model {
 
 // Rayleigh time of a sphere: π R sqrt(ρ/G) / (0.1631 ν + 0.8766).
 double rayleigh_time(double radius, const Material& m);
-// Fills e_star, g_star, beta of a law from its two materials.
+// Fills e_star, g_star, beta, the damping ratio and the lane form of a law from its two
+// materials (the law's own restitution, friction and rolling model set first).
 void convert_pair_law(PairLaw& law, const Material& a, const Material& b);
 
 }  // namespace dem

@@ -1,5 +1,6 @@
 #include "dem/step.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <omp.h>
 #include <sstream>
@@ -43,6 +44,37 @@ struct HalfAngle {
 [[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
   const HalfAngle h = half_angle(v.squaredNorm());
   return Quat(h.c, h.k * v.x(), h.k * v.y(), h.k * v.z());
+}
+
+// Drift of a body that is one sphere at its centre (most bodies of a sphere run): the half
+// kick, the move, and the exact rotation by the then constant ω, on local copies written
+// out per component (the general path's Eigen temporaries cost twice the instructions).
+[[gnu::always_inline]] inline void drift_ball(State& s, std::int64_t b, const Shape& sh, const Vec3& gravity, double dt,
+                                              double half) {
+  const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
+  const Vec3 f = s.force[b], t = s.torque[b];
+  Vec3 v = s.velocity[b], x = s.position[b], l = s.angular_momentum[b];
+  v = v + (f * inv_m + gravity) * half;
+  l = l + t * half;
+  x = x + v * dt;
+  const Vec3 w = l * inv_i;
+  s.velocity[b] = v;
+  s.position[b] = x;
+  s.angular_momentum[b] = l;
+  s.angular_velocity[b] = w;
+  s.sphere_position[s.first_sphere[b]] = x;
+  // q ← unit(r q), r = (c, k ω dt) the rotation by ω dt
+  const double rx = w.x() * dt, ry = w.y() * dt, rz = w.z() * dt;
+  const HalfAngle h = half_angle(rx * rx + ry * ry + rz * rz);
+  const double c = h.c, ux = h.k * rx, uy = h.k * ry, uz = h.k * rz;
+  Quat& q = s.orientation[b];
+  const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
+  const double nw = c * qw - (ux * qx + uy * qy + uz * qz);
+  const double nx = c * qx + qw * ux + (uy * qz - uz * qy);
+  const double ny = c * qy + qw * uy + (uz * qx - ux * qz);
+  const double nz = c * qz + qw * uz + (ux * qy - uy * qx);
+  const double k = 1.5 - 0.5 * (nw * nw + nx * nx + ny * ny + nz * nz);
+  q = Quat(k * nw, k * nx, k * ny, k * nz);
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -142,6 +174,24 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   const int nt = threads_for(s);
   ensure_shares(s, nt);
   if (nl.batches.size() < std::size_t(nt)) nl.batches.resize(std::size_t(nt));
+  // what the batches need copied per lane: the law only if there are several, the spheres'
+  // offsets from their bodies' centres only if some body is not a single centred sphere
+  // (columns not copied hold the one law's index, 0, and zero offsets)
+  const bool one_law = model.pair_laws.size() == 1;
+  const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(),
+                                  [](const Shape& sh) { return sh.offsets.size() != 1 || !sh.offsets[0].isZero(); });
+  for (int t = 0; t < nt; ++t) {
+    ContactBatch& b = nl.batches[std::size_t(t)];
+    b.laws.resize(model.pair_laws.size());
+    b.epsd = false;
+    for (std::size_t l = 0; l < model.pair_laws.size(); ++l) {
+      b.laws[l] = model.pair_laws[l].lane;
+      b.epsd = b.epsd || b.laws[l].epsd != 0;
+    }
+    if (one_law) std::fill(std::begin(b.law), std::end(b.law), 0);
+    if (!levers)
+      for (double* c : {b.lix, b.liy, b.liz, b.ljx, b.ljy, b.ljz}) std::fill(c, c + ContactBatch::kSize, 0.0);
+  }
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, results kept per pair), then per sphere the gather of its
   // pairs in a fixed order and its walls, then per body the sum and the kick. The interior
@@ -174,28 +224,30 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
     Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
     const char* const boundary = nl.boundary.data();
-    const PairLaw* const laws = model.pair_laws.data();
     const std::size_t n_materials = model.materials.size();
     Vec3* const sphere_force = s.sphere_force.data();
     Vec3* const sphere_torque = s.sphere_torque.data();
+    ContactHistory* const wall_history = nl.wall_history.data();
     ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
     batch.n = 0;
-    batch.epsd = false;
-    // the batch's law, then its results added in batch order (= pair order): sphere i's
-    // from zero, an interior partner's straight into its sums, a boundary partner's to the
-    // pair's slots for its gather
+    // the batch takes pairs or walls (one kind at a time; flushed in between)
+    auto lanes_for = [&](bool walls) { std::fill(std::begin(batch.wall), std::end(batch.wall), walls ? 1.0 : 0.0); };
+    // the batch's law, then its results added in batch order: sphere i's from zero (pairs)
+    // or onto its sum (walls), an interior partner's straight into its sums, a boundary
+    // partner's to the pair's slots for its gather
     auto flush = [&] {
       evaluate_contacts(batch, dt);
       for (int k = 0; k < batch.n; ++k) {
         const std::int32_t p = batch.pair[k], i = batch.sphere_i[k], j = batch.sphere_j[k];
         const Vec3 f(batch.fx[k], batch.fy[k], batch.fz[k]);
-        const Vec3 t_j(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
-        ContactHistory& h = history[p];
+        ContactHistory& h = p >= 0 ? history[p] : wall_history[-1 - p];
         h.tangential = Vec3(batch.tx[k], batch.ty[k], batch.tz[k]);
         if (batch.epsd) h.rolling = Vec3(batch.rx[k], batch.ry[k], batch.rz[k]);
         sphere_force[i] += f;
         sphere_torque[i] += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
         note_overlap(batch.overlap[k], std::min(batch.ri[k], batch.rj[k]), i);
+        if (j < 0) continue;  // a wall
+        const Vec3 t_j(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
         if (boundary[j]) {
           slot_force[p] = f;
           slot_torque[p] = t_j;
@@ -205,7 +257,14 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         }
       }
       batch.n = 0;
-      batch.epsd = false;
+    };
+    // a new lane in the batch (flushed first when full) and the history it starts from
+    auto next_lane = [&](const ContactHistory& h) {
+      if (batch.n == ContactBatch::kSize) flush();
+      const int k = batch.n++;
+      batch.tx[k] = h.tangential.x(), batch.ty[k] = h.tangential.y(), batch.tz[k] = h.tangential.z();
+      if (batch.epsd) batch.rx[k] = h.rolling.x(), batch.ry[k] = h.rolling.y(), batch.rz[k] = h.rolling.z();
+      return k;
     };
     // sphere i's listed pairs: those touching go to the batch with what the law needs
     auto pairs_of = [&](std::int64_t i) {
@@ -214,7 +273,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
       const double ri = radius[i], mi = mass[bi], ii = inertia[bi];
       const bool alive_i = alive[bi];
-      const PairLaw* const laws_i = laws + std::size_t(material[i]) * n_materials;
+      const std::int32_t law_i = material[i] * std::int32_t(n_materials);
       sphere_force[i].setZero();
       sphere_torque[i].setZero();
       for (std::int32_t p = start[i], end = start[i + 1]; p < end; ++p) {
@@ -234,27 +293,21 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         }
         ++my_contacts;
         touching[p] = 1;
-        if (batch.n == ContactBatch::kSize) flush();
-        const int k = batch.n++;
+        const int k = next_lane(history[p]);
         batch.pair[k] = p, batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = j;
+        if (!one_law) batch.law[k] = law_i + material[j];
         batch.dx[k] = d.x(), batch.dy[k] = d.y(), batch.dz[k] = d.z();
         batch.ri[k] = ri, batch.rj[k] = rj, batch.mi[k] = mi, batch.mj[k] = mass[bj];
         batch.ii[k] = ii, batch.ij[k] = inertia[bj];
-        const Vec3 dv = v_bi - v[bj], w_bj = w[bj], lever_j = pos_j - x[bj];
+        const Vec3 dv = v_bi - v[bj], w_bj = w[bj];
         batch.dvx[k] = dv.x(), batch.dvy[k] = dv.y(), batch.dvz[k] = dv.z();
         batch.wix[k] = w_bi.x(), batch.wiy[k] = w_bi.y(), batch.wiz[k] = w_bi.z();
         batch.wjx[k] = w_bj.x(), batch.wjy[k] = w_bj.y(), batch.wjz[k] = w_bj.z();
-        batch.lix[k] = lever_i.x(), batch.liy[k] = lever_i.y(), batch.liz[k] = lever_i.z();
-        batch.ljx[k] = lever_j.x(), batch.ljy[k] = lever_j.y(), batch.ljz[k] = lever_j.z();
-        const LaneLaw law = lane_law(laws_i[material[j]]);
-        batch.e_star[k] = law.e_star, batch.g_star[k] = law.g_star, batch.damping[k] = law.damping;
-        batch.tangential_damping_ratio[k] = law.tangential_damping_ratio;
-        batch.sliding_friction[k] = law.sliding_friction, batch.rolling_friction[k] = law.rolling_friction;
-        batch.rolling_damping[k] = law.rolling_damping, batch.law_epsd[k] = law.epsd;
-        const ContactHistory& h = history[p];
-        batch.tx[k] = h.tangential.x(), batch.ty[k] = h.tangential.y(), batch.tz[k] = h.tangential.z();
-        batch.rx[k] = h.rolling.x(), batch.ry[k] = h.rolling.y(), batch.rz[k] = h.rolling.z();
-        batch.epsd = batch.epsd || law.epsd != 0;
+        if (levers) {
+          const Vec3 lever_j = pos_j - x[bj];
+          batch.lix[k] = lever_i.x(), batch.liy[k] = lever_i.y(), batch.liz[k] = lever_i.z();
+          batch.ljx[k] = lever_j.x(), batch.ljy[k] = lever_j.y(), batch.ljz[k] = lever_j.z();
+        }
       }
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
@@ -275,12 +328,17 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       }
       Vec3 f = s.sphere_force[i] + fp, t = s.sphere_torque[i] + tp;
       const std::int32_t b = s.sphere_body[i];
+      if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
+      s.sphere_force[i] = f;
+      s.sphere_torque[i] = t;
+      // the walls touching it go to the batch, whose flush adds them in wall order
       if (s.alive[b] && n_walls) {
         const double r = s.sphere_radius[i];
         const std::uint64_t mask = nl.wall_mask[i];
         for (std::size_t w = 0; w < n_walls; ++w) {
           if (w < 64 && !(mask >> w & 1)) continue;  // out of reach until the next build
-          ContactHistory& h = nl.wall_history[std::size_t(i) * n_walls + w];
+          const std::size_t slot = std::size_t(i) * n_walls + w;
+          ContactHistory& h = wall_history[slot];
           Vec3 normal;
           double overlap;
           int material;
@@ -302,13 +360,23 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
             continue;
           }
           ++my_contacts;
-          note_overlap(overlap, r, i);
-          add_wall_contact(model, s, i, normal, overlap, material, h, f, t);
+          const int k = next_lane(h);
+          batch.pair[k] = -1 - std::int32_t(slot), batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = -1;
+          if (!one_law) batch.law[k] = std::int32_t(s.sphere_material[i] * n_materials + material);
+          batch.wall_overlap[k] = overlap;
+          batch.dx[k] = normal.x(), batch.dy[k] = normal.y(), batch.dz[k] = normal.z();
+          const double m = s.body_mass[b], inertia_b = s.body_inertia_min[b];
+          batch.ri[k] = batch.rj[k] = r, batch.mi[k] = batch.mj[k] = m, batch.ii[k] = batch.ij[k] = inertia_b;
+          const Vec3& v_b = s.velocity[b];
+          const Vec3& w_b = s.angular_velocity[b];
+          batch.dvx[k] = v_b.x(), batch.dvy[k] = v_b.y(), batch.dvz[k] = v_b.z();
+          batch.wix[k] = w_b.x(), batch.wiy[k] = w_b.y(), batch.wiz[k] = w_b.z();
+          if (levers) {
+            const Vec3 lever = s.sphere_position[i] - s.position[b];
+            batch.lix[k] = lever.x(), batch.liy[k] = lever.y(), batch.liz[k] = lever.z();
+          }
         }
       }
-      if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
-      s.sphere_force[i] = f;
-      s.sphere_torque[i] = t;
     };
     // body b: its spheres' forces summed, torque about the centre of mass, then the kick
     auto finish_body = [&](std::int64_t b) {
@@ -326,11 +394,14 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       }
     };
     auto finish = [&](std::int64_t sphere_begin, std::int64_t sphere_end, std::int64_t body_begin, std::int64_t body_end) {
+      lanes_for(true);
       for (std::int64_t i = sphere_begin; i < sphere_end; ++i) gather_and_walls(i);
+      flush();
       for (std::int64_t b = body_begin; b < body_end; ++b) finish_body(b);
     };
     ShareClock clock(s, nt);
     for_my_shares(s, nt, [&](const WorkShare& w) {
+      lanes_for(false);
       for (std::int64_t i = w.sphere_begin; i < w.sphere_end; ++i) pairs_of(i);
       flush();
       finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
@@ -381,21 +452,19 @@ StepDiagnostics step(const Model& model, State& s) {
       for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
         if (!s.alive[b]) continue;
         const Shape& sh = model.shapes[s.body_shape[b]];
-        s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
-        s.angular_momentum[b] += s.torque[b] * half;
-        s.position[b] += s.velocity[b] * dt;
-        if (sh.isotropic) {
-          // ω is constant during the drift of a body with equal moments: one exact rotation
-          const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
-          s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
-          s.angular_velocity[b] = w;
-        }
         const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
-        if (sh.isotropic && last - first == 1 && sh.offsets[0].isZero()) {
-          s.sphere_position[first] = s.position[b];
+        if (sh.ball) {
+          drift_ball(s, b, sh, model.gravity, dt, half);
         } else {
+          s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
+          s.angular_momentum[b] += s.torque[b] * half;
+          s.position[b] += s.velocity[b] * dt;
           Eigen::Matrix3d r;
           if (sh.isotropic) {
+            // ω is constant during the drift of a body with equal moments: one exact rotation
+            const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
+            s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
+            s.angular_velocity[b] = w;
             r = s.orientation[b].toRotationMatrix();
           } else {
             const Vec3 body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);

@@ -282,6 +282,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       shape.bounding_radius = std::max(shape.bounding_radius, sp.centre.norm() + sp.radius);
     }
     shape.isotropic = shape.inertia.maxCoeff() - shape.inertia.minCoeff() <= 1e-12 * shape.inertia.maxCoeff();
+    shape.ball = shape.isotropic && shape.offsets.size() == 1 && shape.offsets[0].isZero();
     shape.written_frame = dem::Quat(props.axes);
     shape.written_com = props.centre_of_mass;
     shapes[shape.name] = int(m.shapes.size());

@@ -338,6 +338,9 @@ void ensure_shares(State& s, int threads) {
   // the boundary of share t: up to the last of its spheres that a sphere of an earlier share
   // lists as a partner (partners j > i, so only later shares have a boundary)
   nl.share_inner_body.assign(nl.share_body.begin(), nl.share_body.end() - 1);
+  // the first sphere of each share with a partner in a later one (none: the share's end)
+  nl.share_cross_sphere.resize(std::size_t(threads));
+  for (int t = 0; t < threads; ++t) nl.share_cross_sphere[t] = s.first_sphere[nl.share_body[t + 1]];
   if (listed) {
     std::vector<std::int32_t> last_partner(std::size_t(threads), -1);
     int owner = 0;
@@ -350,6 +353,7 @@ void ensure_shares(State& s, int threads) {
           if (bj < nl.share_body[owner + 1]) continue;  // own share
           const int t = int(std::upper_bound(nl.share_body.begin(), nl.share_body.end() - 1, bj) - nl.share_body.begin()) - 1;
           last_partner[t] = std::max(last_partner[t], bj);
+          nl.share_cross_sphere[owner] = std::min(nl.share_cross_sphere[owner], i);
         }
     }
     for (int t = 1; t < threads; ++t)
@@ -367,12 +371,14 @@ void ensure_shares(State& s, int threads) {
 WorkShare share_of(const State& s, int t, int threads) {
   const auto& shares = s.neighbours.share_body;
   WorkShare w;
+  w.index = t;
   w.body_begin = shares[t];
   w.body_end = t + 1 == threads ? std::int64_t(s.n_bodies()) : shares[t + 1];
   w.inner_body = std::min<std::int64_t>(s.neighbours.share_inner_body[t], w.body_end);
   w.sphere_begin = s.first_sphere[w.body_begin];
   w.inner_sphere = s.first_sphere[w.inner_body];
   w.sphere_end = s.first_sphere[w.body_end];
+  w.cross_sphere = std::clamp<std::int64_t>(s.neighbours.share_cross_sphere[t], w.sphere_begin, w.sphere_end);
   return w;
 }
 

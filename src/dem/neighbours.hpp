@@ -20,9 +20,14 @@ void rebuild_neighbours(const Model& model, State& state);
 // Bodies [inner_body, body_end) of a share are its interior: no sphere of an earlier share
 // has one of theirs as a list partner, so their forces are complete once this thread's own
 // pairs are; only the boundary bodies [body_begin, inner_body) wait for the other threads.
+// Spheres [cross_sphere, sphere_end) include every sphere with a partner in a later share:
+// the pair loop runs backwards from the end, so those pairs are done first and the later
+// shares' boundaries rarely wait.
 struct WorkShare {
+  int index = 0;
   std::int64_t body_begin = 0, inner_body = 0, body_end = 0;
   std::int64_t sphere_begin = 0, inner_sphere = 0, sphere_end = 0;
+  std::int64_t cross_sphere = 0;
 };
 // Recomputes the shares for this many threads if the list was rebuilt or the count changed.
 // The modelled cost (pairs listed and touching, walls in reach) is corrected by the time each

@@ -92,7 +92,7 @@ std::size_t state_bytes(const State& s) {
   add(l.gather), add(l.wall_history), add(l.wall_mask), add(l.position_at_build), add(l.mesh_start), add(l.mesh_candidate);
   add(l.mesh_slot_key), add(l.mesh_slot_history), add(l.tri_cell_start), add(l.tri_cell_item), add(l.cell_start);
   add(l.cell_sphere), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history);
-  add(l.next_touching), add(l.old_sphere), add(l.share_body), add(l.share_inner_body), add(l.share_fraction);
+  add(l.next_touching), add(l.old_sphere), add(l.share_body), add(l.share_inner_body), add(l.share_cross_sphere), add(l.share_crossed), add(l.share_fraction);
   add(l.share_seconds), add(l.partner_force), add(l.partner_torque), add(l.boundary), add(l.batches);
   return n;
 }

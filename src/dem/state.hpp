@@ -63,7 +63,11 @@ struct NeighbourList {
   // is a partner of a sphere in an earlier share (its forces need nothing from another
   // thread); recomputed after each build, when the thread count changes and when the
   // threads' measured times drift apart
-  std::vector<std::int32_t> share_body, share_inner_body;
+  std::vector<std::int32_t> share_body, share_inner_body, share_cross_sphere;
+  // per share, the number of the force evaluation whose pairs with later shares it has
+  // finished (step.cpp: a later share's boundary waits for it; atomic access)
+  std::vector<std::int64_t> share_crossed;
+  std::int64_t evaluations = 0;
   std::int64_t shares_at_build = -1;
   // the fraction of the modelled cost each share was given, and the seconds each thread has
   // spent working on its share since: the next partition moves work towards the faster ones

@@ -174,6 +174,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   const int nt = threads_for(s);
   ensure_shares(s, nt);
   if (nl.batches.size() < std::size_t(nt)) nl.batches.resize(std::size_t(nt));
+  nl.share_crossed.resize(std::size_t(nt), -1);
+  const std::int64_t evaluation = ++nl.evaluations;
   // what the batches need copied per lane: the law only if there are several, the spheres'
   // offsets from their bodies' centres only if some body is not a single centred sphere
   // (columns not copied hold the one law's index, 0, and zero offsets)
@@ -193,10 +195,11 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (double* c : {b.lix, b.liy, b.liz, b.ljx, b.ljy, b.ljz}) std::fill(c, c + ContactBatch::kSize, 0.0);
   }
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
-  // sphere pairs (each pair once, results kept per pair), then per sphere the gather of its
-  // pairs in a fixed order and its walls, then per body the sum and the kick. The interior
-  // of a share needs only this thread's pairs; the barrier waits for the other threads'
-  // pairs before the boundary bodies are finished.
+  // sphere pairs (each pair once, spheres taken backwards), then per sphere the gather of
+  // its pairs in a fixed order and its walls, then per body the sum and the kick. The
+  // interior of a share needs only this thread's pairs; its boundary waits (a flag per
+  // share, no barrier) until the earlier shares have done their pairs with it, which they do
+  // first.
 #pragma omp parallel num_threads(nt) if (nt > 1)
   {
     double my_worst = 0;
@@ -217,7 +220,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     const int* const material = s.sphere_material.data();
     const Vec3 *const x = s.position.data(), *const v = s.velocity.data(), *const w = s.angular_velocity.data();
     const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
-    const char* const alive = s.alive.data();
     const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
     char* const touching = nl.touching.data();
     ContactHistory* const history = nl.history.data();
@@ -272,7 +274,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const Vec3 pos_i = pos[i], x_bi = x[bi], v_bi = v[bi], w_bi = w[bi];
       const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
       const double ri = radius[i], mi = mass[bi], ii = inertia[bi];
-      const bool alive_i = alive[bi];
       const std::int32_t law_i = material[i] * std::int32_t(n_materials);
       sphere_force[i].setZero();
       sphere_torque[i].setZero();
@@ -283,7 +284,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         const double rj = radius[j];
         const double reach = ri + rj, d2 = d.squaredNorm();
         const std::int32_t bj = body[j];
-        if (d2 >= reach * reach || !alive_i || !alive[bj]) {
+        // (the list holds live spheres only: a death rebuilds it before the forces)
+        if (d2 >= reach * reach) {
           // not touching: only a contact that just ended needs its memory cleared
           if (touching[p]) {
             touching[p] = 0;
@@ -311,12 +313,13 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       }
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
-    // (a boundary sphere sums its slots from zero in pair order, as the pair loop sums an
-    // interior sphere's: the same operations, so the result is the same for any split)
+    // (a boundary sphere sums its slots from zero in reverse pair order, as the backward pair
+    // loop sums an interior sphere's: the same operations, so the result is the same for any
+    // split)
     auto gather_and_walls = [&](std::int64_t i) {
       Vec3 fp = nl.partner_force[i], tp = nl.partner_torque[i];
       if (boundary[i]) {
-        for (std::int32_t g = nl.gather_start[i]; g < nl.gather_start[i + 1]; ++g) {
+        for (std::int32_t g = nl.gather_start[i + 1] - 1; g >= nl.gather_start[i]; --g) {
           const std::int32_t p = nl.gather[g];
           if (!nl.touching[p]) continue;
           fp -= nl.force[p];
@@ -332,51 +335,52 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       s.sphere_force[i] = f;
       s.sphere_torque[i] = t;
       // the walls touching it go to the batch, whose flush adds them in wall order
-      if (s.alive[b] && n_walls) {
-        const double r = s.sphere_radius[i];
-        const std::uint64_t mask = nl.wall_mask[i];
-        for (std::size_t w = 0; w < n_walls; ++w) {
-          if (w < 64 && !(mask >> w & 1)) continue;  // out of reach until the next build
-          const std::size_t slot = std::size_t(i) * n_walls + w;
-          ContactHistory& h = wall_history[slot];
-          Vec3 normal;
-          double overlap;
-          int material;
-          if (w < model.planes.size()) {
-            const PlaneWall& pw = model.planes[w];
-            overlap = r - (s.sphere_position[i] - pw.point).dot(pw.normal);
-            normal = pw.normal;
-            material = pw.material;
-          } else {
-            const RectWall& rw = model.rects[w - model.planes.size()];
-            const Vec3 d = s.sphere_position[i] - closest_on_rect(rw, s.sphere_position[i]);
-            const double dist = d.norm();
-            overlap = r - dist;
-            normal = dist > 0 ? Vec3(d / dist) : rw.normal;
-            material = rw.material;
-          }
-          if (overlap <= 0) {
-            h = ContactHistory{};
-            continue;
-          }
-          ++my_contacts;
-          const int k = next_lane(h);
-          batch.pair[k] = -1 - std::int32_t(slot), batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = -1;
-          if (!one_law) batch.law[k] = std::int32_t(s.sphere_material[i] * n_materials + material);
-          batch.wall_overlap[k] = overlap;
-          batch.dx[k] = normal.x(), batch.dy[k] = normal.y(), batch.dz[k] = normal.z();
-          const double m = s.body_mass[b], inertia_b = s.body_inertia_min[b];
-          batch.ri[k] = batch.rj[k] = r, batch.mi[k] = batch.mj[k] = m, batch.ii[k] = batch.ij[k] = inertia_b;
-          const Vec3& v_b = s.velocity[b];
-          const Vec3& w_b = s.angular_velocity[b];
-          batch.dvx[k] = v_b.x(), batch.dvy[k] = v_b.y(), batch.dvz[k] = v_b.z();
-          batch.wix[k] = w_b.x(), batch.wiy[k] = w_b.y(), batch.wiz[k] = w_b.z();
-          if (levers) {
-            const Vec3 lever = s.sphere_position[i] - s.position[b];
-            batch.lix[k] = lever.x(), batch.liy[k] = lever.y(), batch.liz[k] = lever.z();
-          }
+      if (!s.alive[b] || !n_walls) return;
+      const double r = s.sphere_radius[i];
+      auto wall = [&](std::size_t w) {
+        const std::size_t slot = std::size_t(i) * n_walls + w;
+        ContactHistory& h = wall_history[slot];
+        Vec3 normal;
+        double overlap;
+        int material;
+        if (w < model.planes.size()) {
+          const PlaneWall& pw = model.planes[w];
+          overlap = r - (s.sphere_position[i] - pw.point).dot(pw.normal);
+          normal = pw.normal;
+          material = pw.material;
+        } else {
+          const RectWall& rw = model.rects[w - model.planes.size()];
+          const Vec3 d = s.sphere_position[i] - closest_on_rect(rw, s.sphere_position[i]);
+          const double dist = d.norm();
+          overlap = r - dist;
+          normal = dist > 0 ? Vec3(d / dist) : rw.normal;
+          material = rw.material;
         }
-      }
+        if (overlap <= 0) {
+          h = ContactHistory{};
+          return;
+        }
+        ++my_contacts;
+        const int k = next_lane(h);
+        batch.pair[k] = -1 - std::int32_t(slot), batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = -1;
+        if (!one_law) batch.law[k] = std::int32_t(s.sphere_material[i] * n_materials + material);
+        batch.wall_overlap[k] = overlap;
+        batch.dx[k] = normal.x(), batch.dy[k] = normal.y(), batch.dz[k] = normal.z();
+        const double m = s.body_mass[b], inertia_b = s.body_inertia_min[b];
+        batch.ri[k] = batch.rj[k] = r, batch.mi[k] = batch.mj[k] = m, batch.ii[k] = batch.ij[k] = inertia_b;
+        const Vec3& v_b = s.velocity[b];
+        const Vec3& w_b = s.angular_velocity[b];
+        batch.dvx[k] = v_b.x(), batch.dvy[k] = v_b.y(), batch.dvz[k] = v_b.z();
+        batch.wix[k] = w_b.x(), batch.wiy[k] = w_b.y(), batch.wiz[k] = w_b.z();
+        if (levers) {
+          const Vec3 lever = s.sphere_position[i] - s.position[b];
+          batch.lix[k] = lever.x(), batch.liy[k] = lever.y(), batch.liz[k] = lever.z();
+        }
+      };
+      // the walls within reach at the last build (bit w of the mask; bit 63 stands for wall
+      // 63 and all beyond, which are always visited), in wall order
+      for (std::uint64_t m = nl.wall_mask[i]; m; m &= m - 1) wall(std::size_t(__builtin_ctzll(m)));
+      for (std::size_t w = 64; w < n_walls; ++w) wall(w);
     };
     // body b: its spheres' forces summed, torque about the centre of mass, then the kick
     auto finish_body = [&](std::int64_t b) {
@@ -401,15 +405,25 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     };
     ShareClock clock(s, nt);
     for_my_shares(s, nt, [&](const WorkShare& w) {
+      // backwards, so that the pairs with later shares come first; then say they are done
       lanes_for(false);
-      for (std::int64_t i = w.sphere_begin; i < w.sphere_end; ++i) pairs_of(i);
+      for (std::int64_t i = w.sphere_end - 1; i >= w.cross_sphere; --i) pairs_of(i);
+      flush();
+      __atomic_store_n(&nl.share_crossed[std::size_t(w.index)], evaluation, __ATOMIC_RELEASE);
+      for (std::int64_t i = w.cross_sphere - 1; i >= w.sphere_begin; --i) pairs_of(i);
       flush();
       finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
     });
-    clock.pause();
-#pragma omp barrier
-    clock.resume();
-    for_my_shares(s, nt, [&](const WorkShare& w) { finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body); });
+    // a boundary waits for the earlier shares' pairs with it (every thread has finished its
+    // own pair loops before it waits, so the wait always ends)
+    for_my_shares(s, nt, [&](const WorkShare& w) {
+      if (w.inner_body == w.body_begin) return;
+      clock.pause();
+      for (int t = 0; t < w.index; ++t)
+        while (__atomic_load_n(&nl.share_crossed[std::size_t(t)], __ATOMIC_ACQUIRE) != evaluation) __builtin_ia32_pause();
+      clock.resume();
+      finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body);
+    });
     clock.pause();
 #pragma omp critical
     {

@@ -286,9 +286,9 @@ void ensure_shares(State& s, int threads) {
   auto& nl = s.neighbours;
   if (nl.shares_at_build == nl.builds && nl.share_body.size() == std::size_t(threads) + 1) {
     // no rebuild (a settled bed goes thousands of steps without one): rebalance anyway once
-    // the threads have a tenth of a second of work on record and it is uneven by over 5 %
+    // the threads have a tenth of a second of work on record and it is uneven by over 2 %
     const auto [lo, hi] = std::minmax_element(nl.share_seconds.begin(), nl.share_seconds.end());
-    if (nl.share_seconds.empty() || *hi < 0.1 || *lo > 0.95 * *hi) return;
+    if (nl.share_seconds.empty() || *hi < 0.1 || *lo > 0.98 * *hi) return;
   }
   const auto nb = static_cast<std::int32_t>(s.n_bodies());
   const bool listed = nl.start.size() == s.n_spheres() + 1 && nl.touching.size() == nl.partner.size() &&

@@ -182,18 +182,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   const bool one_law = model.pair_laws.size() == 1;
   const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(),
                                   [](const Shape& sh) { return sh.offsets.size() != 1 || !sh.offsets[0].isZero(); });
-  for (int t = 0; t < nt; ++t) {
-    ContactBatch& b = nl.batches[std::size_t(t)];
-    b.laws.resize(model.pair_laws.size());
-    b.epsd = false;
-    for (std::size_t l = 0; l < model.pair_laws.size(); ++l) {
-      b.laws[l] = model.pair_laws[l].lane;
-      b.epsd = b.epsd || b.laws[l].epsd != 0;
-    }
-    if (one_law) std::fill(std::begin(b.law), std::end(b.law), 0);
-    if (!levers)
-      for (double* c : {b.lix, b.liy, b.liz, b.ljx, b.ljy, b.ljz}) std::fill(c, c + ContactBatch::kSize, 0.0);
-  }
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, spheres taken backwards), then per sphere the gather of
   // its pairs in a fixed order and its walls, then per body the sum and the kick. The
@@ -212,16 +200,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
-    // raw arrays, taken once: the loop's stores (char flags among them) could otherwise
-    // alias the vectors' own data pointers, and every access would load them again
-    const Vec3* const pos = s.sphere_position.data();
-    const double* const radius = s.sphere_radius.data();
-    const std::int32_t* const body = s.sphere_body.data();
-    const int* const material = s.sphere_material.data();
-    const Vec3 *const x = s.position.data(), *const v = s.velocity.data(), *const w = s.angular_velocity.data();
-    const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
-    const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
-    char* const touching = nl.touching.data();
+    // raw arrays, taken once (the pair loop's own are taken in it, see there)
     ContactHistory* const history = nl.history.data();
     Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
     Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
@@ -232,6 +211,15 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     ContactHistory* const wall_history = nl.wall_history.data();
     ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
     batch.n = 0;
+    batch.laws.resize(model.pair_laws.size());
+    batch.epsd = false;
+    for (std::size_t l = 0; l < model.pair_laws.size(); ++l) {
+      batch.laws[l] = model.pair_laws[l].lane;
+      batch.epsd = batch.epsd || batch.laws[l].epsd != 0;
+    }
+    if (one_law) std::fill(std::begin(batch.law), std::end(batch.law), 0);
+    if (!levers)
+      for (double* c : {batch.lix, batch.liy, batch.liz, batch.ljx, batch.ljy, batch.ljz}) std::fill(c, c + ContactBatch::kSize, 0.0);
     // the batch takes pairs or walls (one kind at a time; flushed in between)
     auto lanes_for = [&](bool walls) { std::fill(std::begin(batch.wall), std::end(batch.wall), walls ? 1.0 : 0.0); };
     // the batch's law, then its results added in batch order: sphere i's from zero (pairs)
@@ -270,20 +258,34 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     };
     // sphere i's listed pairs: those touching go to the batch with what the law needs
     auto pairs_of = [&](std::int64_t i) {
+      // the arrays in locals: the char store to touching below may alias any memory, the
+      // captured pointers included, which would then be loaded again for every pair
+      const Vec3* const pos = s.sphere_position.data();
+      const double* const radius = s.sphere_radius.data();
+      const std::int32_t* const body = s.sphere_body.data();
+      const int* const material = s.sphere_material.data();
+      const Vec3 *const x = s.position.data(), *const v = s.velocity.data(), *const w = s.angular_velocity.data();
+      const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
+      const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
+      char* const touching = nl.touching.data();
+      ContactHistory* const history = nl.history.data();
+      const bool copy_law = !one_law, copy_levers = levers;
+      int contacts = 0;
       const std::int32_t bi = body[i];
       const Vec3 pos_i = pos[i], x_bi = x[bi], v_bi = v[bi], w_bi = w[bi];
       const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
+      const double pix = pos_i.x(), piy = pos_i.y(), piz = pos_i.z();
       const double ri = radius[i], mi = mass[bi], ii = inertia[bi];
       const std::int32_t law_i = material[i] * std::int32_t(n_materials);
       sphere_force[i].setZero();
       sphere_torque[i].setZero();
       for (std::int32_t p = start[i], end = start[i + 1]; p < end; ++p) {
         const std::int32_t j = partner[p];
-        const Vec3 pos_j = pos[j];
-        const Vec3 d = pos_i - pos_j;
+        // per component on doubles: an Eigen temporary here goes through the stack
+        const double* const pj = pos[j].data();
+        const double dx = pix - pj[0], dy = piy - pj[1], dz = piz - pj[2];
         const double rj = radius[j];
-        const double reach = ri + rj, d2 = d.squaredNorm();
-        const std::int32_t bj = body[j];
+        const double reach = ri + rj, d2 = dx * dx + dy * dy + dz * dz;
         // (the list holds live spheres only: a death rebuilds it before the forces)
         if (d2 >= reach * reach) {
           // not touching: only a contact that just ended needs its memory cleared
@@ -293,24 +295,26 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           }
           continue;
         }
-        ++my_contacts;
+        ++contacts;
         touching[p] = 1;
         const int k = next_lane(history[p]);
         batch.pair[k] = p, batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = j;
-        if (!one_law) batch.law[k] = law_i + material[j];
-        batch.dx[k] = d.x(), batch.dy[k] = d.y(), batch.dz[k] = d.z();
+        if (copy_law) batch.law[k] = law_i + material[j];
+        const std::int32_t bj = body[j];
+        batch.dx[k] = dx, batch.dy[k] = dy, batch.dz[k] = dz;
         batch.ri[k] = ri, batch.rj[k] = rj, batch.mi[k] = mi, batch.mj[k] = mass[bj];
         batch.ii[k] = ii, batch.ij[k] = inertia[bj];
         const Vec3 dv = v_bi - v[bj], w_bj = w[bj];
         batch.dvx[k] = dv.x(), batch.dvy[k] = dv.y(), batch.dvz[k] = dv.z();
         batch.wix[k] = w_bi.x(), batch.wiy[k] = w_bi.y(), batch.wiz[k] = w_bi.z();
         batch.wjx[k] = w_bj.x(), batch.wjy[k] = w_bj.y(), batch.wjz[k] = w_bj.z();
-        if (levers) {
-          const Vec3 lever_j = pos_j - x[bj];
+        if (copy_levers) {
+          const Vec3 lever_j = pos[j] - x[bj];
           batch.lix[k] = lever_i.x(), batch.liy[k] = lever_i.y(), batch.liz[k] = lever_i.z();
           batch.ljx[k] = lever_j.x(), batch.ljy[k] = lever_j.y(), batch.ljz[k] = lever_j.z();
         }
       }
+      my_contacts += contacts;
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
     // (a boundary sphere sums its slots from zero in reverse pair order, as the backward pair

@@ -200,14 +200,10 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;
       if (ratio > my_worst || (ratio == my_worst && ratio > 0 && i < my_sphere)) my_worst = ratio, my_sphere = i;
     };
-    // raw arrays, taken once (the pair loop's own are taken in it, see there)
-    ContactHistory* const history = nl.history.data();
-    Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
-    Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
+    // (the loops below take the arrays they need into locals of their own: Eigen's stores
+    // may alias any memory, captured pointers included, which would be loaded again)
     const char* const boundary = nl.boundary.data();
     const std::size_t n_materials = model.materials.size();
-    Vec3* const sphere_force = s.sphere_force.data();
-    Vec3* const sphere_torque = s.sphere_torque.data();
     ContactHistory* const wall_history = nl.wall_history.data();
     ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
     batch.n = 0;
@@ -226,27 +222,44 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // or onto its sum (walls), an interior partner's straight into its sums, a boundary
     // partner's to the pair's slots for its gather
     auto flush = [&] {
-      evaluate_contacts(batch, dt);
-      for (int k = 0; k < batch.n; ++k) {
-        const std::int32_t p = batch.pair[k], i = batch.sphere_i[k], j = batch.sphere_j[k];
-        const Vec3 f(batch.fx[k], batch.fy[k], batch.fz[k]);
-        ContactHistory& h = p >= 0 ? history[p] : wall_history[-1 - p];
-        h.tangential = Vec3(batch.tx[k], batch.ty[k], batch.tz[k]);
-        if (batch.epsd) h.rolling = Vec3(batch.rx[k], batch.ry[k], batch.rz[k]);
-        sphere_force[i] += f;
-        sphere_torque[i] += Vec3(batch.tix[k], batch.tiy[k], batch.tiz[k]);
-        note_overlap(batch.overlap[k], std::min(batch.ri[k], batch.rj[k]), i);
+      ContactBatch& b = batch;
+      evaluate_contacts(b, dt);
+      // locals again (Eigen's stores may alias any memory); sphere i's sums are carried in
+      // registers over its run of lanes, in the same order as adding lane by lane
+      ContactHistory *const pair_history = nl.history.data(), *const walls_history = nl.wall_history.data();
+      Vec3 *const sf = s.sphere_force.data(), *const st = s.sphere_torque.data();
+      Vec3 *const pf = nl.partner_force.data(), *const pt = nl.partner_torque.data();
+      Vec3 *const slot_f = nl.force.data(), *const slot_t = nl.torque_j.data();
+      const char* const on_boundary = nl.boundary.data();
+      const int n = b.n;
+      const bool epsd = b.epsd;
+      std::int32_t current = -1;
+      Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
+      for (int k = 0; k < n; ++k) {
+        const std::int32_t p = b.pair[k], i = b.sphere_i[k], j = b.sphere_j[k];
+        const Vec3 f(b.fx[k], b.fy[k], b.fz[k]);
+        ContactHistory& h = p >= 0 ? pair_history[p] : walls_history[-1 - p];
+        h.tangential = Vec3(b.tx[k], b.ty[k], b.tz[k]);
+        if (epsd) h.rolling = Vec3(b.rx[k], b.ry[k], b.rz[k]);
+        if (i != current) {
+          if (current >= 0) sf[current] = f_sum, st[current] = t_sum;
+          current = i, f_sum = sf[i], t_sum = st[i];
+        }
+        f_sum += f;
+        t_sum += Vec3(b.tix[k], b.tiy[k], b.tiz[k]);
+        note_overlap(b.overlap[k], std::min(b.ri[k], b.rj[k]), i);
         if (j < 0) continue;  // a wall
-        const Vec3 t_j(batch.tjx[k], batch.tjy[k], batch.tjz[k]);
-        if (boundary[j]) {
-          slot_force[p] = f;
-          slot_torque[p] = t_j;
+        const Vec3 t_j(b.tjx[k], b.tjy[k], b.tjz[k]);
+        if (on_boundary[j]) {
+          slot_f[p] = f;
+          slot_t[p] = t_j;
         } else {
-          partner_force[j] -= f;
-          partner_torque[j] += t_j;
+          pf[j] -= f;
+          pt[j] += t_j;
         }
       }
-      batch.n = 0;
+      if (current >= 0) sf[current] = f_sum, st[current] = t_sum;
+      b.n = 0;
     };
     // a new lane in the batch (flushed first when full) and the history it starts from
     auto next_lane = [&](const ContactHistory& h) {
@@ -271,14 +284,16 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       ContactHistory* const history = nl.history.data();
       const bool copy_law = !one_law, copy_levers = levers;
       int contacts = 0;
+      ContactBatch& b = batch;
+      const bool epsd = b.epsd;
       const std::int32_t bi = body[i];
       const Vec3 pos_i = pos[i], x_bi = x[bi], v_bi = v[bi], w_bi = w[bi];
       const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
       const double pix = pos_i.x(), piy = pos_i.y(), piz = pos_i.z();
       const double ri = radius[i], mi = mass[bi], ii = inertia[bi];
       const std::int32_t law_i = material[i] * std::int32_t(n_materials);
-      sphere_force[i].setZero();
-      sphere_torque[i].setZero();
+      s.sphere_force[i].setZero();
+      s.sphere_torque[i].setZero();
       for (std::int32_t p = start[i], end = start[i + 1]; p < end; ++p) {
         const std::int32_t j = partner[p];
         // per component on doubles: an Eigen temporary here goes through the stack
@@ -297,21 +312,25 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         }
         ++contacts;
         touching[p] = 1;
-        const int k = next_lane(history[p]);
-        batch.pair[k] = p, batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = j;
-        if (copy_law) batch.law[k] = law_i + material[j];
+        if (b.n == ContactBatch::kSize) flush();
+        const int k = b.n++;
+        const ContactHistory& h = history[p];
+        b.tx[k] = h.tangential.x(), b.ty[k] = h.tangential.y(), b.tz[k] = h.tangential.z();
+        if (epsd) b.rx[k] = h.rolling.x(), b.ry[k] = h.rolling.y(), b.rz[k] = h.rolling.z();
+        b.pair[k] = p, b.sphere_i[k] = std::int32_t(i), b.sphere_j[k] = j;
+        if (copy_law) b.law[k] = law_i + material[j];
         const std::int32_t bj = body[j];
-        batch.dx[k] = dx, batch.dy[k] = dy, batch.dz[k] = dz;
-        batch.ri[k] = ri, batch.rj[k] = rj, batch.mi[k] = mi, batch.mj[k] = mass[bj];
-        batch.ii[k] = ii, batch.ij[k] = inertia[bj];
+        b.dx[k] = dx, b.dy[k] = dy, b.dz[k] = dz;
+        b.ri[k] = ri, b.rj[k] = rj, b.mi[k] = mi, b.mj[k] = mass[bj];
+        b.ii[k] = ii, b.ij[k] = inertia[bj];
         const Vec3 dv = v_bi - v[bj], w_bj = w[bj];
-        batch.dvx[k] = dv.x(), batch.dvy[k] = dv.y(), batch.dvz[k] = dv.z();
-        batch.wix[k] = w_bi.x(), batch.wiy[k] = w_bi.y(), batch.wiz[k] = w_bi.z();
-        batch.wjx[k] = w_bj.x(), batch.wjy[k] = w_bj.y(), batch.wjz[k] = w_bj.z();
+        b.dvx[k] = dv.x(), b.dvy[k] = dv.y(), b.dvz[k] = dv.z();
+        b.wix[k] = w_bi.x(), b.wiy[k] = w_bi.y(), b.wiz[k] = w_bi.z();
+        b.wjx[k] = w_bj.x(), b.wjy[k] = w_bj.y(), b.wjz[k] = w_bj.z();
         if (copy_levers) {
           const Vec3 lever_j = pos[j] - x[bj];
-          batch.lix[k] = lever_i.x(), batch.liy[k] = lever_i.y(), batch.liz[k] = lever_i.z();
-          batch.ljx[k] = lever_j.x(), batch.ljy[k] = lever_j.y(), batch.ljz[k] = lever_j.z();
+          b.lix[k] = lever_i.x(), b.liy[k] = lever_i.y(), b.liz[k] = lever_i.z();
+          b.ljx[k] = lever_j.x(), b.ljy[k] = lever_j.y(), b.ljz[k] = lever_j.z();
         }
       }
       my_contacts += contacts;

@@ -70,17 +70,22 @@ dem::PairLaw law_of(dem::RollingModel model) {
 
 class ContactBatchLaws : public ::testing::TestWithParam<dem::RollingModel> {};
 
-TEST_P(ContactBatchLaws, AContactsResultDoesNotDependOnItsLaneOrHowFullTheBatchIs) {
-  const auto contacts = random_contacts(dem::ContactBatch::kSize, 7);
-  const dem::PairLaw law = law_of(GetParam());
+constexpr double kDt = 2e-6;
+
+// A full batch of the contacts (in lane order) under one law, evaluated.
+std::unique_ptr<dem::ContactBatch> evaluated(const std::vector<Contact>& contacts, const dem::PairLaw& law) {
   auto batch = std::make_unique<dem::ContactBatch>();
   batch->laws = {law.lane};
   batch->epsd = law.lane.epsd != 0;
-  const double dt = 2e-6;
-  // all contacts in order, a full batch
   batch->n = dem::ContactBatch::kSize;
   for (int k = 0; k < batch->n; ++k) put(*batch, k, contacts[k]);
-  dem::evaluate_contacts(*batch, dt);
+  dem::evaluate_contacts(*batch, kDt);
+  return batch;
+}
+
+TEST_P(ContactBatchLaws, AContactsResultDoesNotDependOnItsLaneOrHowFullTheBatchIs) {
+  const auto contacts = random_contacts(dem::ContactBatch::kSize, 7);
+  const auto batch = evaluated(contacts, law_of(GetParam()));
   std::vector<std::array<double, 15>> full;
   for (int k = 0; k < batch->n; ++k) full.push_back(result(*batch, k));
   // reversed and in part-filled batches of odd sizes (the kernel's remainder lanes)
@@ -89,7 +94,7 @@ TEST_P(ContactBatchLaws, AContactsResultDoesNotDependOnItsLaneOrHowFullTheBatchI
       const int n = std::min(size, dem::ContactBatch::kSize - first);
       batch->n = n;
       for (int k = 0; k < n; ++k) put(*batch, n - 1 - k, contacts[first + k]);
-      dem::evaluate_contacts(*batch, dt);
+      dem::evaluate_contacts(*batch, kDt);
       for (int k = 0; k < n; ++k)
         ASSERT_EQ(result(*batch, n - 1 - k), full[first + k]) << "contact " << first + k << " in a batch of " << n;
     }
@@ -99,13 +104,8 @@ TEST_P(ContactBatchLaws, AContactsResultDoesNotDependOnItsLaneOrHowFullTheBatchI
 TEST_P(ContactBatchLaws, APairLaneGivesWhatTheOneContactLawGives) {
   const auto contacts = random_contacts(dem::ContactBatch::kSize, 11);
   const dem::PairLaw law = law_of(GetParam());
-  auto batch = std::make_unique<dem::ContactBatch>();
-  batch->laws = {law.lane};
-  batch->epsd = law.lane.epsd != 0;
-  const double dt = 2e-6;
-  batch->n = dem::ContactBatch::kSize;
-  for (int k = 0; k < batch->n; ++k) put(*batch, k, contacts[k]);
-  dem::evaluate_contacts(*batch, dt);
+  const auto batch = evaluated(contacts, law);
+  const double dt = kDt;
   for (int k = 0; k < batch->n; ++k) {
     const Contact& c = contacts[k];
     // the same contact written out: normal, overlap, contact point, relative motion

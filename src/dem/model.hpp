@@ -53,7 +53,7 @@ struct Shape {
   Vec3 inv_inertia = Vec3::Zero();
   double bounding_radius = 0; // from the centre of mass to the farthest sphere surface
   bool isotropic = false;     // equal principal moments (a sphere): rotation needs no splitting
-  bool ball = false;          // one sphere at the centre of mass (the step's fast path)
+  bool ball = false;          // one sphere at the centre of mass: the drift's fast path, no lever arms
   Quat written_frame = Quat::Identity();  // principal frame -> the frame the spheres were written in
   Vec3 written_com = Vec3::Zero();        // centre of mass in the written frame
 };

@@ -63,18 +63,13 @@ struct HalfAngle {
   s.angular_momentum[b] = l;
   s.angular_velocity[b] = w;
   s.sphere_position[s.first_sphere[b]] = x;
-  // q ← unit(r q), r = (c, k ω dt) the rotation by ω dt
-  const double rx = w.x() * dt, ry = w.y() * dt, rz = w.z() * dt;
-  const HalfAngle h = half_angle(rx * rx + ry * ry + rz * rz);
-  const double c = h.c, ux = h.k * rx, uy = h.k * ry, uz = h.k * rz;
+  // q ← unit(r q), r the rotation by ω dt (the product written out per component)
+  const Quat r = rotation_by(w * dt);
+  const double c = r.w(), ux = r.x(), uy = r.y(), uz = r.z();
   Quat& q = s.orientation[b];
   const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
-  const double nw = c * qw - (ux * qx + uy * qy + uz * qz);
-  const double nx = c * qx + qw * ux + (uy * qz - uz * qy);
-  const double ny = c * qy + qw * uy + (uz * qx - ux * qz);
-  const double nz = c * qz + qw * uz + (ux * qy - uy * qx);
-  const double k = 1.5 - 0.5 * (nw * nw + nx * nx + ny * ny + nz * nz);
-  q = Quat(k * nw, k * nx, k * ny, k * nz);
+  q = unit(Quat(c * qw - (ux * qx + uy * qy + uz * qz), c * qx + qw * ux + (uy * qz - uz * qy),
+                c * qy + qw * uy + (uz * qx - ux * qz), c * qz + qw * uz + (ux * qy - uy * qx)));
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -180,8 +175,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   // offsets from their bodies' centres only if some body is not a single centred sphere
   // (columns not copied hold the one law's index, 0, and zero offsets)
   const bool one_law = model.pair_laws.size() == 1;
-  const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(),
-                                  [](const Shape& sh) { return sh.offsets.size() != 1 || !sh.offsets[0].isZero(); });
+  const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return !sh.ball; });
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, spheres taken backwards), then per sphere the gather of
   // its pairs in a fixed order and its walls, then per body the sum and the kick. The
@@ -262,11 +256,12 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       b.n = 0;
     };
     // a new lane in the batch (flushed first when full) and the history it starts from
-    auto next_lane = [&](const ContactHistory& h) {
-      if (batch.n == ContactBatch::kSize) flush();
-      const int k = batch.n++;
-      batch.tx[k] = h.tangential.x(), batch.ty[k] = h.tangential.y(), batch.tz[k] = h.tangential.z();
-      if (batch.epsd) batch.rx[k] = h.rolling.x(), batch.ry[k] = h.rolling.y(), batch.rz[k] = h.rolling.z();
+    // (b is the thread's batch, passed in so that a caller's local reference is used)
+    auto next_lane = [&](ContactBatch& b, const ContactHistory& h) {
+      if (b.n == ContactBatch::kSize) flush();
+      const int k = b.n++;
+      b.tx[k] = h.tangential.x(), b.ty[k] = h.tangential.y(), b.tz[k] = h.tangential.z();
+      if (b.epsd) b.rx[k] = h.rolling.x(), b.ry[k] = h.rolling.y(), b.rz[k] = h.rolling.z();
       return k;
     };
     // sphere i's listed pairs: those touching go to the batch with what the law needs
@@ -285,7 +280,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const bool copy_law = !one_law, copy_levers = levers;
       int contacts = 0;
       ContactBatch& b = batch;
-      const bool epsd = b.epsd;
       const std::int32_t bi = body[i];
       const Vec3 pos_i = pos[i], x_bi = x[bi], v_bi = v[bi], w_bi = w[bi];
       const Vec3 lever_i = pos_i - x_bi;  // sphere centre from its body's centre (0 for a sphere)
@@ -312,11 +306,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         }
         ++contacts;
         touching[p] = 1;
-        if (b.n == ContactBatch::kSize) flush();
-        const int k = b.n++;
-        const ContactHistory& h = history[p];
-        b.tx[k] = h.tangential.x(), b.ty[k] = h.tangential.y(), b.tz[k] = h.tangential.z();
-        if (epsd) b.rx[k] = h.rolling.x(), b.ry[k] = h.rolling.y(), b.rz[k] = h.rolling.z();
+        const int k = next_lane(b, history[p]);
         b.pair[k] = p, b.sphere_i[k] = std::int32_t(i), b.sphere_j[k] = j;
         if (copy_law) b.law[k] = law_i + material[j];
         const std::int32_t bj = body[j];
@@ -384,7 +374,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           return;
         }
         ++my_contacts;
-        const int k = next_lane(h);
+        const int k = next_lane(batch, h);
         batch.pair[k] = -1 - std::int32_t(slot), batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = -1;
         if (!one_law) batch.law[k] = std::int32_t(s.sphere_material[i] * n_materials + material);
         batch.wall_overlap[k] = overlap;

@@ -110,24 +110,26 @@ TEST_P(ContactBatchLaws, APairLaneGivesWhatTheOneContactLawGives) {
     const Contact& c = contacts[k];
     // the same contact written out: normal, overlap, contact point, relative motion
     const double dist = c.d.norm(), overlap = c.ri + c.rj - dist;
-    dem::ContactInput in;
-    in.normal = c.d / dist;
+    const dem::Vec3 normal = c.d / dist;
+    const double a_i = c.ri - overlap / 2, a_j = c.rj - overlap / 2;
+    dem::LaneInput in;
+    in.normal = dem::lane(normal);
     in.overlap = overlap;
     in.r_star = c.ri * c.rj / (c.ri + c.rj);
     in.m_star = c.mi * c.mj / (c.mi + c.mj);
-    const double a_i = c.ri - overlap / 2, a_j = c.rj - overlap / 2;
-    in.v_rel = c.dv + c.wi.cross(c.li - a_i * in.normal) - c.wj.cross(c.lj + a_j * in.normal);
-    in.w_rel = c.wi - c.wj;
+    in.v_rel = dem::lane(c.dv + c.wi.cross(c.li - a_i * normal) - c.wj.cross(c.lj + a_j * normal));
+    in.w_rel = dem::lane(c.wi - c.wj);
     in.i_cap = c.ii * c.ij / (c.ii + c.ij);
     const double ai = c.ii + c.mi * c.ri * c.ri, aj = c.ij + c.mj * c.rj * c.rj;
     in.i_roll = ai * aj / (ai + aj);
     in.dt = dt, in.inv_dt = 1 / dt;
     dem::ContactHistory h{c.tangential, c.rolling};
-    const dem::ContactOutput out = dem::hertz_mindlin(law, in, h);
+    const dem::LaneOutput out = dem::hertz_mindlin(law, in, h);
+    const dem::Vec3 force = dem::vec(out.force), rolling_torque = dem::vec(out.rolling_torque);
     const dem::Vec3 f(batch->fx[k], batch->fy[k], batch->fz[k]);
     const dem::Vec3 ti(batch->tix[k], batch->tiy[k], batch->tiz[k]);
-    const dem::Vec3 want_ti = out.rolling_torque + (-a_i * in.normal).cross(out.force);
-    EXPECT_LT((f - out.force).norm(), 1e-12 * out.force.norm()) << "contact " << k;
+    const dem::Vec3 want_ti = rolling_torque + (-a_i * normal).cross(force);
+    EXPECT_LT((f - force).norm(), 1e-12 * force.norm()) << "contact " << k;
     EXPECT_LT((ti - want_ti).norm(), 1e-12 * (want_ti.norm() + 1e-30)) << "contact " << k;
     EXPECT_LT((dem::Vec3(batch->tx[k], batch->ty[k], batch->tz[k]) - h.tangential).norm(), 1e-12 * h.tangential.norm())
         << "contact " << k;

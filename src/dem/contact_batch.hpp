@@ -5,8 +5,9 @@
 // the sums are the same however the batches fall).
 //
 // A wall lane is a contact with an immobile partner of infinite radius and mass: its normal
-// and overlap come from the wall's geometry, r* = R_i, m* = m_i, and the partner's columns
-// (rj, mj, ij, wj, lj) are not used.
+// and overlap come from the wall's geometry, r* = R_i, m* = m_i, and the law uses none of the
+// partner's columns (rj, mj, ij, wj, lj; the wall loop copies sphere i's radius, mass and
+// inertia into rj, mj, ij, so that they stay finite and min(ri, rj) is the sphere's radius).
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -1,7 +1,7 @@
 // The Hertz-Mindlin (no slip) force law with rolling friction for ONE contact, written on
 // plain doubles and without branches so that a loop over a batch of contacts vectorises
-// (contact_batch.cpp); the wall and mesh contacts call the same function through
-// contact_law.hpp. No Eigen here: the batch kernel is compiled for several instruction sets
+// (contact_batch.cpp, sphere pairs and plane/box walls); mesh contacts call it one at a time
+// through contact_law.hpp. No Eigen here: the batch kernel is compiled for several instruction sets
 // (target_clones), and Eigen's fixed-size types change their alignment with the target.
 //
 // Formulas and the two deliberate choices (attractive end of contact allowed, friction limits

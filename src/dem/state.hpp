@@ -34,7 +34,7 @@ struct NeighbourList {
   // reverse lists: for sphere j, the pairs p in which it is the partner
   std::vector<std::int32_t> gather_start, gather;
   // a sphere in a share's interior (see neighbours.hpp) has its partner-side forces added
-  // straight into these by the pair loop, in pair order, instead of through the per-pair
+  // straight into these by the pair loop, in its (backward) pair order, instead of through the per-pair
   // slots and the gather; zero between steps (each sphere's finish clears its own)
   std::vector<Vec3> partner_force, partner_torque;  // (n_spheres)
   std::vector<char> boundary;                       // (n_spheres) 1: gathered from the slots
@@ -62,7 +62,8 @@ struct NeighbourList {
   // body of thread t's share, and share_inner_body[t] its first body none of whose spheres
   // is a partner of a sphere in an earlier share (its forces need nothing from another
   // thread); recomputed after each build, when the thread count changes and when the
-  // threads' measured times drift apart
+  // threads' measured times drift apart; share_cross_sphere[t] is the first sphere of share t
+  // with a partner in a later share (its pair loop does those first)
   std::vector<std::int32_t> share_body, share_inner_body, share_cross_sphere;
   // per share, the number of the force evaluation whose pairs with later shares it has
   // finished (step.cpp: a later share's boundary waits for it; atomic access)
@@ -72,7 +73,7 @@ struct NeighbourList {
   // the fraction of the modelled cost each share was given, and the seconds each thread has
   // spent working on its share since: the next partition moves work towards the faster ones
   std::vector<double> share_fraction, share_seconds;
-  // each thread's batch of touching pairs for the force law (contact_batch.hpp)
+  // each thread's batch of touching pairs and wall contacts for the force law (contact_batch.hpp)
   std::vector<ContactBatch> batches;
 };
 

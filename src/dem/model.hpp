@@ -2,7 +2,9 @@
 // step needs that never changes while it runs. Built once by scenario::compile().
 #pragma once
 #include <Eigen/Dense>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -69,6 +71,24 @@ struct RectWall {            // a finite rectangle (a box face): contact with it
   Vec3 normal;               // u × v
   int material = 0;
 };
+
+// Distance from p to a rectangle wall and the unit vector from its closest point to p
+// (the wall's normal, or its reverse, where p projects inside the rectangle; the normal
+// itself if p lies on it).
+struct RectGap {
+  double distance;
+  Vec3 direction;
+};
+inline RectGap gap_to(const RectWall& w, const Vec3& p) {
+  const Vec3 d = p - w.centre;
+  const double a = d.dot(w.u), b = d.dot(w.v), n = d.dot(w.normal);
+  // over the face: the distance along the normal, no square root
+  if (std::abs(a) <= w.half_u && std::abs(b) <= w.half_v) return {std::abs(n), n < 0 ? Vec3(-w.normal) : w.normal};
+  // beyond an edge or a corner: to the closest point of the rim
+  const Vec3 off = d - std::clamp(a, -w.half_u, w.half_u) * w.u - std::clamp(b, -w.half_v, w.half_v) * w.v;
+  const double dist = off.norm();
+  return {dist, dist > 0 ? Vec3(off / dist) : w.normal};
+}
 
 // One triangle of a mesh wall (all meshes' triangles in one array). Vertex and facet ids
 // are global, so contacts can be filtered by adjacency (see mesh_contacts.hpp).

@@ -270,10 +270,7 @@ void rebuild_neighbours(const Model& model, State& s) {
       if (w < model.planes.size()) {
         d = std::abs((p - model.planes[w].point).dot(model.planes[w].normal));
       } else {
-        const RectWall& rw = model.rects[w - model.planes.size()];
-        const Vec3 q = p - rw.centre;
-        const double a = std::clamp(q.dot(rw.u), -rw.half_u, rw.half_u), b = std::clamp(q.dot(rw.v), -rw.half_v, rw.half_v);
-        d = (q - a * rw.u - b * rw.v).norm();
+        d = gap_to(model.rects[w - model.planes.size()], p).distance;
       }
       if (d < reach || w >= 64) mask |= std::uint64_t(1) << std::min<std::size_t>(w, 63);
     }

@@ -32,13 +32,17 @@ struct HalfAngle {
   return {std::cos(a / 2), std::sin(a / 2) / a};
 }
 
-// q scaled back to unit length by one Newton step for 1/|q|: a quaternion the step keeps
-// within rounding of unit length comes back exact to rounding, with no square root or
-// division (q · (3 - |q|²) / 2 leaves an error of O((|q|² - 1)²)).
-[[gnu::always_inline]] inline Quat unit(const Quat& q) {
-  const double k = 1.5 - 0.5 * q.squaredNorm();
-  return Quat(k * q.w(), k * q.x(), k * q.y(), k * q.z());
+// (w, x, y, z) scaled back to unit length by one Newton step for 1/|q|: a quaternion the
+// step keeps within rounding of unit length comes back exact to rounding, with no square
+// root or division (q · (3 - |q|²) / 2 leaves an error of O((|q|² - 1)²)). Takes the
+// components, not a Quat: storing them into a Quat and loading them back in pairs for the
+// norm stalls on store forwarding (a third of the drift's time in perf). The sum is in
+// Eigen's squaredNorm order, (x² + z²) + (y² + w²).
+[[gnu::always_inline]] inline Quat unit(double w, double x, double y, double z) {
+  const double k = 1.5 - 0.5 * ((x * x + z * z) + (y * y + w * w));
+  return Quat(k * w, k * x, k * y, k * z);
 }
+[[gnu::always_inline]] inline Quat unit(const Quat& q) { return unit(q.w(), q.x(), q.y(), q.z()); }
 
 // The rotation by the rotation vector v (angle |v|).
 [[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
@@ -68,8 +72,8 @@ struct HalfAngle {
   const double c = r.w(), ux = r.x(), uy = r.y(), uz = r.z();
   Quat& q = s.orientation[b];
   const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
-  q = unit(Quat(c * qw - (ux * qx + uy * qy + uz * qz), c * qx + qw * ux + (uy * qz - uz * qy),
-                c * qy + qw * uy + (uz * qx - ux * qz), c * qz + qw * uz + (ux * qy - uy * qx)));
+  q = unit(c * qw - (ux * qx + uy * qy + uz * qz), c * qx + qw * ux + (uy * qz - uz * qy),
+           c * qy + qw * uy + (uz * qx - ux * qz), c * qz + qw * uz + (ux * qy - uy * qx));
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -103,16 +107,8 @@ Vec3 free_rotor(const Vec3& inv_inertia, const Vec3& world_l, Quat& q, double dt
   rotate_about(2, dt);
   rotate_about(1, dt / 2);
   rotate_about(0, dt / 2);
-  q = unit(Quat(w, x.x(), x.y(), x.z()));
+  q = unit(w, x.x(), x.y(), x.z());
   return pi;
-}
-
-// Closest point of a rectangle wall to p.
-Vec3 closest_on_rect(const RectWall& w, const Vec3& p) {
-  const Vec3 d = p - w.centre;
-  const double a = std::clamp(d.dot(w.u), -w.half_u, w.half_u);
-  const double b = std::clamp(d.dot(w.v), -w.half_v, w.half_v);
-  return w.centre + a * w.u + b * w.v;
 }
 
 // Threads for this step's loops: one below kParallelMin spheres, where forking costs more
@@ -363,10 +359,16 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           material = pw.material;
         } else {
           const RectWall& rw = model.rects[w - model.planes.size()];
-          const Vec3 d = s.sphere_position[i] - closest_on_rect(rw, s.sphere_position[i]);
-          const double dist = d.norm();
-          overlap = r - dist;
-          normal = dist > 0 ? Vec3(d / dist) : rw.normal;
+          const Vec3& p = s.sphere_position[i];
+          // the rectangle is at least as far as its plane: most listed spheres end here,
+          // with no square root
+          if (std::abs((p - rw.centre).dot(rw.normal)) >= r) {
+            h = ContactHistory{};
+            return;
+          }
+          const RectGap gap = gap_to(rw, p);
+          overlap = r - gap.distance;
+          normal = gap.direction;
           material = rw.material;
         }
         if (overlap <= 0) {

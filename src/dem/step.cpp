@@ -399,6 +399,21 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     };
     // body b: its spheres' forces summed, torque about the centre of mass, then the kick
     auto finish_body = [&](std::int64_t b) {
+      const Shape& sh = model.shapes[s.body_shape[b]];
+      if (sh.ball) {
+        // one sphere at the centre: its sums are the body's (no lever arm), ω = L / I
+        const std::int32_t i = s.first_sphere[b];
+        const Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
+        s.force[b] = f;
+        s.torque[b] = t;
+        if (kick > 0 && s.alive[b]) {
+          s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
+          const Vec3 l = s.angular_momentum[b] + t * kick;
+          s.angular_momentum[b] = l;
+          s.angular_velocity[b] = l * sh.inv_inertia.x();
+        }
+        return;
+      }
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
         f += s.sphere_force[i];

@@ -31,7 +31,7 @@ struct WorkShare {
 };
 // Recomputes the shares for this many threads if the list was rebuilt or the count changed.
 // The modelled cost (pairs listed and touching, walls in reach) is corrected by the time each
-// thread measured on its share since the last partition (state.neighbours.share_seconds): a
+// thread measured on its share's forces since the last partition (state.neighbours.share_seconds): a
 // cost model alone left one thread 40 % busier on the settled bench bed, and a core shared
 // with another process is slower whatever the model says. Where a body goes changes no result.
 void ensure_shares(State& state, int threads);

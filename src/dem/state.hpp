@@ -71,7 +71,7 @@ struct NeighbourList {
   std::int64_t evaluations = 0;
   std::int64_t shares_at_build = -1;
   // the fraction of the modelled cost each share was given, and the seconds each thread has
-  // spent working on its share since: the next partition moves work towards the faster ones
+  // spent on its share's forces since: the next partition moves work towards the faster ones
   std::vector<double> share_fraction, share_seconds;
   // each thread's batch of touching pairs and wall contacts for the force law (contact_batch.hpp)
   std::vector<ContactBatch> batches;

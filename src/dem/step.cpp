@@ -123,8 +123,12 @@ void for_my_shares(const State& s, int nt, F&& f) {
   for (int t = omp_get_thread_num(); t < nt; t += got) f(share_of(s, t, nt));
 }
 
-// Adds the seconds this thread works on its share, between resume() and pause(), to the
-// share's account (neighbours.hpp, ensure_shares); only when each thread has one share.
+// Adds the seconds this thread works on its share's forces, between resume() and pause(),
+// to the share's account (neighbours.hpp, ensure_shares); only when each thread has one
+// share. The drift is not timed: the drift and the forces are each followed by a barrier,
+// so each must be balanced on its own, and balancing their sum left the forces 2-9 µs a
+// step apart on the bench pour (the share with the boundary was slower in the forces, the
+// other, with more bodies, in the drift).
 class ShareClock {
  public:
   ShareClock(State& s, int nt) : s_(s), on_(nt > 1 && omp_get_num_threads() == nt), running_(on_) {
@@ -491,7 +495,6 @@ StepDiagnostics step(const Model& model, State& s) {
   // rebuilt and who left
 #pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
   {
-    ShareClock clock(s, nt);
     for_my_shares(s, nt, [&](const WorkShare& share) {
       for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
         if (!s.alive[b]) continue;

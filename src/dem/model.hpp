@@ -72,6 +72,11 @@ struct RectWall {            // a finite rectangle (a box face): contact with it
   int material = 0;
 };
 
+// Whether some law keeps a rolling spring (epsd), so that contacts need its history column.
+inline bool keeps_rolling_history(const std::vector<PairLaw>& laws) {
+  return std::any_of(laws.begin(), laws.end(), [](const PairLaw& l) { return l.lane.epsd != 0; });
+}
+
 // Distance from p to a rectangle wall and the unit vector from its closest point to p
 // (the wall's normal, or its reverse, where p projects inside the rectangle; the normal
 // itself if p lies on it).

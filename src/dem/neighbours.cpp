@@ -137,7 +137,8 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
       for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[std::size_t(old_sphere[k]) * width + w];
     v.swap(out);
   };
-  permute_rows(nl.wall_history, walls);
+  permute_rows(nl.wall_history.tangential, walls);
+  permute_rows(nl.wall_history.rolling, walls);
   if (meshes) {
     permute_rows(nl.mesh_slot_key, kMeshSlots);
     permute_rows(nl.mesh_slot_history, kMeshSlots);
@@ -152,7 +153,8 @@ void rebuild_neighbours(const Model& model, State& s) {
   const Grid g = make_grid(model, s);
   // per-sphere wall and mesh memory sized for every sphere (new ones start empty)
   const std::size_t walls = model.planes.size() + model.rects.size();
-  nl.wall_history.resize(std::size_t(n) * walls);
+  const bool rolling = keeps_rolling_history(model.pair_laws);
+  nl.wall_history.resize(std::size_t(n) * walls, rolling);
   const bool meshes = !model.mesh_triangles.empty();
   if (meshes) {
     nl.mesh_slot_key.resize(std::size_t(n) * kMeshSlots, -1);
@@ -206,10 +208,10 @@ void rebuild_neighbours(const Model& model, State& s) {
   }
   for (std::int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
   std::vector<std::int32_t>& partner = nl.next_partner;
-  std::vector<ContactHistory>& history = nl.next_history;
+  HistoryColumns& history = nl.next_history;
   std::vector<char>& touching = nl.next_touching;
   partner.resize(count[n]);
-  history.assign(count[n], ContactHistory{});
+  history.assign(count[n], rolling);
   touching.assign(count[n], 0);
 #pragma omp parallel for schedule(dynamic, 256) if (std::size_t(n) > kParallelMin)
   for (std::int32_t i = 0; i < n; ++i) {
@@ -230,12 +232,10 @@ void rebuild_neighbours(const Model& model, State& s) {
       const auto it = std::lower_bound(first, last, oj);
       if (it == last || *it != oj) continue;
       const std::size_t o = std::size_t(it - nl.partner.begin());
-      history[p] = nl.history[o];
+      const double sign = swapped ? -1.0 : 1.0;
+      history.tangential[p] = sign * nl.history.tangential[o];
+      if (rolling) history.rolling[p] = sign * nl.history.rolling[o];
       touching[p] = nl.touching[o];
-      if (swapped) {
-        history[p].tangential = -history[p].tangential;
-        history[p].rolling = -history[p].rolling;
-      }
     }
   }
   nl.start.swap(count);

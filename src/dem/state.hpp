@@ -21,11 +21,37 @@ struct ContactHistory {
   Vec3 rolling = Vec3::Zero();     // epsd rolling-spring torque
 };
 
+// The same memory for many contacts, in two columns: a run whose laws keep no rolling spring
+// (cdt, none) leaves `rolling` empty and never loads it, which halves the history the pair
+// loop streams through (contact k: tangential[k], rolling[k]).
+struct HistoryColumns {
+  std::vector<Vec3> tangential;  // accumulated tangential displacement δ_t
+  std::vector<Vec3> rolling;     // epsd rolling-spring torque; empty unless a law has one
+  std::size_t size() const { return tangential.size(); }
+  // n contacts, the new ones empty (existing ones kept by resize, cleared by assign)
+  void resize(std::size_t n, bool with_rolling) {
+    tangential.resize(n, Vec3::Zero());
+    rolling.resize(with_rolling ? n : 0, Vec3::Zero());
+  }
+  void assign(std::size_t n, bool with_rolling) {
+    tangential.assign(n, Vec3::Zero());
+    rolling.assign(with_rolling ? n : 0, Vec3::Zero());
+  }
+  void clear(std::size_t k) {
+    tangential[k].setZero();
+    if (!rolling.empty()) rolling[k].setZero();
+  }
+  void swap(HistoryColumns& o) {
+    tangential.swap(o.tangential);
+    rolling.swap(o.rolling);
+  }
+};
+
 struct NeighbourList {
   // half list in CSR form: for sphere i, partners j > i at pair[start[i] .. start[i+1])
   std::vector<std::int32_t> start;     // (n_spheres + 1)
   std::vector<std::int32_t> partner;   // (n_pairs)
-  std::vector<ContactHistory> history; // (n_pairs)
+  HistoryColumns history;              // (n_pairs)
   std::vector<char> touching;          // (n_pairs) in contact at the last force evaluation
   // per-pair results for the partner j, gathered per sphere in a fixed order (deterministic
   // for any thread count); sphere i's share is summed in the pair loop itself
@@ -39,7 +65,7 @@ struct NeighbourList {
   std::vector<Vec3> partner_force, partner_torque;  // (n_spheres)
   std::vector<char> boundary;                       // (n_spheres) 1: gathered from the slots
   // wall contacts: per sphere, one history slot per wall (few walls), kept every step
-  std::vector<ContactHistory> wall_history;  // (n_spheres x n_walls)
+  HistoryColumns wall_history;               // (n_spheres x n_walls)
   std::vector<std::uint64_t> wall_mask;      // (n_spheres) walls within reach at the last build (bit w)
   std::vector<Vec3> position_at_build;       // (n_spheres)
   // mesh walls: candidate triangles per sphere (CSR, rebuilt with the list) and a few
@@ -56,7 +82,7 @@ struct NeighbourList {
   std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell, fill;
   std::vector<std::int32_t> old_sphere;  // after a reorder: new sphere index -> old (else empty)
   std::vector<std::int32_t> next_start, next_partner;
-  std::vector<ContactHistory> next_history;
+  HistoryColumns next_history;
   std::vector<char> next_touching;
   // each thread's share of the step's work (see neighbours.hpp): share_body[t] is the first
   // body of thread t's share, and share_inner_body[t] its first body none of whose spheres

@@ -198,7 +198,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // may alias any memory, captured pointers included, which would be loaded again)
     const char* const boundary = nl.boundary.data();
     const std::size_t n_materials = model.materials.size();
-    ContactHistory* const wall_history = nl.wall_history.data();
     ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
     batch.n = 0;
     batch.laws.resize(model.pair_laws.size());
@@ -220,7 +219,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       evaluate_contacts(b, dt);
       // locals again (Eigen's stores may alias any memory); sphere i's sums are carried in
       // registers over its run of lanes, in the same order as adding lane by lane
-      ContactHistory *const pair_history = nl.history.data(), *const walls_history = nl.wall_history.data();
+      Vec3 *const pair_tangential = nl.history.tangential.data(), *const pair_rolling = nl.history.rolling.data();
+      Vec3 *const wall_tangential = nl.wall_history.tangential.data(), *const wall_rolling = nl.wall_history.rolling.data();
       Vec3 *const sf = s.sphere_force.data(), *const st = s.sphere_torque.data();
       Vec3 *const pf = nl.partner_force.data(), *const pt = nl.partner_torque.data();
       Vec3 *const slot_f = nl.force.data(), *const slot_t = nl.torque_j.data();
@@ -232,9 +232,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (int k = 0; k < n; ++k) {
         const std::int32_t p = b.pair[k], i = b.sphere_i[k], j = b.sphere_j[k];
         const Vec3 f(b.fx[k], b.fy[k], b.fz[k]);
-        ContactHistory& h = p >= 0 ? pair_history[p] : walls_history[-1 - p];
-        h.tangential = Vec3(b.tx[k], b.ty[k], b.tz[k]);
-        if (epsd) h.rolling = Vec3(b.rx[k], b.ry[k], b.rz[k]);
+        const std::size_t c = p >= 0 ? std::size_t(p) : std::size_t(-1 - p);
+        (p >= 0 ? pair_tangential : wall_tangential)[c] = Vec3(b.tx[k], b.ty[k], b.tz[k]);
+        if (epsd) (p >= 0 ? pair_rolling : wall_rolling)[c] = Vec3(b.rx[k], b.ry[k], b.rz[k]);
         if (i != current) {
           if (current >= 0) sf[current] = f_sum, st[current] = t_sum;
           current = i, f_sum = sf[i], t_sum = st[i];
@@ -255,13 +255,18 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       if (current >= 0) sf[current] = f_sum, st[current] = t_sum;
       b.n = 0;
     };
-    // a new lane in the batch (flushed first when full) and the history it starts from
-    // (b is the thread's batch, passed in so that a caller's local reference is used)
-    auto next_lane = [&](ContactBatch& b, const ContactHistory& h) {
+    // a new lane in the batch (flushed first when full) and the history it starts from,
+    // contact c of the columns (b is the thread's batch, and the columns' data the caller's
+    // locals, passed in so that nothing is loaded again after a store)
+    auto next_lane = [&](ContactBatch& b, const Vec3* tangential, const Vec3* rolling, std::size_t c) {
       if (b.n == ContactBatch::kSize) flush();
       const int k = b.n++;
-      b.tx[k] = h.tangential.x(), b.ty[k] = h.tangential.y(), b.tz[k] = h.tangential.z();
-      if (b.epsd) b.rx[k] = h.rolling.x(), b.ry[k] = h.rolling.y(), b.rz[k] = h.rolling.z();
+      const Vec3& t = tangential[c];
+      b.tx[k] = t.x(), b.ty[k] = t.y(), b.tz[k] = t.z();
+      if (b.epsd) {
+        const Vec3& r = rolling[c];
+        b.rx[k] = r.x(), b.ry[k] = r.y(), b.rz[k] = r.z();
+      }
       return k;
     };
     // sphere i's listed pairs: those touching go to the batch with what the law needs
@@ -276,7 +281,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
       const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
       char* const touching = nl.touching.data();
-      ContactHistory* const history = nl.history.data();
+      Vec3 *const tangential = nl.history.tangential.data(), *const rolling = nl.history.rolling.data();
+      const bool has_rolling = !nl.history.rolling.empty();
       const bool copy_law = !one_law, copy_levers = levers;
       int contacts = 0;
       ContactBatch& b = batch;
@@ -300,13 +306,14 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           // not touching: only a contact that just ended needs its memory cleared
           if (touching[p]) {
             touching[p] = 0;
-            history[p] = ContactHistory{};
+            tangential[p].setZero();
+            if (has_rolling) rolling[p].setZero();
           }
           continue;
         }
         ++contacts;
         touching[p] = 1;
-        const int k = next_lane(b, history[p]);
+        const int k = next_lane(b, tangential, rolling, std::size_t(p));
         b.pair[k] = p, b.sphere_i[k] = std::int32_t(i), b.sphere_j[k] = j;
         if (copy_law) b.law[k] = law_i + material[j];
         const std::int32_t bj = body[j];
@@ -352,7 +359,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const double r = s.sphere_radius[i];
       auto wall = [&](std::size_t w) {
         const std::size_t slot = std::size_t(i) * n_walls + w;
-        ContactHistory& h = wall_history[slot];
         Vec3 normal;
         double overlap;
         int material;
@@ -367,7 +373,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           // the rectangle is at least as far as its plane: most listed spheres end here,
           // with no square root
           if (std::abs((p - rw.centre).dot(rw.normal)) >= r) {
-            h = ContactHistory{};
+            nl.wall_history.clear(slot);
             return;
           }
           const RectGap gap = gap_to(rw, p);
@@ -376,11 +382,11 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           material = rw.material;
         }
         if (overlap <= 0) {
-          h = ContactHistory{};
+          nl.wall_history.clear(slot);
           return;
         }
         ++my_contacts;
-        const int k = next_lane(batch, h);
+        const int k = next_lane(batch, nl.wall_history.tangential.data(), nl.wall_history.rolling.data(), slot);
         batch.pair[k] = -1 - std::int32_t(slot), batch.sphere_i[k] = std::int32_t(i), batch.sphere_j[k] = -1;
         if (!one_law) batch.law[k] = std::int32_t(s.sphere_material[i] * n_materials + material);
         batch.wall_overlap[k] = overlap;

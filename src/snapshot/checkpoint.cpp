@@ -55,13 +55,15 @@ void fields(IO& io, dem::State& s) {
   field(io, s.sphere_torque);
   field(io, nl.start);
   field(io, nl.partner);
-  field(io, nl.history);
+  field(io, nl.history.tangential);
+  field(io, nl.history.rolling);
   field(io, nl.touching);
   field(io, nl.force);
   field(io, nl.torque_j);
   field(io, nl.gather_start);
   field(io, nl.gather);
-  field(io, nl.wall_history);
+  field(io, nl.wall_history.tangential);
+  field(io, nl.wall_history.rolling);
   field(io, nl.wall_mask);
   field(io, nl.position_at_build);
   field(io, nl.mesh_start);

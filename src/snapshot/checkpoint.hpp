@@ -16,7 +16,7 @@
 
 namespace snapshot {
 
-constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr std::uint32_t kCheckpointVersion = 2;  // 2: contact history in two columns
 
 struct RunRecord {
   std::string scenario_path, scenario_text;

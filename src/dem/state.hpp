@@ -27,7 +27,6 @@ struct ContactHistory {
 struct HistoryColumns {
   std::vector<Vec3> tangential;  // accumulated tangential displacement δ_t
   std::vector<Vec3> rolling;     // epsd rolling-spring torque; empty unless a law has one
-  std::size_t size() const { return tangential.size(); }
   // n contacts, the new ones empty (existing ones kept by resize, cleared by assign)
   void resize(std::size_t n, bool with_rolling) {
     tangential.resize(n, Vec3::Zero());

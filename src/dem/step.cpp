@@ -201,11 +201,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
     batch.n = 0;
     batch.laws.resize(model.pair_laws.size());
-    batch.epsd = false;
-    for (std::size_t l = 0; l < model.pair_laws.size(); ++l) {
-      batch.laws[l] = model.pair_laws[l].lane;
-      batch.epsd = batch.epsd || batch.laws[l].epsd != 0;
-    }
+    for (std::size_t l = 0; l < model.pair_laws.size(); ++l) batch.laws[l] = model.pair_laws[l].lane;
+    // the rolling spring is copied in and out where the history keeps its column
+    batch.epsd = keeps_rolling_history(model.pair_laws);
     if (one_law) std::fill(std::begin(batch.law), std::end(batch.law), 0);
     if (!levers)
       for (double* c : {batch.lix, batch.liy, batch.liz, batch.ljx, batch.ljy, batch.ljz}) std::fill(c, c + ContactBatch::kSize, 0.0);
@@ -409,25 +407,16 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     };
     // body b: its spheres' forces summed, torque about the centre of mass, then the kick
     auto finish_body = [&](std::int64_t b) {
-      const Shape& sh = model.shapes[s.body_shape[b]];
-      if (sh.ball) {
-        // one sphere at the centre: its sums are the body's (no lever arm), ω = L / I
-        const std::int32_t i = s.first_sphere[b];
-        const Vec3 f = s.sphere_force[i], t = s.sphere_torque[i];
-        s.force[b] = f;
-        s.torque[b] = t;
-        if (kick > 0 && s.alive[b]) {
-          s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
-          const Vec3 l = s.angular_momentum[b] + t * kick;
-          s.angular_momentum[b] = l;
-          s.angular_velocity[b] = l * sh.inv_inertia.x();
-        }
-        return;
-      }
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-      for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
-        f += s.sphere_force[i];
-        t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
+      if (model.shapes[s.body_shape[b]].ball) {
+        // one sphere at the centre: its sums are the body's (no lever arm)
+        f = s.sphere_force[s.first_sphere[b]];
+        t = s.sphere_torque[s.first_sphere[b]];
+      } else {
+        for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+          f += s.sphere_force[i];
+          t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
+        }
       }
       s.force[b] = f;
       s.torque[b] = t;

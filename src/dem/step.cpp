@@ -50,30 +50,43 @@ struct HalfAngle {
   return Quat(h.c, h.k * v.x(), h.k * v.y(), h.k * v.z());
 }
 
-// Drift of a body that is one sphere at its centre (most bodies of a sphere run): the half
-// kick, the move, and the exact rotation by the then constant ω, on local copies written
-// out per component (the general path's Eigen temporaries cost twice the instructions).
-[[gnu::always_inline]] inline void drift_ball(State& s, std::int64_t b, const Shape& sh, const Vec3& gravity, double dt,
-                                              double half) {
-  const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
-  const Vec3 f = s.force[b], t = s.torque[b];
-  Vec3 v = s.velocity[b], x = s.position[b], l = s.angular_momentum[b];
-  v = v + (f * inv_m + gravity) * half;
-  l = l + t * half;
-  x = x + v * dt;
-  const Vec3 w = l * inv_i;
-  s.velocity[b] = v;
-  s.position[b] = x;
-  s.angular_momentum[b] = l;
-  s.angular_velocity[b] = w;
-  s.sphere_position[s.first_sphere[b]] = x;
-  // q ← unit(r q), r the rotation by ω dt (the product written out per component)
-  const Quat r = rotation_by(w * dt);
-  const double c = r.w(), ux = r.x(), uy = r.y(), uz = r.z();
-  Quat& q = s.orientation[b];
-  const double qw = q.w(), qx = q.x(), qy = q.y(), qz = q.z();
-  q = unit(c * qw - (ux * qx + uy * qy + uz * qz), c * qx + qw * ux + (uy * qz - uz * qy),
-           c * qy + qw * uy + (uz * qx - ux * qz), c * qz + qw * uz + (ux * qy - uy * qx));
+// The columns the drift of a ball reads and writes, as doubles (x, y, z per body; a
+// quaternion's x, y, z, w) in locals: Eigen's stores may alias any memory, so through Eigen
+// the compiler loads every array's address again after every store, and copies vectors
+// through the stack. A double store cannot alias a pointer.
+struct BallColumns {
+  const double *force, *torque, *at_build;
+  double *velocity, *position, *momentum, *omega, *sphere_position, *orientation;
+  const std::int32_t* first_sphere;
+  explicit BallColumns(State& s)
+      : force(s.force.data()->data()), torque(s.torque.data()->data()),
+        at_build(s.neighbours.position_at_build.empty() ? nullptr : s.neighbours.position_at_build.data()->data()),
+        velocity(s.velocity.data()->data()), position(s.position.data()->data()),
+        momentum(s.angular_momentum.data()->data()), omega(s.angular_velocity.data()->data()),
+        sphere_position(s.sphere_position.data()->data()), orientation(s.orientation.data()->coeffs().data()),
+        first_sphere(s.first_sphere.data()) {}
+};
+
+// q ← unit(r q), r the exact rotation by the drift's constant ω for dt (the product written
+// out per component). A chain of dependent multiplications (ω → rotor → product → norm): in
+// a loop of its own, with little else in it, the processor overlaps the chains of
+// consecutive bodies, which the drift's longer loop body did not let it do.
+[[gnu::always_inline]] inline void rotate_ball(const BallColumns& c, std::int64_t b, double dt) {
+  const std::size_t o = 3 * std::size_t(b);
+  double* const q = c.orientation + 4 * std::size_t(b);  // x, y, z, w
+  const Quat r = rotation_by(Vec3(c.omega[o] * dt, c.omega[o + 1] * dt, c.omega[o + 2] * dt));
+  const double cw = r.w(), ux = r.x(), uy = r.y(), uz = r.z();
+  const double qw = q[3], qx = q[0], qy = q[1], qz = q[2];
+  const double w = cw * qw - (ux * qx + uy * qy + uz * qz), x = cw * qx + qw * ux + (uy * qz - uz * qy),
+               y = cw * qy + qw * uy + (uz * qx - ux * qz), z = cw * qz + qw * uz + (ux * qy - uy * qx);
+  const double k = 1.5 - 0.5 * ((x * x + z * z) + (y * y + w * w));
+  q[0] = k * x, q[1] = k * y, q[2] = k * z, q[3] = k * w;
+}
+
+// Whether p is inside the domain box; false for a NaN too (every comparison with it fails),
+// so one test stands for "left, or not finite".
+[[gnu::always_inline]] inline bool inside(const Vec3& p, const Vec3& lo, const Vec3& hi) {
+  return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() && p.z() >= lo.z() && p.z() <= hi.z();
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -109,6 +122,97 @@ Vec3 free_rotor(const Vec3& inv_inertia, const Vec3& world_l, Quat& q, double dt
   rotate_about(0, dt / 2);
   q = unit(w, x.x(), x.y(), x.z());
   return pi;
+}
+
+// What the drift checks: the domain, and (moved2 ≥ 0) how far a sphere may move from where
+// the list was built (the square of half the skin) before the list is rebuilt.
+struct DriftLimits {
+  Vec3 lo, hi;
+  double moved2;
+};
+struct DriftNotes {
+  bool moved_far = false, leaving = false;
+};
+
+// The drift of a body that is not a ball: the half kick, the move, the rotation (exact for
+// equal moments, the splitting rotor otherwise), and its spheres placed. Out of line, so
+// that the balls' loop keeps its pointers in registers.
+[[gnu::noinline]] DriftNotes drift_body(const Model& model, State& s, std::int64_t b, const DriftLimits& lim,
+                                        bool check_moves) {
+  const double dt = model.time_step, half = dt / 2;
+  const Shape& sh = model.shapes[s.body_shape[b]];
+  const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
+  s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
+  s.angular_momentum[b] += s.torque[b] * half;
+  s.position[b] += s.velocity[b] * dt;
+  Eigen::Matrix3d r;
+  if (sh.isotropic) {
+    // ω is constant during the drift of a body with equal moments: one exact rotation
+    const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
+    s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
+    s.angular_velocity[b] = w;
+    r = s.orientation[b].toRotationMatrix();
+  } else {
+    const Vec3 body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);
+    r = s.orientation[b].toRotationMatrix();
+    s.angular_velocity[b] = r * body_l.cwiseProduct(sh.inv_inertia);
+  }
+  DriftNotes notes;
+  for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
+  if (check_moves && lim.moved2 >= 0)
+    for (std::int32_t i = first; i < last; ++i)
+      if ((s.sphere_position[i] - s.neighbours.position_at_build[i]).squaredNorm() > lim.moved2) notes.moved_far = true;
+  notes.leaving = !inside(s.position[b], lim.lo, lim.hi);
+  return notes;
+}
+
+// The first half kick and the drift of the live bodies [begin, end): the balls here, the
+// others in drift_body; then the balls' rotations, in a loop of their own.
+DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
+  const double dt = model.time_step, half = dt / 2;
+  const BallColumns c(s);
+  const char* const alive = s.alive.data();
+  const int* const body_shape = s.body_shape.data();
+  const Shape* const shapes = model.shapes.data();
+  const double gx = model.gravity.x(), gy = model.gravity.y(), gz = model.gravity.z();
+  const double lx = lim.lo.x(), ly = lim.lo.y(), lz = lim.lo.z(), hx = lim.hi.x(), hy = lim.hi.y(), hz = lim.hi.z();
+  bool moved_far = false, leaving = false, balls = false;
+  for (std::int64_t b = begin; b < end; ++b) {
+    if (!alive[b]) continue;
+    const Shape& sh = shapes[body_shape[b]];
+    if (!sh.ball) {
+      const DriftNotes n = drift_body(model, s, b, lim, !moved_far);
+      moved_far |= n.moved_far;
+      leaving |= n.leaving;
+      continue;
+    }
+    balls = true;
+    // the general path's arithmetic, component by component
+    const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
+    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(c.first_sphere[b]);
+    double x[3];
+    const double g[3] = {gx, gy, gz};
+    for (int k = 0; k < 3; ++k) {
+      const double v = c.velocity[o + k] + (c.force[o + k] * inv_m + g[k]) * half;
+      const double l = c.momentum[o + k] + c.torque[o + k] * half;
+      x[k] = c.position[o + k] + v * dt;
+      c.velocity[o + k] = v;
+      c.position[o + k] = x[k];
+      c.momentum[o + k] = l;
+      c.omega[o + k] = l * inv_i;
+      c.sphere_position[os + k] = x[k];
+    }
+    if (lim.moved2 >= 0 && !moved_far) {
+      const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
+      moved_far = (dx * dx + dy * dy) + dz * dz > lim.moved2;
+    }
+    // (a NaN fails every comparison, so it counts as leaving)
+    if (!(x[0] >= lx && x[0] <= hx && x[1] >= ly && x[1] <= hy && x[2] >= lz && x[2] <= hz)) leaving = true;
+  }
+  if (balls)
+    for (std::int64_t b = begin; b < end; ++b)
+      if (alive[b] && shapes[body_shape[b]].ball) rotate_ball(c, b, dt);
+  return {moved_far, leaving};
 }
 
 // Threads for this step's loops: one below kParallelMin spheres, where forking costs more
@@ -488,40 +592,13 @@ StepDiagnostics step(const Model& model, State& s) {
   ensure_shares(s, nt);
   // first half kick and drift, each thread on its share; notes whether the list must be
   // rebuilt and who left
+  const DriftLimits limits{model.domain_min, model.domain_max, list_current ? limit2 : -1.0};
 #pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
   {
     for_my_shares(s, nt, [&](const WorkShare& share) {
-      for (std::int64_t b = share.body_begin; b < share.body_end; ++b) {
-        if (!s.alive[b]) continue;
-        const Shape& sh = model.shapes[s.body_shape[b]];
-        const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
-        if (sh.ball) {
-          drift_ball(s, b, sh, model.gravity, dt, half);
-        } else {
-          s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
-          s.angular_momentum[b] += s.torque[b] * half;
-          s.position[b] += s.velocity[b] * dt;
-          Eigen::Matrix3d r;
-          if (sh.isotropic) {
-            // ω is constant during the drift of a body with equal moments: one exact rotation
-            const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
-            s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
-            s.angular_velocity[b] = w;
-            r = s.orientation[b].toRotationMatrix();
-          } else {
-            const Vec3 body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);
-            r = s.orientation[b].toRotationMatrix();
-            s.angular_velocity[b] = r * body_l.cwiseProduct(sh.inv_inertia);
-          }
-          for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
-        }
-        if (list_current && !moved_far)
-          for (std::int32_t i = first; i < last; ++i)
-            if ((s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) moved_far = true;
-        const Vec3& p = s.position[b];
-        if (!p.allFinite() || (p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any())
-          leaving = true;
-      }
+      const DriftNotes notes = drift_share(model, s, share.body_begin, share.body_end, limits);
+      moved_far = moved_far || notes.moved_far;
+      leaving = leaving || notes.leaving;
     });
   }
   // bodies that left the domain are removed (and counted); a NaN is an unstable run

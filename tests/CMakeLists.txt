@@ -53,7 +53,8 @@ segheap_dem_test(unit_dem unit
   unit/test_snapshot.cpp
   unit/test_liggghts.cpp
   unit/test_contact_batch.cpp
-  unit/test_rect_wall.cpp)
+  unit/test_rect_wall.cpp
+  unit/test_team.cpp)
 add_test(NAME cli_simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_simulate.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)

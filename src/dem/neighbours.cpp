@@ -1,11 +1,14 @@
 #include "dem/neighbours.hpp"
 
 #include "dem/mesh_contacts.hpp"
+#include "dem/team.hpp"
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <limits>
 #include <cmath>
+#include <omp.h>
 #include <type_traits>
 
 namespace dem {
@@ -40,17 +43,26 @@ Grid make_grid(const Model& model, const State& s) {
   return g;
 }
 
+// f(i) for every sphere i on the step's threads (one below kParallelMin spheres), in chunks
+// handed out in turn; each i writes only its own slots, so the result is the same for any count.
+template <class F>
+void team_for(std::size_t n, F&& f) {
+  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
+  Team::shared().parallel_for(threads, std::int64_t(n), 256, std::forward<F>(f));
+}
+
 }  // namespace
 
 bool needs_rebuild(const Model& model, const State& s) {
   const auto& nl = s.neighbours;
   if (nl.position_at_build.size() != s.n_spheres() || nl.start.size() != s.n_spheres() + 1) return true;
   const double limit2 = 0.25 * model.skin * model.skin;
-  bool rebuild = false;
-#pragma omp parallel for schedule(static) reduction(|| : rebuild) if (s.n_spheres() > kParallelMin)
-  for (std::int64_t i = 0; i < std::int64_t(s.n_spheres()); ++i)
-    if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2) rebuild = true;
-  return rebuild;
+  std::atomic<bool> rebuild{false};
+  team_for(s.n_spheres(), [&](std::int64_t i) {
+    if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2)
+      rebuild.store(true, std::memory_order_relaxed);
+  });
+  return rebuild.load();
 }
 
 namespace {
@@ -200,12 +212,11 @@ void rebuild_neighbours(const Model& model, State& s) {
   };
   std::vector<std::int32_t>& count = nl.next_start;
   count.assign(n + 1, 0);
-#pragma omp parallel for schedule(dynamic, 256) if (std::size_t(n) > kParallelMin)
-  for (std::int32_t i = 0; i < n; ++i) {
+  team_for(std::size_t(n), [&](std::int64_t i) {
     std::int32_t k = 0;
-    for_each_partner(i, [&](std::int32_t) { ++k; });
+    for_each_partner(std::int32_t(i), [&](std::int32_t) { ++k; });
     count[i + 1] = k;
-  }
+  });
   for (std::int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
   std::vector<std::int32_t>& partner = nl.next_partner;
   HistoryColumns& history = nl.next_history;
@@ -213,8 +224,8 @@ void rebuild_neighbours(const Model& model, State& s) {
   partner.resize(count[n]);
   history.assign(count[n], rolling);
   touching.assign(count[n], 0);
-#pragma omp parallel for schedule(dynamic, 256) if (std::size_t(n) > kParallelMin)
-  for (std::int32_t i = 0; i < n; ++i) {
+  team_for(std::size_t(n), [&](std::int64_t i64) {
+    const auto i = std::int32_t(i64);
     std::int32_t k = count[i];
     for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
@@ -237,7 +248,7 @@ void rebuild_neighbours(const Model& model, State& s) {
       if (rolling) history.rolling[p] = sign * nl.history.rolling[o];
       touching[p] = nl.touching[o];
     }
-  }
+  });
   nl.start.swap(count);
   nl.partner.swap(partner);
   nl.history.swap(history);
@@ -260,8 +271,7 @@ void rebuild_neighbours(const Model& model, State& s) {
   nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
   // walls a sphere can reach before the next build (it moves at most half the skin)
   nl.wall_mask.resize(n);
-#pragma omp parallel for schedule(static) if (std::size_t(n) > kParallelMin)
-  for (std::int32_t i = 0; i < n; ++i) {
+  team_for(std::size_t(n), [&](std::int64_t i) {
     std::uint64_t mask = 0;
     const Vec3& p = s.sphere_position[i];
     const double reach = s.sphere_radius[i] + model.skin;
@@ -275,7 +285,7 @@ void rebuild_neighbours(const Model& model, State& s) {
       if (d < reach || w >= 64) mask |= std::uint64_t(1) << std::min<std::size_t>(w, 63);
     }
     nl.wall_mask[i] = mask;
-  }
+  });
   ++nl.builds;
 }
 

@@ -11,6 +11,7 @@
 #include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/team.hpp"
 
 namespace dem {
 namespace {
@@ -219,12 +220,11 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
 // than it saves.
 int threads_for(const State& s) { return s.n_spheres() > kParallelMin ? omp_get_max_threads() : 1; }
 
-// Runs f on each share this thread owns: share t on thread t, or in turn if OpenMP gave
-// the region fewer threads than asked for.
+// Runs f on each share thread `me` of a team of `got` owns: share t on thread t, or in turn
+// if the team has fewer threads than shares (a call from inside another team call).
 template <class F>
-void for_my_shares(const State& s, int nt, F&& f) {
-  const int got = omp_get_num_threads();
-  for (int t = omp_get_thread_num(); t < nt; t += got) f(share_of(s, t, nt));
+void for_my_shares(const State& s, int me, int got, int nt, F&& f) {
+  for (int t = me; t < nt; t += got) f(share_of(s, t, nt));
 }
 
 // Adds the seconds this thread works on its share's forces, between resume() and pause(),
@@ -235,7 +235,7 @@ void for_my_shares(const State& s, int nt, F&& f) {
 // other, with more bodies, in the drift).
 class ShareClock {
  public:
-  ShareClock(State& s, int nt) : s_(s), on_(nt > 1 && omp_get_num_threads() == nt), running_(on_) {
+  ShareClock(State& s, int me, int got, int nt) : s_(s), me_(me), on_(nt > 1 && got == nt), running_(on_) {
     if (on_) start_ = omp_get_wtime();
   }
   void pause() {
@@ -246,11 +246,12 @@ class ShareClock {
   }
   ~ShareClock() {
     pause();
-    if (on_) s_.neighbours.share_seconds[omp_get_thread_num()] += busy_;
+    if (on_) s_.neighbours.share_seconds[std::size_t(me_)] += busy_;
   }
 
  private:
   State& s_;
+  int me_;
   bool on_, running_;
   double start_ = 0, busy_ = 0;
 };
@@ -286,8 +287,18 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   // interior of a share needs only this thread's pairs; its boundary waits (a flag per
   // share, no barrier) until the earlier shares have done their pairs with it, which they do
   // first.
-#pragma omp parallel num_threads(nt) if (nt > 1)
-  {
+  // each thread's worst overlap and contact count, merged below
+  struct Tally {
+    double worst = 0;
+    std::int64_t sphere = -1;
+    int contacts = 0;
+  };
+  // (kept from step to step: no allocation; a reference, so that the team's threads write
+  // this thread's vector, not their own thread_local one)
+  thread_local std::vector<Tally> kept_tallies;
+  std::vector<Tally>& tallies = kept_tallies;
+  tallies.assign(std::size_t(nt), Tally{});
+  Team::shared().run(nt, [&](const int me, const int got) {
     double my_worst = 0;
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
@@ -302,7 +313,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // may alias any memory, captured pointers included, which would be loaded again)
     const char* const boundary = nl.boundary.data();
     const std::size_t n_materials = model.materials.size();
-    ContactBatch& batch = nl.batches[std::size_t(omp_get_thread_num())];
+    ContactBatch& batch = nl.batches[std::size_t(me)];
     batch.n = 0;
     batch.laws.resize(model.pair_laws.size());
     for (std::size_t l = 0; l < model.pair_laws.size(); ++l) batch.laws[l] = model.pair_laws[l].lane;
@@ -536,8 +547,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       flush();
       for (std::int64_t b = body_begin; b < body_end; ++b) finish_body(b);
     };
-    ShareClock clock(s, nt);
-    for_my_shares(s, nt, [&](const WorkShare& w) {
+    ShareClock clock(s, me, got, nt);
+    for_my_shares(s, me, got, nt, [&](const WorkShare& w) {
       // backwards, so that the pairs with later shares come first; then say they are done
       lanes_for(false);
       for (std::int64_t i = w.sphere_end - 1; i >= w.cross_sphere; --i) pairs_of(i);
@@ -549,7 +560,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     });
     // a boundary waits for the earlier shares' pairs with it (every thread has finished its
     // own pair loops before it waits, so the wait always ends)
-    for_my_shares(s, nt, [&](const WorkShare& w) {
+    for_my_shares(s, me, got, nt, [&](const WorkShare& w) {
       if (w.inner_body == w.body_begin) return;
       clock.pause();
       for (int t = 0; t < w.index; ++t)
@@ -558,13 +569,13 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body);
     });
     clock.pause();
-#pragma omp critical
-    {
-      contacts += my_contacts;
-      if (my_worst > worst || (my_worst == worst && my_sphere >= 0 && my_sphere < worst_sphere)) {
-        worst = my_worst;
-        worst_sphere = my_sphere;
-      }
+    tallies[std::size_t(me)] = {my_worst, my_sphere, my_contacts};
+  });
+  for (const Tally& t : tallies) {
+    contacts += t.contacts;
+    if (t.worst > worst || (t.worst == worst && t.sphere >= 0 && t.sphere < worst_sphere)) {
+      worst = t.worst;
+      worst_sphere = t.sphere;
     }
   }
 
@@ -593,14 +604,19 @@ StepDiagnostics step(const Model& model, State& s) {
   // first half kick and drift, each thread on its share; notes whether the list must be
   // rebuilt and who left
   const DriftLimits limits{model.domain_min, model.domain_max, list_current ? limit2 : -1.0};
-#pragma omp parallel num_threads(nt) if (nt > 1) reduction(|| : moved_far, leaving)
-  {
-    for_my_shares(s, nt, [&](const WorkShare& share) {
-      const DriftNotes notes = drift_share(model, s, share.body_begin, share.body_end, limits);
-      moved_far = moved_far || notes.moved_far;
-      leaving = leaving || notes.leaving;
+  thread_local std::vector<DriftNotes> kept_notes;  // (as the forces' tallies)
+  std::vector<DriftNotes>& notes = kept_notes;
+  notes.assign(std::size_t(nt), DriftNotes{});
+  Team::shared().run(nt, [&](const int me, const int got) {
+    DriftNotes mine;
+    for_my_shares(s, me, got, nt, [&](const WorkShare& share) {
+      const DriftNotes n = drift_share(model, s, share.body_begin, share.body_end, limits);
+      mine.moved_far = mine.moved_far || n.moved_far;
+      mine.leaving = mine.leaving || n.leaving;
     });
-  }
+    notes[std::size_t(me)] = mine;
+  });
+  for (const DriftNotes& n : notes) moved_far = moved_far || n.moved_far, leaving = leaving || n.leaving;
   // bodies that left the domain are removed (and counted); a NaN is an unstable run
   for (std::int64_t b = 0; b < nb && leaving; ++b) {
     if (!s.alive[b]) continue;

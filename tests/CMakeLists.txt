@@ -54,7 +54,8 @@ segheap_dem_test(unit_dem unit
   unit/test_liggghts.cpp
   unit/test_contact_batch.cpp
   unit/test_rect_wall.cpp
-  unit/test_team.cpp)
+  unit/test_team.cpp
+  unit/test_ball_rotation.cpp)
 add_test(NAME cli_simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_simulate.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)

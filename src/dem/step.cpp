@@ -10,37 +10,31 @@
 #include "dem/contact_law.hpp"
 #include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
+#include "dem/ball_rotation.hpp"
 #include "dem/neighbours.hpp"
+#include "dem/rotation_lane.hpp"
 #include "dem/team.hpp"
 
 namespace dem {
 namespace {
 
-// Taylor coefficients of cos(θ/2) and sin(θ/2)/θ as multipliers: without -ffast-math a
-// division by a constant stays a division, and these sit in the rotor's dependency chain.
-constexpr double kInv8 = 1.0 / 8, kInv48 = 1.0 / 48, kInv384 = 1.0 / 384, kInv3840 = 1.0 / 3840;
-
-// cos(θ/2) and sin(θ/2)/θ of an angle given as a2 = θ². Below θ = 0.01 rad (a sphere spinning
-// at 5,000 rad/s for 2 µs) the Taylor series to fourth order is exact to double rounding: the
-// first term left out, θ⁶/46080, is under 2.2e-17; above it the trigonometric form.
+// cos(θ/2) and sin(θ/2)/θ of an angle given as a2 = θ²: the series below kSeriesLimit
+// (rotation_lane.hpp), the trigonometric form above.
 struct HalfAngle {
   double c, k;
 };
 [[gnu::always_inline]] inline HalfAngle half_angle(double a2) {
-  if (a2 < 1e-4) [[likely]]
-    return {1 - a2 * kInv8 + a2 * a2 * kInv384, 0.5 - a2 * kInv48 + a2 * a2 * kInv3840};
+  if (a2 < kSeriesLimit) [[likely]]
+    return {half_cos_series(a2), half_sinc_series(a2)};
   const double a = std::sqrt(a2);
   return {std::cos(a / 2), std::sin(a / 2) / a};
 }
 
-// (w, x, y, z) scaled back to unit length by one Newton step for 1/|q|: a quaternion the
-// step keeps within rounding of unit length comes back exact to rounding, with no square
-// root or division (q · (3 - |q|²) / 2 leaves an error of O((|q|² - 1)²)). Takes the
-// components, not a Quat: storing them into a Quat and loading them back in pairs for the
-// norm stalls on store forwarding (a third of the drift's time in perf). The sum is in
-// Eigen's squaredNorm order, (x² + z²) + (y² + w²).
+// (w, x, y, z) scaled back to unit length (rotation_lane.hpp). Takes the components, not a
+// Quat: storing them into a Quat and loading them back in pairs for the norm stalls on store
+// forwarding (a third of the drift's time in perf).
 [[gnu::always_inline]] inline Quat unit(double w, double x, double y, double z) {
-  const double k = 1.5 - 0.5 * ((x * x + z * z) + (y * y + w * w));
+  const double k = unit_scale(w, x, y, z);
   return Quat(k * w, k * x, k * y, k * z);
 }
 [[gnu::always_inline]] inline Quat unit(const Quat& q) { return unit(q.w(), q.x(), q.y(), q.z()); }
@@ -68,20 +62,13 @@ struct BallColumns {
         first_sphere(s.first_sphere.data()) {}
 };
 
-// q ← unit(r q), r the exact rotation by the drift's constant ω for dt (the product written
-// out per component). A chain of dependent multiplications (ω → rotor → product → norm): in
-// a loop of its own, with little else in it, the processor overlaps the chains of
-// consecutive bodies, which the drift's longer loop body did not let it do.
+// q ← unit(r q), r the exact rotation by the drift's constant ω for dt: the scalar form of
+// rotate_ball_block's lanes, for the angles beyond the series.
 [[gnu::always_inline]] inline void rotate_ball(const BallColumns& c, std::int64_t b, double dt) {
   const std::size_t o = 3 * std::size_t(b);
   double* const q = c.orientation + 4 * std::size_t(b);  // x, y, z, w
   const Quat r = rotation_by(Vec3(c.omega[o] * dt, c.omega[o + 1] * dt, c.omega[o + 2] * dt));
-  const double cw = r.w(), ux = r.x(), uy = r.y(), uz = r.z();
-  const double qw = q[3], qx = q[0], qy = q[1], qz = q[2];
-  const double w = cw * qw - (ux * qx + uy * qy + uz * qz), x = cw * qx + qw * ux + (uy * qz - uz * qy),
-               y = cw * qy + qw * uy + (uz * qx - ux * qz), z = cw * qz + qw * uz + (ux * qy - uy * qx);
-  const double k = 1.5 - 0.5 * ((x * x + z * z) + (y * y + w * w));
-  q[0] = k * x, q[1] = k * y, q[2] = k * z, q[3] = k * w;
+  rotate_unit(r.w(), r.x(), r.y(), r.z(), q[3], q[0], q[1], q[2]);
 }
 
 // Whether p is inside the domain box; false for a NaN too (every comparison with it fails),
@@ -210,9 +197,35 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     // (a NaN fails every comparison, so it counts as leaving)
     if (!(x[0] >= lx && x[0] <= hx && x[1] >= ly && x[1] <= hy && x[2] >= lz && x[2] <= hz)) leaving = true;
   }
-  if (balls)
-    for (std::int64_t b = begin; b < end; ++b)
-      if (alive[b] && shapes[body_shape[b]].ball) rotate_ball(c, b, dt);
+  if (!balls) return {moved_far, leaving};
+  // the balls' rotations, a block at a time in SIMD lanes (ball_rotation.hpp); a lane beyond
+  // the series' range is left to rotate_ball
+  BallRotationBlock block;  // (on the stack: 4.6 KB)
+  auto rotate_block = [&] {
+    rotate_ball_block(block);
+    for (int k = 0; k < block.n; ++k) {
+      const std::int64_t b = block.body[k];
+      if (block.beyond[k] != 0) {
+        rotate_ball(c, b, dt);
+        continue;
+      }
+      double* const q = c.orientation + 4 * std::size_t(b);  // x, y, z, w
+      q[0] = block.qx[k], q[1] = block.qy[k], q[2] = block.qz[k], q[3] = block.qw[k];
+    }
+    block.n = 0;
+  };
+  block.n = 0;
+  for (std::int64_t b = begin; b < end; ++b) {
+    if (!alive[b] || !shapes[body_shape[b]].ball) continue;
+    const int k = block.n++;
+    const std::size_t o = 3 * std::size_t(b);
+    const double* const q = c.orientation + 4 * std::size_t(b);
+    block.body[k] = b;
+    block.vx[k] = c.omega[o] * dt, block.vy[k] = c.omega[o + 1] * dt, block.vz[k] = c.omega[o + 2] * dt;
+    block.qx[k] = q[0], block.qy[k] = q[1], block.qz[k] = q[2], block.qw[k] = q[3];
+    if (block.n == BallRotationBlock::kSize) rotate_block();
+  }
+  rotate_block();
   return {moved_far, leaving};
 }
 

@@ -229,6 +229,59 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   return {moved_far, leaving};
 }
 
+// Body b that is not a ball: its spheres' forces summed, the torque about the centre of
+// mass, then (kick > 0, alive) the kick. Out of line, as drift_body.
+[[gnu::noinline]] void finish_body(const Model& model, State& s, std::int64_t b, double kick) {
+  Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+  for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+    f += s.sphere_force[i];
+    t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
+  }
+  s.force[b] = f;
+  s.torque[b] = t;
+  if (kick > 0 && s.alive[b]) {
+    s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
+    s.angular_momentum[b] += t * kick;
+    s.angular_velocity[b] = angular_velocity_of(model, s, b);
+  }
+}
+
+// Bodies [begin, end): the sums of their spheres' forces and the second half kick. A ball's
+// sums are its sphere's (no lever arm), kicked here on doubles through local pointers (as
+// drift_share, and with the general path's arithmetic); other bodies in finish_body.
+void finish_bodies(const Model& model, State& s, std::int64_t begin, std::int64_t end, double kick) {
+  const double *const sf = s.sphere_force.data()->data(), *const st = s.sphere_torque.data()->data();
+  double *const force = s.force.data()->data(), *const torque = s.torque.data()->data();
+  double *const velocity = s.velocity.data()->data(), *const momentum = s.angular_momentum.data()->data();
+  double* const omega = s.angular_velocity.data()->data();
+  const double* const mass = s.body_mass.data();
+  const std::int32_t* const first = s.first_sphere.data();
+  const char* const alive = s.alive.data();
+  const int* const body_shape = s.body_shape.data();
+  const Shape* const shapes = model.shapes.data();
+  const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
+  for (std::int64_t b = begin; b < end; ++b) {
+    const Shape& sh = shapes[body_shape[b]];
+    if (!sh.ball) {
+      finish_body(model, s, b, kick);
+      continue;
+    }
+    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(first[b]);
+    const bool kicked = kick > 0 && alive[b];
+    const double m = mass[b], inv_i = sh.inv_inertia.x();
+    for (int k = 0; k < 3; ++k) {
+      const double f = sf[os + k], t = st[os + k];
+      force[o + k] = f;
+      torque[o + k] = t;
+      if (!kicked) continue;
+      velocity[o + k] += (f / m + g[k]) * kick;
+      const double l = momentum[o + k] + t * kick;
+      momentum[o + k] = l;
+      omega[o + k] = l * inv_i;
+    }
+  }
+}
+
 // Threads for this step's loops: one below kParallelMin spheres, where forking costs more
 // than it saves.
 int threads_for(const State& s) { return s.n_spheres() > kParallelMin ? omp_get_max_threads() : 1; }
@@ -533,32 +586,11 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (std::uint64_t m = nl.wall_mask[i]; m; m &= m - 1) wall(std::size_t(__builtin_ctzll(m)));
       for (std::size_t w = 64; w < n_walls; ++w) wall(w);
     };
-    // body b: its spheres' forces summed, torque about the centre of mass, then the kick
-    auto finish_body = [&](std::int64_t b) {
-      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-      if (model.shapes[s.body_shape[b]].ball) {
-        // one sphere at the centre: its sums are the body's (no lever arm)
-        f = s.sphere_force[s.first_sphere[b]];
-        t = s.sphere_torque[s.first_sphere[b]];
-      } else {
-        for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
-          f += s.sphere_force[i];
-          t += (s.sphere_position[i] - s.position[b]).cross(s.sphere_force[i]) + s.sphere_torque[i];
-        }
-      }
-      s.force[b] = f;
-      s.torque[b] = t;
-      if (kick > 0 && s.alive[b]) {
-        s.velocity[b] += (f / s.body_mass[b] + model.gravity) * kick;
-        s.angular_momentum[b] += t * kick;
-        s.angular_velocity[b] = angular_velocity_of(model, s, b);
-      }
-    };
     auto finish = [&](std::int64_t sphere_begin, std::int64_t sphere_end, std::int64_t body_begin, std::int64_t body_end) {
       lanes_for(true);
       for (std::int64_t i = sphere_begin; i < sphere_end; ++i) gather_and_walls(i);
       flush();
-      for (std::int64_t b = body_begin; b < body_end; ++b) finish_body(b);
+      finish_bodies(model, s, body_begin, body_end, kick);
     };
     ShareClock clock(s, me, got, nt);
     for_my_shares(s, me, got, nt, [&](const WorkShare& w) {

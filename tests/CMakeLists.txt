@@ -56,6 +56,9 @@ segheap_dem_test(unit_dem unit
   unit/test_rect_wall.cpp
   unit/test_team.cpp
   unit/test_ball_rotation.cpp)
+# the thread team again with sleeping instead of spinning (read once per process)
+add_test(NAME unit_team_passive COMMAND unit_dem --gtest_filter=Team.*)
+set_tests_properties(unit_team_passive PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=passive)
 add_test(NAME cli_simulate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_simulate.sh $<TARGET_FILE:segheap>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_simulate PROPERTIES LABELS pipeline)

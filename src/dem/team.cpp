@@ -1,6 +1,9 @@
 #include "dem/team.hpp"
 
+#include <cctype>
 #include <chrono>
+#include <cstdlib>
+#include <string>
 
 namespace dem {
 namespace {
@@ -15,6 +18,14 @@ thread_local bool in_team = false;
 constexpr auto kSpin = std::chrono::microseconds(300);
 
 }  // namespace
+
+Team::Team() {
+  if (const char* policy = std::getenv("OMP_WAIT_POLICY")) {
+    std::string p(policy);
+    for (char& c : p) c = char(std::tolower(static_cast<unsigned char>(c)));
+    passive_ = p == "passive";
+  }
+}
 
 Team& Team::shared() {
   static Team team;
@@ -48,6 +59,10 @@ void Team::serve(int index, std::uint32_t seen) {
   for (;;) {
     // the next call: spin, then sleep
     std::uint32_t now = epoch_.load(std::memory_order_acquire);
+    if (now == seen && passive_) {
+      epoch_.wait(seen, std::memory_order_acquire);
+      now = epoch_.load(std::memory_order_acquire);
+    }
     if (now == seen) {
       const auto until = std::chrono::steady_clock::now() + kSpin;
       for (int k = 0; (now = epoch_.load(std::memory_order_acquire)) == seen; ++k) {
@@ -66,7 +81,7 @@ void Team::serve(int index, std::uint32_t seen) {
         fail(std::current_exception());
       }
     }
-    pending_.fetch_sub(1, std::memory_order_release);
+    if (pending_.fetch_sub(1, std::memory_order_release) == 1 && passive_) pending_.notify_all();
   }
 }
 
@@ -89,7 +104,11 @@ void Team::dispatch(int n, Fn fn, void* ctx) {
     fail(std::current_exception());
   }
   in_team = false;
-  while (pending_.load(std::memory_order_acquire) > 0) __builtin_ia32_pause();
+  if (passive_) {
+    for (int p; (p = pending_.load(std::memory_order_acquire)) > 0;) pending_.wait(p, std::memory_order_acquire);
+  } else {
+    while (pending_.load(std::memory_order_acquire) > 0) __builtin_ia32_pause();
+  }
   if (error_) std::rethrow_exception(error_);
 }
 

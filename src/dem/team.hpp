@@ -2,7 +2,9 @@
 // the bench pour is two parallel phases of ~50 µs per thread; an OpenMP parallel region cost
 // 2-3 µs to start and 1-2 µs to end on these machines (per-step timings, 2 threads), the
 // team's hand-off (one counter bumped, one counted down) a fraction of that. Between calls
-// the members spin for a while, then sleep (std::atomic::wait) until the next call.
+// the members spin for a while, then sleep (std::atomic::wait) until the next call. With
+// OMP_WAIT_POLICY=passive (as for OpenMP: a machine whose cores are busy with other work)
+// nobody spins: members sleep at once and the caller sleeps until the last one is done.
 #pragma once
 #include <algorithm>
 #include <atomic>
@@ -41,6 +43,7 @@ class Team {
     });
   }
 
+  Team();
   ~Team();
 
  private:
@@ -57,6 +60,7 @@ class Team {
   void* ctx_ = nullptr;
   int n_ = 1;
   bool stop_ = false;
+  bool passive_ = false;  // OMP_WAIT_POLICY=passive
   std::mutex busy_;  // held by the thread whose call runs
   std::mutex error_mutex_;
   std::exception_ptr error_;

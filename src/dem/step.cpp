@@ -123,10 +123,11 @@ struct DriftNotes {
 };
 
 // The drift of a body that is not a ball: the half kick, the move, the rotation (exact for
-// equal moments, the splitting rotor otherwise), and its spheres placed. Out of line, so
-// that the balls' loop keeps its pointers in registers.
-[[gnu::noinline]] DriftNotes drift_body(const Model& model, State& s, std::int64_t b, const DriftLimits& lim,
-                                        bool check_moves) {
+// equal moments, the splitting rotor otherwise), and its spheres placed. drift_body is the
+// out-of-line copy for loops that also drift balls (which then keep their pointers in
+// registers); a run without balls inlines it.
+[[gnu::always_inline]] inline DriftNotes drift_body_here(const Model& model, State& s, std::int64_t b,
+                                                         const DriftLimits& lim, bool check_moves) {
   const double dt = model.time_step, half = dt / 2;
   const Shape& sh = model.shapes[s.body_shape[b]];
   const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
@@ -154,6 +155,15 @@ struct DriftNotes {
   return notes;
 }
 
+[[gnu::noinline]] DriftNotes drift_body(const Model& model, State& s, std::int64_t b, const DriftLimits& lim,
+                                        bool check_moves) {
+  return drift_body_here(model, s, b, lim, check_moves);
+}
+
+bool has_balls(const Model& model) {
+  return std::any_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return sh.ball; });
+}
+
 // The first half kick and the drift of the live bodies [begin, end): the balls here, the
 // others in drift_body; then the balls' rotations, in a loop of their own.
 DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
@@ -165,6 +175,15 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   const double gx = model.gravity.x(), gy = model.gravity.y(), gz = model.gravity.z();
   const double lx = lim.lo.x(), ly = lim.lo.y(), lz = lim.lo.z(), hx = lim.hi.x(), hy = lim.hi.y(), hz = lim.hi.z();
   bool moved_far = false, leaving = false, balls = false;
+  if (!has_balls(model)) {
+    for (std::int64_t b = begin; b < end; ++b) {
+      if (!alive[b]) continue;
+      const DriftNotes n = drift_body_here(model, s, b, lim, !moved_far);
+      moved_far |= n.moved_far;
+      leaving |= n.leaving;
+    }
+    return {moved_far, leaving};
+  }
   for (std::int64_t b = begin; b < end; ++b) {
     if (!alive[b]) continue;
     const Shape& sh = shapes[body_shape[b]];
@@ -230,8 +249,8 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
 }
 
 // Body b that is not a ball: its spheres' forces summed, the torque about the centre of
-// mass, then (kick > 0, alive) the kick. Out of line, as drift_body.
-[[gnu::noinline]] void finish_body(const Model& model, State& s, std::int64_t b, double kick) {
+// mass, then (kick > 0, alive) the kick; out of line in finish_body, as drift_body.
+[[gnu::always_inline]] inline void finish_body_here(const Model& model, State& s, std::int64_t b, double kick) {
   Vec3 f = Vec3::Zero(), t = Vec3::Zero();
   for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
     f += s.sphere_force[i];
@@ -244,6 +263,10 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     s.angular_momentum[b] += t * kick;
     s.angular_velocity[b] = angular_velocity_of(model, s, b);
   }
+}
+
+[[gnu::noinline]] void finish_body(const Model& model, State& s, std::int64_t b, double kick) {
+  finish_body_here(model, s, b, kick);
 }
 
 // Bodies [begin, end): the sums of their spheres' forces and the second half kick. A ball's
@@ -260,6 +283,10 @@ void finish_bodies(const Model& model, State& s, std::int64_t begin, std::int64_
   const int* const body_shape = s.body_shape.data();
   const Shape* const shapes = model.shapes.data();
   const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
+  if (!has_balls(model)) {
+    for (std::int64_t b = begin; b < end; ++b) finish_body_here(model, s, b, kick);
+    return;
+  }
   for (std::int64_t b = begin; b < end; ++b) {
     const Shape& sh = shapes[body_shape[b]];
     if (!sh.ball) {

@@ -635,8 +635,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     for_my_shares(s, me, got, nt, [&](const WorkShare& w) {
       if (w.inner_body == w.body_begin) return;
       clock.pause();
-      for (int t = 0; t < w.index; ++t)
-        while (__atomic_load_n(&nl.share_crossed[std::size_t(t)], __ATOMIC_ACQUIRE) != evaluation) __builtin_ia32_pause();
+      for (int t = 0, k = 0; t < w.index; ++t)
+        while (__atomic_load_n(&nl.share_crossed[std::size_t(t)], __ATOMIC_ACQUIRE) != evaluation) Team::relax(k);
       clock.resume();
       finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body);
     });

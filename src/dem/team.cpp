@@ -1,5 +1,7 @@
 #include "dem/team.hpp"
 
+#include <sched.h>
+
 #include <cctype>
 #include <chrono>
 #include <cstdlib>
@@ -20,6 +22,9 @@ constexpr auto kSpin = std::chrono::microseconds(300);
 }  // namespace
 
 Team::Team() {
+  cpu_set_t set;
+  cpus_ = sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : int(std::thread::hardware_concurrency());
+  cpus_ = std::max(cpus_, 1);
   if (const char* policy = std::getenv("OMP_WAIT_POLICY")) {
     std::string p(policy);
     for (char& c : p) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -59,7 +64,7 @@ void Team::serve(int index, std::uint32_t seen) {
   for (;;) {
     // the next call: spin, then sleep
     std::uint32_t now = epoch_.load(std::memory_order_acquire);
-    if (now == seen && passive_) {
+    if (now == seen && sleepy_.load(std::memory_order_relaxed)) {
       epoch_.wait(seen, std::memory_order_acquire);
       now = epoch_.load(std::memory_order_acquire);
     }
@@ -81,7 +86,8 @@ void Team::serve(int index, std::uint32_t seen) {
         fail(std::current_exception());
       }
     }
-    if (pending_.fetch_sub(1, std::memory_order_release) == 1 && passive_) pending_.notify_all();
+    const bool sleepy = sleepy_.load(std::memory_order_relaxed);  // (before the count lets the caller go on)
+    if (pending_.fetch_sub(1, std::memory_order_release) == 1 && sleepy) pending_.notify_all();
   }
 }
 
@@ -93,6 +99,7 @@ void Team::dispatch(int n, Fn fn, void* ctx) {
   }
   grow(n);
   fn_ = fn, ctx_ = ctx, n_ = n;
+  sleepy_.store(passive_ || n > cpus_, std::memory_order_relaxed);
   error_ = nullptr;
   pending_.store(int(members_.size()), std::memory_order_relaxed);
   epoch_.fetch_add(1, std::memory_order_release);
@@ -104,7 +111,7 @@ void Team::dispatch(int n, Fn fn, void* ctx) {
     fail(std::current_exception());
   }
   in_team = false;
-  if (passive_) {
+  if (sleepy_.load(std::memory_order_relaxed)) {
     for (int p; (p = pending_.load(std::memory_order_acquire)) > 0;) pending_.wait(p, std::memory_order_acquire);
   } else {
     while (pending_.load(std::memory_order_acquire) > 0) __builtin_ia32_pause();

@@ -3,8 +3,10 @@
 // 2-3 µs to start and 1-2 µs to end on these machines (per-step timings, 2 threads), the
 // team's hand-off (one counter bumped, one counted down) a fraction of that. Between calls
 // the members spin for a while, then sleep (std::atomic::wait) until the next call. With
-// OMP_WAIT_POLICY=passive (as for OpenMP: a machine whose cores are busy with other work)
-// nobody spins: members sleep at once and the caller sleeps until the last one is done.
+// OMP_WAIT_POLICY=passive (as for OpenMP: a machine whose cores are busy with other work),
+// and for a call with more threads than the process has CPUs, nobody spins: members sleep
+// at once and the caller sleeps until the last one is done (spinning there kept the thread
+// it waited for off its CPU: 3 threads on 2 cores ran 5x slower than OpenMP).
 #pragma once
 #include <algorithm>
 #include <atomic>
@@ -46,6 +48,15 @@ class Team {
   Team();
   ~Team();
 
+  // For a thread's own spin-wait on another member (k counts its tries): a pause, and after
+  // ~4,000 of them (tens of µs) a yield, so that a member waited for that shares the CPU runs.
+  static void relax(int& k) {
+    if (++k < 4096)
+      __builtin_ia32_pause();
+    else
+      std::this_thread::yield();
+  }
+
  private:
   using Fn = void (*)(void*, int, int);
   void dispatch(int n, Fn fn, void* ctx);
@@ -61,6 +72,10 @@ class Team {
   int n_ = 1;
   bool stop_ = false;
   bool passive_ = false;  // OMP_WAIT_POLICY=passive
+  int cpus_ = 1;          // CPUs this process may run on
+  // this call's members and caller sleep instead of spinning (atomic: a member reads it for
+  // its wait after a call while the caller may be setting it for the next)
+  std::atomic<bool> sleepy_{false};
   std::mutex busy_;  // held by the thread whose call runs
   std::mutex error_mutex_;
   std::exception_ptr error_;

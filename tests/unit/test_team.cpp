@@ -3,6 +3,7 @@
 // inside a call runs alone, and the team is reused from call to call.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <set>
 #include <stdexcept>
@@ -30,6 +31,21 @@ TEST(Team, RunsEveryMemberAtOnceOnItsOwnThread) {
     EXPECT_EQ(who[0], std::this_thread::get_id());
     EXPECT_EQ(std::set<std::thread::id>(who.begin(), who.end()).size(), std::size_t(n));
     for (int m : size) EXPECT_EQ(m, n);
+  }
+}
+
+TEST(Team, MoreThreadsThanCpusStillRunAtOnce) {
+  // the members then sleep between calls instead of spinning; all still run concurrently
+  const int n = int(std::max(1u, std::thread::hardware_concurrency())) + 2;
+  for (int round = 0; round < 20; ++round) {
+    std::atomic<int> arrived{0}, calls{0};
+    dem::Team::shared().run(n, [&](int, int m) {
+      EXPECT_EQ(m, n);
+      calls.fetch_add(1);
+      arrived.fetch_add(1);
+      while (arrived.load() < n) std::this_thread::yield();
+    });
+    EXPECT_EQ(calls.load(), n);
   }
 }
 

@@ -43,15 +43,16 @@ Grid make_grid(const Model& model, const State& s) {
   return g;
 }
 
-// f(i) for every sphere i on the step's threads (one below kParallelMin spheres), in chunks
-// handed out in turn; each i writes only its own slots, so the result is the same for any count.
+// f(i) for every sphere i on threads_for(n) threads, in chunks handed out in turn; each i
+// writes only its own slots, so the result is the same for any count.
 template <class F>
 void team_for(std::size_t n, F&& f) {
-  const int threads = n > kParallelMin ? omp_get_max_threads() : 1;
-  Team::shared().parallel_for(threads, std::int64_t(n), 256, std::forward<F>(f));
+  Team::shared().parallel_for(threads_for(n), std::int64_t(n), 256, std::forward<F>(f));
 }
 
 }  // namespace
+
+int threads_for(std::size_t n) { return n > kParallelMin ? omp_get_max_threads() : 1; }
 
 bool needs_rebuild(const Model& model, const State& s) {
   const auto& nl = s.neighbours;

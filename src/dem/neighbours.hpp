@@ -29,6 +29,9 @@ struct WorkShare {
   std::int64_t sphere_begin = 0, inner_sphere = 0, sphere_end = 0;
   std::int64_t cross_sphere = 0;
 };
+// Threads for a loop over n spheres: one below kParallelMin, where handing out the work
+// costs more than it saves; else OpenMP's count (--threads, OMP_NUM_THREADS).
+int threads_for(std::size_t n);
 // Recomputes the shares for this many threads if the list was rebuilt or the count changed.
 // The modelled cost (pairs listed and touching, walls in reach) is corrected by the time each
 // thread measured on its share's forces since the last partition (state.neighbours.share_seconds): a

@@ -71,10 +71,10 @@ struct BallColumns {
   rotate_unit(r.w(), r.x(), r.y(), r.z(), q[3], q[0], q[1], q[2]);
 }
 
-// Whether p is inside the domain box; false for a NaN too (every comparison with it fails),
-// so one test stands for "left, or not finite".
-[[gnu::always_inline]] inline bool inside(const Vec3& p, const Vec3& lo, const Vec3& hi) {
-  return p.x() >= lo.x() && p.x() <= hi.x() && p.y() >= lo.y() && p.y() <= hi.y() && p.z() >= lo.z() && p.z() <= hi.z();
+// Whether the point p[0..2] is inside the domain box; false for a NaN too (every comparison
+// with it fails), so one test stands for "left, or not finite".
+[[gnu::always_inline]] inline bool inside(const double* p, const Vec3& lo, const Vec3& hi) {
+  return p[0] >= lo.x() && p[0] <= hi.x() && p[1] >= lo.y() && p[1] <= hi.y() && p[2] >= lo.z() && p[2] <= hi.z();
 }
 
 // Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
@@ -120,6 +120,10 @@ struct DriftLimits {
 };
 struct DriftNotes {
   bool moved_far = false, leaving = false;
+  DriftNotes& operator|=(const DriftNotes& o) {
+    moved_far = moved_far || o.moved_far, leaving = leaving || o.leaving;
+    return *this;
+  }
 };
 
 // The drift of a body that is not a ball: the half kick, the move, the rotation (exact for
@@ -151,7 +155,7 @@ struct DriftNotes {
   if (check_moves && lim.moved2 >= 0)
     for (std::int32_t i = first; i < last; ++i)
       if ((s.sphere_position[i] - s.neighbours.position_at_build[i]).squaredNorm() > lim.moved2) notes.moved_far = true;
-  notes.leaving = !inside(s.position[b], lim.lo, lim.hi);
+  notes.leaving = !inside(s.position[b].data(), lim.lo, lim.hi);
   return notes;
 }
 
@@ -172,25 +176,20 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   const char* const alive = s.alive.data();
   const int* const body_shape = s.body_shape.data();
   const Shape* const shapes = model.shapes.data();
-  const double gx = model.gravity.x(), gy = model.gravity.y(), gz = model.gravity.z();
-  const double lx = lim.lo.x(), ly = lim.lo.y(), lz = lim.lo.z(), hx = lim.hi.x(), hy = lim.hi.y(), hz = lim.hi.z();
-  bool moved_far = false, leaving = false, balls = false;
+  const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
+  const Vec3 lo = lim.lo, hi = lim.hi;  // (copies: the double stores below may alias lim's)
+  DriftNotes notes;
   if (!has_balls(model)) {
-    for (std::int64_t b = begin; b < end; ++b) {
-      if (!alive[b]) continue;
-      const DriftNotes n = drift_body_here(model, s, b, lim, !moved_far);
-      moved_far |= n.moved_far;
-      leaving |= n.leaving;
-    }
-    return {moved_far, leaving};
+    for (std::int64_t b = begin; b < end; ++b)
+      if (alive[b]) notes |= drift_body_here(model, s, b, lim, !notes.moved_far);
+    return notes;
   }
+  bool balls = false;
   for (std::int64_t b = begin; b < end; ++b) {
     if (!alive[b]) continue;
     const Shape& sh = shapes[body_shape[b]];
     if (!sh.ball) {
-      const DriftNotes n = drift_body(model, s, b, lim, !moved_far);
-      moved_far |= n.moved_far;
-      leaving |= n.leaving;
+      notes |= drift_body(model, s, b, lim, !notes.moved_far);
       continue;
     }
     balls = true;
@@ -198,7 +197,6 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
     const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(c.first_sphere[b]);
     double x[3];
-    const double g[3] = {gx, gy, gz};
     for (int k = 0; k < 3; ++k) {
       const double v = c.velocity[o + k] + (c.force[o + k] * inv_m + g[k]) * half;
       const double l = c.momentum[o + k] + c.torque[o + k] * half;
@@ -209,14 +207,13 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
       c.omega[o + k] = l * inv_i;
       c.sphere_position[os + k] = x[k];
     }
-    if (lim.moved2 >= 0 && !moved_far) {
+    if (lim.moved2 >= 0 && !notes.moved_far) {
       const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
-      moved_far = (dx * dx + dy * dy) + dz * dz > lim.moved2;
+      notes.moved_far = (dx * dx + dy * dy) + dz * dz > lim.moved2;
     }
-    // (a NaN fails every comparison, so it counts as leaving)
-    if (!(x[0] >= lx && x[0] <= hx && x[1] >= ly && x[1] <= hy && x[2] >= lz && x[2] <= hz)) leaving = true;
+    if (!inside(x, lo, hi)) notes.leaving = true;
   }
-  if (!balls) return {moved_far, leaving};
+  if (!balls) return notes;
   // the balls' rotations, a block at a time in SIMD lanes (ball_rotation.hpp); a lane beyond
   // the series' range is left to rotate_ball
   BallRotationBlock block;  // (on the stack: 4.6 KB)
@@ -245,7 +242,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     if (block.n == BallRotationBlock::kSize) rotate_block();
   }
   rotate_block();
-  return {moved_far, leaving};
+  return notes;
 }
 
 // Body b that is not a ball: its spheres' forces summed, the torque about the centre of
@@ -309,9 +306,6 @@ void finish_bodies(const Model& model, State& s, std::int64_t begin, std::int64_
   }
 }
 
-// Threads for this step's loops: one below kParallelMin spheres, where forking costs more
-// than it saves.
-int threads_for(const State& s) { return s.n_spheres() > kParallelMin ? omp_get_max_threads() : 1; }
 
 // Runs f on each share thread `me` of a team of `got` owns: share t on thread t, or in turn
 // if the team has fewer threads than shares (a call from inside another team call).
@@ -364,7 +358,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   std::int64_t worst_sphere = -1;
   int contacts = 0;
 
-  const int nt = threads_for(s);
+  const int nt = threads_for(s.n_spheres());
   ensure_shares(s, nt);
   if (nl.batches.size() < std::size_t(nt)) nl.batches.resize(std::size_t(nt));
   nl.share_crossed.resize(std::size_t(nt), -1);
@@ -671,7 +665,7 @@ StepDiagnostics step(const Model& model, State& s) {
   const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1;
   const double limit2 = 0.25 * model.skin * model.skin;
   bool moved_far = !list_current, leaving = false;
-  const int nt = threads_for(s);
+  const int nt = threads_for(s.n_spheres());
   ensure_shares(s, nt);
   // first half kick and drift, each thread on its share; notes whether the list must be
   // rebuilt and who left
@@ -681,11 +675,8 @@ StepDiagnostics step(const Model& model, State& s) {
   notes.assign(std::size_t(nt), DriftNotes{});
   Team::shared().run(nt, [&](const int me, const int got) {
     DriftNotes mine;
-    for_my_shares(s, me, got, nt, [&](const WorkShare& share) {
-      const DriftNotes n = drift_share(model, s, share.body_begin, share.body_end, limits);
-      mine.moved_far = mine.moved_far || n.moved_far;
-      mine.leaving = mine.leaving || n.leaving;
-    });
+    for_my_shares(s, me, got, nt,
+                  [&](const WorkShare& share) { mine |= drift_share(model, s, share.body_begin, share.body_end, limits); });
     notes[std::size_t(me)] = mine;
   });
   for (const DriftNotes& n : notes) moved_far = moved_far || n.moved_far, leaving = leaving || n.leaving;
@@ -699,7 +690,7 @@ StepDiagnostics step(const Model& model, State& s) {
         << " s; likely cause: the time step (" << dt << " s) is too large for the contact stiffness";
       throw core::RunError(m.str());
     }
-    if ((p.array() < model.domain_min.array()).any() || (p.array() > model.domain_max.array()).any()) {
+    if (!inside(p.data(), model.domain_min, model.domain_max)) {
       s.alive[b] = 0;
       ++s.bodies_lost;
       s.velocity[b].setZero();

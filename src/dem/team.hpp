@@ -28,7 +28,8 @@ class Team {
   // region would (f shares out the work by t and n); returns when every call has returned,
   // rethrowing the first exception one threw. Called from inside a team call, or from a
   // second thread while another's call runs, it runs f(0, 1) alone, as a nested OpenMP
-  // region does.
+  // region does. (A member that throws where another waits on its progress, as the forces'
+  // boundary wait does, leaves that one waiting: the step's phases throw nothing.)
   template <class F>
   void run(int n, F&& f) {
     dispatch(n, [](void* c, int t, int m) { (*static_cast<std::remove_reference_t<F>*>(c))(t, m); }, &f);

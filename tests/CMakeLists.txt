@@ -19,7 +19,9 @@ segheap_test(unit_analysis unit
   unit/test_layer_bins.cpp
   unit/test_repose.cpp
   unit/test_lighting.cpp
-  unit/test_atomic_file.cpp)
+  unit/test_atomic_file.cpp
+  unit/test_process.cpp
+  unit/test_gnuplot.cpp)
 
 segheap_test(pipeline_analyse pipeline
   pipeline/test_exact_images.cpp
@@ -94,3 +96,7 @@ target_include_directories(validation_liggghts PRIVATE ${PROJECT_SOURCE_DIR}/tes
 target_compile_definitions(validation_liggghts PRIVATE SEGHEAP_BIN="$<TARGET_FILE:segheap>")
 add_dependencies(validation_liggghts segheap)
 gtest_discover_tests(validation_liggghts PROPERTIES LABELS slow RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60 TIMEOUT 1800)
+
+# names that a shell or gnuplot would run, through every command that draws or writes them
+add_test(NAME cli_hostile_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_hostile_names.sh $<TARGET_FILE:segheap>)
+set_tests_properties(cli_hostile_names PROPERTIES LABELS pipeline)

@@ -4,7 +4,6 @@
 // all of it compared. `--photo-only` analyses the sample photo alone (seconds).
 // Each step runs this same executable's subcommand, so the demo prints exactly what a user
 // running them by hand would see.
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -14,26 +13,26 @@
 #include "analysis/pipeline.hpp"
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/process.hpp"
 #include "report/analysis_report.hpp"
 
 namespace cli {
 
 namespace {
-std::string quoted(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 std::string self() {
   char buf[4096];
   const auto n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n <= 0) throw core::RunError("cannot find the segheap executable (/proc/self/exe)");
   return std::string(buf, static_cast<std::size_t>(n));
 }
-void step(const std::string& title, const std::string& args) {
-  std::cout << "\n== " << title << "\n$ segheap " << args << "\n" << std::flush;
-  const int rc = std::system((quoted(self()) + " " + args).c_str());
-  if (rc != 0) throw core::RunError("demo step failed: segheap " + args);
+// Runs `segheap ARGS...` as a child with an argv (paths from --out are never shell text) and
+// shows the command as a user would type it.
+void step(const std::string& title, const std::vector<std::string>& args) {
+  std::cout << "\n== " << title << "\n$ segheap " << core::shell_display(args) << "\n" << std::flush;
+  std::vector<std::string> argv{self()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const auto run = core::run_process(argv);
+  if (!run.ok()) throw core::RunError("demo step failed: segheap " + core::shell_display(args));
 }
 
 // The sample photo, rectified from its four box corners; returns its result.json.
@@ -81,23 +80,29 @@ Action add_demo(CLI::App& app) {
     const std::string run = (o / "run").string(), snap = (o / "run/final.snap").string();
     // the demo heap is ~5 particle diameters high: bins of 2.5 mm (the paper's 10 mm bins
     // are ~10 diameters on a heap 100 mm high)
-    const std::string bins = " --bin-mm 2.5 --min-coverage 0.8";
+    const std::vector<std::string> bins{"--bin-mm", "2.5", "--min-coverage", "0.8"};
+    const auto with_bins = [&bins](std::vector<std::string> args, const std::vector<std::string>& tail) {
+      args.insert(args.end(), bins.begin(), bins.end());
+      args.insert(args.end(), tail.begin(), tail.end());
+      return args;
+    };
     step("Simulate the scaled-down experiment: 1,500 clumps poured through a funnel into a 50 x 16 mm box (a few minutes)",
-         "simulate " + quoted(scenario) + " --out " + quoted(run));
-    step("Angle of repose of the settled heap", "repose " + quoted(snap));
+         {"simulate", scenario, "--out", run});
+    step("Angle of repose of the settled heap", {"repose", snap});
     for (const std::string view : {"front", "mid"}) {
       const std::string img = (o / ("render-" + view + ".png")).string();
       step("Render the " + view + " view (sidecar carries the calibration)",
-           "render " + quoted(snap) + " --view " + view + " --px-per-mm 20 --out " + quoted(img));
-      step("Analyse the " + view + " render like a photo", "analyse " + quoted(img) + bins + " --out " + quoted((o / ("analysis-" + view)).string()));
+           {"render", snap, "--view", view, "--px-per-mm", "20", "--out", img});
+      step("Analyse the " + view + " render like a photo",
+           with_bins({"analyse", img}, {"--out", (o / ("analysis-" + view)).string()}));
     }
     step("Count particles in the front (0-2 mm) and middle (7-9 mm) layers",
-         "layers " + quoted(snap) + bins + " --layer front:0:2 --layer middle:7:9 --out " + quoted((o / "layers").string()));
+         with_bins({"layers", snap}, {"--layer", "front:0:2", "--layer", "middle:7:9", "--out", (o / "layers").string()}));
     step("Compare everything, with the random-mixture baselines",
-         "compare " + quoted(photo.string()) + " " + quoted((o / "analysis-front/result.json").string()) + " " +
-             quoted((o / "analysis-mid/result.json").string()) + " " + quoted((o / "layers/result.json").string()) +
-             " --label 'sample photo' --label 'render front' --label 'render mid' --label 'front layer' --label 'middle layer'"
-             " --experiment 'render front' --out " + quoted((o / "compare").string()));
+         {"compare", photo.string(), (o / "analysis-front/result.json").string(), (o / "analysis-mid/result.json").string(),
+          (o / "layers/result.json").string(), "--label", "sample photo", "--label", "render front", "--label",
+          "render mid", "--label", "front layer", "--label", "middle layer", "--experiment", "render front", "--out",
+          (o / "compare").string()});
     std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n"
               << "Results in " << std::filesystem::absolute(o).string() << "/ (run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
     return 0;

@@ -2,5 +2,6 @@ add_library(segheap_core
   error.cpp
   atomic_file.cpp
   text.cpp
-  assets.cpp)
+  assets.cpp
+  process.cpp)
 target_include_directories(segheap_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

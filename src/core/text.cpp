@@ -56,4 +56,10 @@ std::string file_safe(std::string name) {
   return name;
 }
 
+std::string one_line(std::string text) {
+  for (auto& c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = ' ';
+  return text;
+}
+
 }  // namespace core

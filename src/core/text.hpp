@@ -16,5 +16,8 @@ std::vector<double> parse_doubles(const std::string& text, const std::string& wh
 std::vector<std::vector<double>> parse_points(const std::string& text, const std::string& where);
 // A species or layer name as part of a file name: anything but letters, digits, - and _ becomes _.
 std::string file_safe(std::string name);
+// Text from an input written into a line-oriented file (a deck comment, an STL solid name):
+// control characters (a newline would start a new line, hence a new command) become spaces.
+std::string one_line(std::string text);
 
 }  // namespace core

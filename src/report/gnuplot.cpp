@@ -1,24 +1,44 @@
 #include "report/gnuplot.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "core/process.hpp"
 
 namespace report {
 
 namespace {
-std::string quoted(const std::string& s) {
+// A gnuplot string literal holding `s` as data: letters, digits and spaces as they are, every
+// other byte as an octal escape inside double quotes. No backquote, '@', quote or backslash of
+// the text ever stands in the script, so gnuplot has nothing to substitute or run; control
+// characters (a newline would end the command) become spaces.
+std::string string_literal(const std::string& s) {
   std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
+  for (unsigned char c : s) {
+    if (c == 0) continue;
+    if (c < 0x20 || c == 0x7f) c = ' ';
+    if (std::isalnum(c) || c == ' ') {
+      out += static_cast<char>(c);
+    } else {
+      const char oct[] = {'\\', static_cast<char>('0' + (c >> 6)), static_cast<char>('0' + ((c >> 3) & 7)),
+                          static_cast<char>('0' + (c & 7)), 0};
+      out += oct;
+    }
   }
   return out + "\"";
+}
+// A tic label is a format string to gnuplot: a '%' of the text must stand doubled.
+std::string tic_label(const std::string& s) {
+  std::string doubled;
+  for (char c : s) doubled += c == '%' ? std::string("%%") : std::string(1, c);
+  return string_literal(doubled);
 }
 // perceptually even, colour-blind safe (viridis control points)
 const char* kViridis =
@@ -26,20 +46,28 @@ const char* kViridis =
 const char* kColours[] = {"#4477aa", "#ee6677", "#228833", "#ccbb44", "#66ccee", "#aa3377", "#bbbbbb"};
 }  // namespace
 
-bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
+bool gnuplot_available() {
+  return core::run_process({"gnuplot", "--version"}, {{}, "/dev/null", "/dev/null"}).ok();
+}
+
+std::string gnuplot_string(const std::string& text) { return string_literal(text); }
 
 void run_gnuplot(const std::string& script, const std::filesystem::path& dir) {
-  const auto file = dir / "plot.gp";
+  const auto file = dir / "plot.gp", log_file = dir / "gnuplot.log";
   std::ofstream(file) << script;
-  const std::string cmd = "cd " + quoted(dir.string()) + " && gnuplot plot.gp 2>gnuplot.log";
-  const int rc = std::system(cmd.c_str());
-  std::ifstream log(dir / "gnuplot.log");
+  // an argv, never a shell line: the folder's name is no command, whatever it holds
+  const auto run = core::run_process({"gnuplot", "plot.gp"}, {dir, "/dev/null", log_file});
+  std::ifstream log(log_file);
   std::stringstream msg;
   msg << log.rdbuf();
+  log.close();
   std::filesystem::remove(file);
-  std::filesystem::remove(dir / "gnuplot.log");
-  if (rc != 0) {
+  std::filesystem::remove(log_file);
+  if (!run.started) {
     if (!gnuplot_available()) throw core::RunError("gnuplot is not installed (apt-get install gnuplot-nox)");
+    throw core::RunError("cannot run gnuplot in " + dir.string() + ": " + std::strerror(run.spawn_error));
+  }
+  if (!run.ok()) {
     // one line, as every segheap error: gnuplot's lines joined, the first 300 characters
     std::string m;
     for (char c : msg.str()) {
@@ -50,6 +78,7 @@ void run_gnuplot(const std::string& script, const std::filesystem::path& dir) {
       }
     }
     while (!m.empty() && (m.back() == ' ' || m.back() == ';')) m.pop_back();
+    if (m.empty()) m = run.signal ? "killed by signal " + std::to_string(run.signal) : "exit " + std::to_string(run.exit_code);
     throw core::RunError("gnuplot failed: " + m.substr(0, 300));
   }
 }
@@ -60,11 +89,11 @@ std::string bin_map_script(const BinMap& m, const std::string& png_name) {
   const double w = m.width_mm > 0 ? m.width_mm : (c1 + 1) * m.bin_mm, h = m.height_mm > 0 ? m.height_mm : (r1 + 1) * m.bin_mm;
   std::ostringstream s;
   const int px_w = 900, px_h = std::clamp(static_cast<int>(900 * h / w) + 120, 300, 1400);
-  s << "set terminal pngcairo size " << px_w << "," << px_h << " font 'DejaVu Sans,11'\n"
-    << "set output " << quoted(png_name) << "\n"
-    << "set title " << quoted(m.title) << "\n"
+  s << "set terminal pngcairo size " << px_w << "," << px_h << " font 'DejaVu Sans,11' noenhanced\n"
+    << "set output " << string_literal(png_name) << "\n"
+    << "set title " << string_literal(m.title) << "\n"
     << "set xlabel 'x from the left wall (mm)'\nset ylabel 'height above the floor (mm)'\n"
-    << "set cblabel " << quoted(m.colour_label) << "\nset cbrange [0:1]\n"
+    << "set cblabel " << string_literal(m.colour_label) << "\nset cbrange [0:1]\n"
     << kViridis << "set size ratio -1\nset key top right\n"
     << "set xrange [0:" << w << "]\nset yrange [0:" << h << "]\n"
     << "set style fill solid 1.0 noborder\n";
@@ -87,13 +116,13 @@ std::string bin_map_script(const BinMap& m, const std::string& png_name) {
 std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
   const std::size_t ns = c.species.size(), nb = c.sources.size();
   std::ostringstream s;
-  s << "set terminal pngcairo size 1000,600 font 'DejaVu Sans,11'\n"
-    << "set output " << quoted(png_name) << "\n"
-    << "set title " << quoted(c.title) << "\n"
+  s << "set terminal pngcairo size 1000,600 font 'DejaVu Sans,11' noenhanced\n"
+    << "set output " << string_literal(png_name) << "\n"
+    << "set title " << string_literal(c.title) << "\n"
     << "set ylabel 'CoV of the number (or area) fraction'\nset yrange [0:*]\nset grid ytics\n"
     << "set style fill solid 0.85 border -1\nset boxwidth 0.8\nset key outside right top\n";
   s << "set xtics (";
-  for (std::size_t i = 0; i < ns; ++i) s << (i ? ", " : "") << quoted(c.species[i]) << " " << i * (nb + 1) + (nb - 1) / 2.0;
+  for (std::size_t i = 0; i < ns; ++i) s << (i ? ", " : "") << tic_label(c.species[i]) << " " << i * (nb + 1) + (nb - 1) / 2.0;
   s << ")\nset xrange [-1:" << ns * (nb + 1) - 1 << "]\n";
   for (std::size_t j = 0; j < nb; ++j) {
     s << "$src" << j << " << EOD\n";
@@ -108,7 +137,7 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
   s << "plot ";
   for (std::size_t j = 0; j < nb; ++j)
     s << (j ? ", \\\n     " : "") << "$src" << j << " using 1:2 with boxes lc rgb '" << kColours[j % std::size(kColours)]
-      << "' title " << quoted(c.sources[j]);
+      << "' title " << string_literal(c.sources[j]);
   for (std::size_t j = 0; j < nb; ++j)
     s << ", \\\n     $src" << j << " using 1:3:4 with yerrorbars pt 2 ps 1.5 lw 2 lc rgb 'black' "
       << (j ? "notitle" : "title 'random mixture (±sd)'");

@@ -11,6 +11,11 @@ namespace report {
 
 bool gnuplot_available();
 
+// A gnuplot string literal that holds `text` as data only (every character but letters,
+// digits and spaces escaped); the scripts below put all text from inputs through it and draw
+// with `noenhanced` text, so a name shows as typed and is never run.
+std::string gnuplot_string(const std::string& text);
+
 // Runs `script` (which must `set output` to a file inside `dir`) with `dir` as the working
 // directory. Throws core::RunError with gnuplot's message when it fails or is missing.
 void run_gnuplot(const std::string& script, const std::filesystem::path& dir);

@@ -62,6 +62,15 @@ int axis_of(const Vec3& n) {
 
 long steps_for(double seconds, double dt) { return std::max(1L, std::lround(seconds / dt)); }
 
+// A name from the scenario in a deck comment: on one line, and with no '&' (LIGGGHTS joins the
+// line after a trailing '&' to this one, which would swallow the next command into the comment).
+std::string comment_text(const std::string& name) {
+  std::string s = core::one_line(name);
+  for (auto& c : s)
+    if (c == '&') c = '+';
+  return s;
+}
+
 struct Refusal {
   const std::string& scenario;
   [[noreturn]] void operator()(const std::string& why) const {
@@ -86,7 +95,7 @@ std::string stl_of(const std::vector<std::array<Vec3, 3>>& tris, const std::stri
     for (const auto& v : t) mesh.vertices.push_back(v);
     mesh.triangles.push_back({base, base + 1, base + 2});
   }
-  return geometry::to_ascii_stl(mesh, name);
+  return geometry::to_ascii_stl(mesh, core::one_line(name));
 }
 
 }  // namespace
@@ -151,16 +160,16 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
   // --- the deck
   Seeds seed(m.seed);
   std::ostringstream d;
-  d << "# LIGGGHTS 3.8 deck exported by segheap " << SEGHEAP_VERSION << " from " << scenario_name << "\n"
+  d << "# LIGGGHTS 3.8 deck exported by segheap " << SEGHEAP_VERSION << " from " << comment_text(scenario_name) << "\n"
     << "# (segheap export liggghts). Same experiment as `segheap simulate` of that scenario.\n"
     << "# Run it in this folder:   mpirun -np RANKS liggghts -in " << kDeckFile << "\n"
     << "# Bring it back:           segheap import liggghts post/final.liggghts --out final.snap\n"
     << "# Types (also in " << kMapFile << ", which import reads):\n";
   for (std::size_t k = 0; k < m.materials.size(); ++k)
-    d << "#   atom type " << k + 1 << " = material " << m.materials[k].name << "\n";
+    d << "#   atom type " << k + 1 << " = material " << comment_text(m.materials[k].name) << "\n";
   for (int s : used)
     d << "#   " << (multisphere ? "multisphere" : "sphere template") << " type " << template_of[s] << " = shape "
-      << m.shapes[s].name << " (" << m.shapes[s].radii.size() << " spheres)\n";
+      << comment_text(m.shapes[s].name) << " (" << m.shapes[s].radii.size() << " spheres)\n";
   d << "# Contact model: Hertz-Mindlin with tangential history"
     << (roll == dem::RollingModel::None ? "" : std::string(" and ") + dem::to_string(roll) + " rolling friction")
     << ". Known difference:\n"
@@ -218,8 +227,8 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
     const std::string fix = "wall" + std::to_string(mesh_fixes.size() + 1);
     const std::string file = fix + "-" + core::file_safe(name) + ".stl";
     out.files.emplace_back(file, stl_of(tris, name));
-    d << "fix " << fix << " all mesh/surface file " << file << " type " << material + 1 << "   # " << name << ", "
-      << m.materials[material].name << "\n";
+    d << "fix " << fix << " all mesh/surface file " << file << " type " << material + 1 << "   # " << comment_text(name) << ", "
+      << comment_text(m.materials[material].name) << "\n";
     mesh_fixes.push_back(fix);
   };
   for (const auto& [mat, tris] : rects_by_material) add_mesh("box faces", mat, tris);
@@ -252,10 +261,10 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
         d << " " << num(sh.offsets[k].x()) << " " << num(sh.offsets[k].y()) << " " << num(sh.offsets[k].z()) << " "
           << num(sh.radii[k]);
       d << " type " << t << " mass " << num(sh.mass) << " inertia_tensor " << num(sh.inertia.x()) << " 0 0 "
-        << num(sh.inertia.y()) << " 0 " << num(sh.inertia.z()) << " use_density   # " << sh.name << "\n";
+        << num(sh.inertia.y()) << " 0 " << num(sh.inertia.z()) << " use_density   # " << comment_text(sh.name) << "\n";
     } else {
       d << "fix tmpl" << t << " all particletemplate/sphere " << seed() << " atom_type " << sh.material + 1
-        << " density constant " << num(mat.density) << " radius constant " << num(sh.radii[0]) << "   # " << sh.name << "\n";
+        << " density constant " << num(mat.density) << " radius constant " << num(sh.radii[0]) << "   # " << comment_text(sh.name) << "\n";
     }
     d << "fix dist" << t << " all particledistribution/discrete " << seed() << " 1 tmpl" << t << " 1.0\n";
   }
@@ -294,7 +303,7 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
         << every << (start > 0 ? " start " + std::to_string(start) : "") << " overlapcheck yes all_in yes maxattempt "
         << f.max_attempts << " vel constant " << num(f.velocity.x()) << " " << num(f.velocity.y()) << " "
         << num(f.velocity.z()) << " orientation " << (f.random_orientation ? "random" : "template") << " region " << region
-        << " ntry_mc 10000   # " << m.shapes[f.shapes[k]].name << "\n";
+        << " ntry_mc 10000   # " << comment_text(m.shapes[f.shapes[k]].name) << "\n";
     }
     note("factory " + std::to_string(fi + 1) + ": give_up_after has no LIGGGHTS counterpart (it warns and carries on when a region is full)");
   }

@@ -1,0 +1,80 @@
+#include "core/process.hpp"
+
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include "core/error.hpp"
+
+extern char** environ;
+
+namespace core {
+
+namespace {
+// posix_spawn's attributes and file actions, released on every path out
+struct SpawnSetup {
+  posix_spawn_file_actions_t actions;
+  SpawnSetup() { posix_spawn_file_actions_init(&actions); }
+  ~SpawnSetup() { posix_spawn_file_actions_destroy(&actions); }
+  SpawnSetup(const SpawnSetup&) = delete;
+  SpawnSetup& operator=(const SpawnSetup&) = delete;
+  void check(int rc, const char* what) {
+    if (rc != 0) throw RunError(std::string("cannot prepare a child process (") + what + "): " + std::strerror(rc));
+  }
+  // absolute, so a change of folder cannot move it; the descriptor must survive the exec (no
+  // O_CLOEXEC); posix_spawn_file_actions_addopen copies the path
+  void redirect(int fd, const std::filesystem::path& file) {
+    if (file.empty()) return;
+    const auto path = std::filesystem::absolute(file);
+    check(posix_spawn_file_actions_addopen(&actions, fd, path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), "redirect");
+  }
+};
+}  // namespace
+
+ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
+  if (argv.empty()) throw RunError("run_process: empty argv");
+  SpawnSetup setup;
+  setup.redirect(STDOUT_FILENO, options.stdout_file);
+  setup.redirect(STDERR_FILENO, options.stderr_file);
+  if (!options.cwd.empty()) setup.check(posix_spawn_file_actions_addchdir_np(&setup.actions, options.cwd.c_str()), "chdir");
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  ProcessResult result;
+  pid_t pid = 0;
+  const int rc = posix_spawnp(&pid, args[0], &setup.actions, nullptr, args.data(), environ);
+  if (rc != 0) {  // not started: the program, its folder or a redirection could not be had
+    result.spawn_error = rc;
+    return result;
+  }
+  result.started = true;
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) throw RunError("cannot wait for " + argv[0] + ": " + std::strerror(errno));
+  if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+  return result;
+}
+
+std::string shell_display(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const auto& a : argv) {
+    if (!out.empty()) out += ' ';
+    bool plain = !a.empty();
+    for (unsigned char c : a)
+      if (!(std::isalnum(c) || std::strchr("-_./=:,+@%", c))) plain = false;
+    if (plain) {
+      out += a;
+      continue;
+    }
+    out += '\'';
+    for (char c : a) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    out += '\'';
+  }
+  return out;
+}
+
+}  // namespace core

@@ -52,6 +52,7 @@ segheap_dem_test(validation_dem validation
 
 segheap_dem_test(unit_dem unit
   unit/test_scenario.cpp
+  unit/test_scenario_variant.cpp
   unit/test_snapshot.cpp
   unit/test_liggghts.cpp
   unit/test_contact_batch.cpp

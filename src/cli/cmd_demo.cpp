@@ -8,7 +8,6 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include "analysis/pipeline.hpp"
 #include "cli/commands.hpp"
@@ -19,17 +18,11 @@
 namespace cli {
 
 namespace {
-std::string self() {
-  char buf[4096];
-  const auto n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw core::RunError("cannot find the segheap executable (/proc/self/exe)");
-  return std::string(buf, static_cast<std::size_t>(n));
-}
 // Runs `segheap ARGS...` as a child with an argv (paths from --out are never shell text) and
 // shows the command as a user would type it.
 void step(const std::string& title, const std::vector<std::string>& args) {
   std::cout << "\n== " << title << "\n$ segheap " << core::shell_display(args) << "\n" << std::flush;
-  std::vector<std::string> argv{self()};
+  std::vector<std::string> argv{core::self_executable().string()};
   argv.insert(argv.end(), args.begin(), args.end());
   const auto run = core::run_process(argv);
   if (!run.ok()) throw core::RunError("demo step failed: segheap " + core::shell_display(args));

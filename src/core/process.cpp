@@ -34,8 +34,8 @@ struct SpawnSetup {
 };
 }  // namespace
 
-ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
-  if (argv.empty()) throw RunError("run_process: empty argv");
+pid_t start_process(const std::vector<std::string>& argv, const ProcessOptions& options, int* spawn_error) {
+  if (argv.empty()) throw RunError("start_process: empty argv");
   SpawnSetup setup;
   setup.redirect(STDOUT_FILENO, options.stdout_file);
   setup.redirect(STDERR_FILENO, options.stderr_file);
@@ -43,20 +43,37 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  ProcessResult result;
   pid_t pid = 0;
   const int rc = posix_spawnp(&pid, args[0], &setup.actions, nullptr, args.data(), environ);
-  if (rc != 0) {  // not started: the program, its folder or a redirection could not be had
-    result.spawn_error = rc;
-    return result;
-  }
-  result.started = true;
+  if (spawn_error) *spawn_error = rc;
+  return rc == 0 ? pid : 0;  // not started: the program, its folder or a redirection could not be had
+}
+
+bool poll_process(pid_t pid, ProcessResult& result, bool block) {
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw RunError("cannot wait for " + argv[0] + ": " + std::strerror(errno));
+  pid_t got;
+  while ((got = ::waitpid(pid, &status, block ? 0 : WNOHANG)) < 0)
+    if (errno != EINTR) throw RunError("cannot wait for child " + std::to_string(pid) + ": " + std::strerror(errno));
+  if (got == 0) return false;
+  result.started = true;
   if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
+  return true;
+}
+
+ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options) {
+  ProcessResult result;
+  const pid_t pid = start_process(argv, options, &result.spawn_error);
+  if (pid == 0) return result;
+  poll_process(pid, result, true);
   return result;
+}
+
+std::filesystem::path self_executable() {
+  std::error_code ec;
+  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) throw RunError("cannot find the segheap executable (/proc/self/exe): " + ec.message());
+  return p;
 }
 
 std::string shell_display(const std::vector<std::string>& argv) {

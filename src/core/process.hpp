@@ -3,6 +3,7 @@
 #pragma once
 #include <filesystem>
 #include <string>
+#include <sys/types.h>
 #include <vector>
 
 namespace core {
@@ -25,6 +26,15 @@ struct ProcessResult {
 // Runs argv[0] (looked up on PATH when it has no slash) with argv as its arguments and
 // waits for it. A child that could not start is reported in the result, not thrown.
 ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOptions& options = {});
+
+// The same in two halves, for children that run side by side: start_process returns the
+// child's pid (0 when it could not start: `spawn_error` says why), poll_process whether it has
+// ended (without blocking unless `block`), filling `result` when it has.
+pid_t start_process(const std::vector<std::string>& argv, const ProcessOptions& options, int* spawn_error);
+bool poll_process(pid_t pid, ProcessResult& result, bool block = false);
+
+// This executable's own path (/proc/self/exe), to run its subcommands as children.
+std::filesystem::path self_executable();
 
 // `argv` as a person would type it in a POSIX shell (each word single-quoted where it needs
 // to be): for showing a command, never for running one.

@@ -9,6 +9,7 @@
 #include "core/assets.hpp"
 #include "geometry/clump_mass.hpp"
 #include "geometry/mesh.hpp"
+#include "scenario/scenario_files.hpp"
 #include "scenario/shape_file.hpp"
 #include "scenario/toml_reader.hpp"
 
@@ -52,7 +53,9 @@ int material_index(const std::map<std::string, int>& m, const std::string& name,
   return it->second;
 }
 
-std::filesystem::path resolve(const std::string& rel, const std::filesystem::path& base) {
+}  // namespace
+
+std::filesystem::path resolve_path(const std::string& rel, const std::filesystem::path& base) {
   const std::filesystem::path p(rel);
   if (p.is_absolute() || std::filesystem::exists(base / p)) return base / p;
   // paths like "assets/clumps/taed-5.toml" or "clumps/taed-5.toml" from the shipped assets
@@ -62,6 +65,7 @@ std::filesystem::path resolve(const std::string& rel, const std::filesystem::pat
   return base / p;
 }
 
+namespace {
 // Appends a mesh's triangles to the model (global vertex and facet ids).
 void add_mesh(dem::Model& m, const geometry::TriangleMesh& mesh, int material, const std::string& name) {
   dem::MeshInfo info;
@@ -86,11 +90,11 @@ void add_mesh(dem::Model& m, const geometry::TriangleMesh& mesh, int material, c
   m.meshes.push_back(info);
 }
 
-toml::table parse(const std::string& text, const std::string& name);
-
 // `include = ["materials/paper-clumped.toml", ...]`: the [[material]], [[interaction]],
 // [[shape]] and [[wall]] tables of each file count after the scenario's own (errors in
 // them name the included file). Paths are relative to the scenario, else to assets/.
+}  // namespace
+
 std::vector<toml::table> load_includes(const toml::table& root, const std::string& file, const std::filesystem::path& base) {
   std::vector<toml::table> parts;
   const toml::node* inc = root.get("include");
@@ -101,7 +105,7 @@ std::vector<toml::table> load_includes(const toml::table& root, const std::strin
   for (const auto& e : *list) {
     const auto name = e.value<std::string>();
     if (!name) throw core::InputError(where, "expected file names (strings)");
-    const auto path = resolve(*name, base);
+    const auto path = resolve_path(*name, base);
     if (!std::filesystem::exists(path)) throw core::InputError(where, "no such file '" + *name + "'");
     std::ifstream in(path);
     std::stringstream ss;
@@ -118,6 +122,7 @@ std::vector<toml::table> load_includes(const toml::table& root, const std::strin
   return parts;
 }
 
+namespace {
 dem::Model compile(const toml::table& root, const std::string& file, const std::filesystem::path& base) {
   dem::Model m;
   m.source = file;
@@ -256,7 +261,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     std::vector<geometry::Sphere> spheres;
     if (r.has("file")) {
       if (r.has("spheres")) throw core::InputError(r.where("file"), "give spheres or file, not both");
-      const ShapeFile sf = load_shape_file(resolve(r.text("file"), base));
+      const ShapeFile sf = load_shape_file(resolve_path(r.text("file"), base));
       spheres = sf.spheres;
       if (material.empty()) material = sf.material;
       if (shape.name.empty()) shape.name = sf.name;
@@ -355,7 +360,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       const std::string stl = r.text("file");
       const double scale = r.number("scale", 1.0);
       if (!(scale > 0)) throw core::InputError(r.where("scale"), "must be > 0");
-      auto mesh = geometry::load_stl(resolve(stl, base), scale);
+      auto mesh = geometry::load_stl(resolve_path(stl, base), scale);
       if (r.has("translate")) mesh.translate(vec3(r, "translate"));
       add_mesh(m, mesh, mat, stl);
     } else if (type == "funnel") {
@@ -601,6 +606,8 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   return m;
 }
 
+}  // namespace
+
 toml::table parse(const std::string& text, const std::string& name) {
   try {
     return toml::parse(text, name);
@@ -608,8 +615,6 @@ toml::table parse(const std::string& text, const std::string& name) {
     throw core::InputError(name + ":" + std::to_string(e.source().begin.line), std::string(e.description()));
   }
 }
-
-}  // namespace
 
 dem::Model load_scenario(const std::filesystem::path& path) {
   const std::string file = path.string();

@@ -1,0 +1,84 @@
+#include "scenario/variant.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/text.hpp"
+#include "scenario/scenario.hpp"
+#include "scenario/scenario_files.hpp"
+
+namespace scenario {
+
+namespace {
+toml::array& array_of_tables(toml::table& root, const std::string& key) {
+  if (!root.contains(key)) root.insert(key, toml::array{});
+  return *root[key].as_array();
+}
+
+void make_absolute(toml::table& t, const std::filesystem::path& base) {
+  if (const auto f = t["file"].value<std::string>())
+    t.insert_or_assign("file", std::filesystem::absolute(resolve_path(*f, base)).lexically_normal().string());
+}
+}  // namespace
+
+std::string self_contained_scenario(const std::filesystem::path& file, const ScenarioEdits& edits) {
+  const std::string name = file.string();
+  const dem::Model model = load_scenario(file);  // the scenario as written must load
+  std::set<std::string> particle_materials;
+  for (const auto& s : model.shapes) particle_materials.insert(model.materials[s.material].name);
+
+  std::ifstream in(file);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  toml::table root = parse(ss.str(), name);
+  const auto base = file.parent_path();
+  for (auto& part : load_includes(root, name, base))
+    for (auto&& [key, node] : part)
+      for (auto& t : *node.as_array()) array_of_tables(root, std::string(key.str())).push_back(*t.as_table());
+  root.erase("include");
+  for (const char* key : {"shape", "wall"})
+    if (auto* a = root[key].as_array())
+      for (auto& t : *a) make_absolute(*t.as_table(), base);
+
+  std::string what;
+  if (edits.rolling_friction) {
+    auto* pairs = root["interaction"].as_array();
+    int edited = 0;
+    for (auto& node : *pairs) {
+      auto& t = *node.as_table();
+      bool particle = false;
+      if (auto* m = t["materials"].as_array())
+        for (auto& e : *m)
+          if (auto v = e.value<std::string>(); v && particle_materials.count(*v)) particle = true;
+      if (!particle) continue;
+      const std::string rolling = t["rolling_model"].value_or(std::string("none"));
+      if (rolling == "none")
+        throw core::InputError(name, "interaction " + t["materials"][0].value_or(std::string("?")) + "-" +
+                                         t["materials"][1].value_or(std::string("?")) +
+                                         " has rolling_model \"none\": its rolling friction does nothing (set \"cdt\" or \"epsd\")");
+      t.insert_or_assign("rolling_friction", *edits.rolling_friction);
+      ++edited;
+    }
+    std::ostringstream w;
+    w << "rolling_friction = " << *edits.rolling_friction << " on " << edited << " particle pair" << (edited == 1 ? "" : "s");
+    what += "\n#   " + w.str();
+  }
+  if (edits.seed) {
+    if (!root.contains("simulation")) root.insert("simulation", toml::table{});
+    root["simulation"].as_table()->insert_or_assign("seed", static_cast<std::int64_t>(*edits.seed));
+    what += "\n#   simulation.seed = " + std::to_string(*edits.seed);
+  }
+
+  std::ostringstream out;
+  out << "# " << core::one_line(std::filesystem::absolute(file).lexically_normal().string())
+      << " as one file (its includes appended, file paths absolute), written by segheap"
+      << (what.empty() ? "" : "; changed:") << what << "\n\n"
+      << root << "\n";
+  const std::string text = out.str();
+  compile_scenario_text(text, name + " (self-contained copy)", base);
+  return text;
+}
+
+}  // namespace scenario

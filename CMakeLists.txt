@@ -31,6 +31,7 @@ add_subdirectory(src/render)
 add_subdirectory(src/analysis)
 add_subdirectory(src/synth)
 add_subdirectory(src/report)
+add_subdirectory(src/study)
 add_subdirectory(src/cli)
 
 include(CTest)

@@ -23,6 +23,10 @@ segheap_test(unit_analysis unit
   unit/test_process.cpp
   unit/test_gnuplot.cpp)
 
+segheap_test(unit_study unit
+  unit/test_study_fit.cpp)
+target_link_libraries(unit_study PRIVATE segheap_study)
+
 segheap_test(pipeline_analyse pipeline
   pipeline/test_exact_images.cpp
   pipeline/test_samples.cpp
@@ -101,3 +105,7 @@ gtest_discover_tests(validation_liggghts PROPERTIES LABELS slow RUN_SERIAL TRUE 
 # names that a shell or gnuplot would run, through every command that draws or writes them
 add_test(NAME cli_hostile_names COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_hostile_names.sh $<TARGET_FILE:segheap>)
 set_tests_properties(cli_hostile_names PROPERTIES LABELS pipeline)
+
+# calibrate rolling on a tiny heap: outputs, unreachable target, resume, changed scenario, interrupt
+add_test(NAME cli_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_calibrate.sh $<TARGET_FILE:segheap>)
+set_tests_properties(cli_calibrate PROPERTIES LABELS pipeline RUN_SERIAL TRUE)

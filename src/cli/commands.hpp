@@ -18,5 +18,6 @@ Action add_compare(CLI::App& app);
 Action add_repose(CLI::App& app);
 Action add_export(CLI::App& app);
 Action add_import(CLI::App& app);
+Action add_calibrate(CLI::App& app);
 
 }  // namespace cli

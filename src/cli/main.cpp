@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_repose);
   reg(&cli::add_export);
   reg(&cli::add_import);
+  reg(&cli::add_calibrate);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -15,16 +15,17 @@
 namespace report {
 
 namespace {
-// A gnuplot string literal holding `s` as data: letters, digits and spaces as they are, every
-// other byte as an octal escape inside double quotes. No backquote, '@', quote or backslash of
-// the text ever stands in the script, so gnuplot has nothing to substitute or run; control
+// A gnuplot string literal holding `s` as data: letters and spaces as they are, every other
+// byte as an octal escape inside double quotes. No backquote, '@', quote or backslash of the
+// text ever stands in the script, so gnuplot has nothing to substitute or run; digits are
+// escaped too, since gnuplot reads an escape like "\056" on into a digit after it; control
 // characters (a newline would end the command) become spaces.
 std::string string_literal(const std::string& s) {
   std::string out = "\"";
   for (unsigned char c : s) {
     if (c == 0) continue;
     if (c < 0x20 || c == 0x7f) c = ' ';
-    if (std::isalnum(c) || c == ' ') {
+    if (std::isalpha(c) || c == ' ') {
       out += static_cast<char>(c);
     } else {
       const char oct[] = {'\\', static_cast<char>('0' + (c >> 6)), static_cast<char>('0' + ((c >> 3) & 7)),
@@ -141,6 +142,40 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
   for (std::size_t j = 0; j < nb; ++j)
     s << ", \\\n     $src" << j << " using 1:3:4 with yerrorbars pt 2 ps 1.5 lw 2 lc rgb 'black' "
       << (j ? "notitle" : "title 'random mixture (±sd)'");
+  s << "\n";
+  return s.str();
+}
+
+std::string trend_chart_script(const TrendChart& c, const std::string& png_name) {
+  std::ostringstream s;
+  s << "set terminal pngcairo size 900,600 font 'DejaVu Sans,11' noenhanced\n"
+    << "set output " << string_literal(png_name) << "\n"
+    << "set title " << string_literal(c.title) << "\n"
+    << "set xlabel " << string_literal(c.x_label) << "\nset ylabel " << string_literal(c.y_label) << "\n"
+    << "set grid\nset key top left box opaque\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
+  s << "$points << EOD\n";
+  for (std::size_t i = 0; i < c.x.size(); ++i) s << c.x[i] << " " << c.y[i] << "\n";
+  s << "EOD\n";
+  std::vector<std::string> plots{"$points using 1:2 with points pt 7 ps 1.6 lc rgb '#4477aa' title " +
+                                 string_literal(c.points_label)};
+  if (!c.fit_x.empty()) {
+    s << "$fit << EOD\n";
+    for (std::size_t i = 0; i < c.fit_x.size(); ++i) s << c.fit_x[i] << " " << c.fit_y[i] << "\n";
+    s << "EOD\n";
+    plots.push_back("$fit using 1:2 with lines lw 2 lc rgb '#4477aa' title " + string_literal(c.fit_label));
+  }
+  if (!std::isnan(c.target)) {
+    // across the whole plot, whatever the x range; the key entry comes from an empty curve
+    s << "set arrow from graph 0, first " << c.target << " to graph 1, first " << c.target
+      << " nohead dt 2 lw 2 lc rgb '#ee6677'\n";
+    plots.push_back("NaN with lines dt 2 lw 2 lc rgb '#ee6677' title " + string_literal(c.target_label));
+  }
+  if (!std::isnan(c.check_x)) {
+    s << "$check << EOD\n" << c.check_x << " " << c.check_y << "\nEOD\n";
+    plots.push_back("$check using 1:2 with points pt 5 ps 2 lc rgb '#228833' title " + string_literal(c.check_label));
+  }
+  s << "plot ";
+  for (std::size_t i = 0; i < plots.size(); ++i) s << (i ? ", \\\n     " : "") << plots[i];
   s << "\n";
   return s.str();
 }

@@ -3,6 +3,7 @@
 // drawing pixels ourselves (no axes, no text worth reading) and over an HTML chart (needs a
 // browser to become a picture); see ARCHITECTURE.md.
 #pragma once
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,8 +12,8 @@ namespace report {
 
 bool gnuplot_available();
 
-// A gnuplot string literal that holds `text` as data only (every character but letters,
-// digits and spaces escaped); the scripts below put all text from inputs through it and draw
+// A gnuplot string literal that holds `text` as data only (every character but letters
+// and spaces escaped); the scripts below put all text from inputs through it and draw
 // with `noenhanced` text, so a name shows as typed and is never run.
 std::string gnuplot_string(const std::string& text);
 
@@ -41,5 +42,20 @@ struct CovChart {
   std::vector<std::vector<double>> baseline, baseline_sd;  // [source][species]; NaN = none
 };
 std::string cov_chart_script(const CovChart& c, const std::string& png_name);
+
+// A measured response against a swept parameter (the paper's Figs. 6 and 7): the points, the
+// fitted trend, the target as a horizontal line and a check run's point.
+struct TrendChart {
+  std::string title, x_label, y_label;
+  std::vector<double> x, y;                // measured points
+  std::string points_label;
+  std::vector<double> fit_x, fit_y;        // the fitted trend, sampled; empty: none
+  std::string fit_label;
+  double target = NAN;                     // NaN: none
+  std::string target_label;
+  double check_x = NAN, check_y = NAN;     // NaN: none
+  std::string check_label;
+};
+std::string trend_chart_script(const TrendChart& c, const std::string& png_name);
 
 }  // namespace report

@@ -23,7 +23,10 @@ void make_absolute(toml::table& t, const std::filesystem::path& base) {
 }
 }  // namespace
 
-std::string self_contained_scenario(const std::filesystem::path& file, const ScenarioEdits& edits) {
+namespace {
+// The scenario's table with its includes appended, paths absolute and `edits` applied;
+// `what` gets one comment line per edit.
+toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits& edits, std::string& what) {
   const std::string name = file.string();
   const dem::Model model = load_scenario(file);  // the scenario as written must load
   std::set<std::string> particle_materials;
@@ -42,7 +45,6 @@ std::string self_contained_scenario(const std::filesystem::path& file, const Sce
     if (auto* a = root[key].as_array())
       for (auto& t : *a) make_absolute(*t.as_table(), base);
 
-  std::string what;
   if (edits.rolling_friction) {
     auto* pairs = root["interaction"].as_array();
     int edited = 0;
@@ -70,7 +72,15 @@ std::string self_contained_scenario(const std::filesystem::path& file, const Sce
     root["simulation"].as_table()->insert_or_assign("seed", static_cast<std::int64_t>(*edits.seed));
     what += "\n#   simulation.seed = " + std::to_string(*edits.seed);
   }
+  return root;
+}
+}  // namespace
 
+std::string self_contained_scenario(const std::filesystem::path& file, const ScenarioEdits& edits) {
+  std::string what;
+  const toml::table root = edited_table(file, edits, what);
+  const std::string name = file.string();
+  const auto base = file.parent_path();
   std::ostringstream out;
   out << "# " << core::one_line(std::filesystem::absolute(file).lexically_normal().string())
       << " as one file (its includes appended, file paths absolute), written by segheap"
@@ -79,6 +89,16 @@ std::string self_contained_scenario(const std::filesystem::path& file, const Sce
   const std::string text = out.str();
   compile_scenario_text(text, name + " (self-contained copy)", base);
   return text;
+}
+
+std::string interactions_include(const std::filesystem::path& file, const ScenarioEdits& edits, const std::string& header) {
+  std::string what;
+  const toml::table root = edited_table(file, edits, what);
+  toml::table part;
+  part.insert("interaction", *root["interaction"].as_array());
+  std::ostringstream out;
+  out << header << "\n" << part << "\n";
+  return out.str();
 }
 
 }  // namespace scenario

@@ -29,4 +29,8 @@ struct ScenarioEdits {
 // "none", an unknown shape).
 std::string self_contained_scenario(const std::filesystem::path& file, const ScenarioEdits& edits = {});
 
+// Every [[interaction]] table of that scenario (its own and its includes'), edited, as a file
+// that can be included in place of the one(s) that held them; `header` (comment lines) first.
+std::string interactions_include(const std::filesystem::path& file, const ScenarioEdits& edits, const std::string& header);
+
 }  // namespace scenario

@@ -26,6 +26,7 @@ std::vector<std::string> hostile_names() {
           "100% {a}^2 _b & %s %n",
           "\xc2\xb5m \xc2\xb1 sd",
           "EOD",
+          "v1.0 = 2.5% at 0.05 \\0560",
           ""};
 }
 }  // namespace

@@ -1,0 +1,181 @@
+#include "study/calibrate_rolling.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "analysis/snapshot_bodies.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "report/gnuplot.hpp"
+#include "scenario/variant.hpp"
+#include "snapshot/snapshot.hpp"
+
+namespace study {
+
+namespace {
+std::string run_name(double mu) {
+  char b[48];
+  std::snprintf(b, sizeof b, "mu-%.4f", mu);
+  return b;
+}
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+nlohmann::json heap_json(const HeapAngle& h) {
+  auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  return {{"mu_r", h.mu_r},         {"angle_left", opt(h.left_deg)},   {"angle_right", opt(h.right_deg)},
+          {"angle", h.angle_deg},   {"peak_height_mm", h.peak_height_mm}, {"wall_seconds", h.wall_s},
+          {"run", h.run_dir.string()}};
+}
+
+const char* kind_name(TargetSolution::Kind k) {
+  switch (k) {
+    case TargetSolution::Kind::found: return "found";
+    case TargetSolution::Kind::below_range: return "below_range";
+    case TargetSolution::Kind::above_range: return "above_range";
+    case TargetSolution::Kind::flat: return "flat";
+    case TargetSolution::Kind::not_monotone: return "not_monotone";
+  }
+  return "?";
+}
+
+void check_options(const RollingCalibrationOptions& o) {
+  if (!(o.target_deg > 0 && o.target_deg < 90)) throw core::InputError("--target-angle", "must be between 0 and 90 degrees");
+  for (double v : o.values)
+    if (!(std::isfinite(v) && v >= 0 && v < 1)) throw core::InputError("--values", "rolling friction values must be in [0, 1)");
+  if (std::set<double>(o.values.begin(), o.values.end()).size() != o.values.size())
+    throw core::InputError("--values", "a value is given twice");
+}
+}  // namespace
+
+HeapAngle measure_heap(const std::filesystem::path& run_dir, double mu_r) {
+  const auto snap = snapshot::read_snapshot(run_dir / "final.snap");
+  const auto r = analysis::snapshot_repose(analysis::snapshot_bodies(snap));
+  HeapAngle h;
+  h.mu_r = mu_r;
+  h.run_dir = run_dir;
+  if (r.repose.left) h.left_deg = r.repose.left->angle_deg;
+  if (r.repose.right) h.right_deg = r.repose.right->angle_deg;
+  if (!h.left_deg && !h.right_deg)
+    throw core::RunError((run_dir / "final.snap").string() + ": the settled bodies have no flank to fit (no heap formed)");
+  h.angle_deg = h.left_deg && h.right_deg ? 0.5 * (*h.left_deg + *h.right_deg) : (h.left_deg ? *h.left_deg : *h.right_deg);
+  h.peak_height_mm = r.repose.peak_height_mm;
+  return h;
+}
+
+RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
+  check_options(o);
+  auto values = o.values;
+  std::sort(values.begin(), values.end());
+  std::vector<PlannedRun> plan;
+  for (double mu : values) {
+    scenario::ScenarioEdits e;
+    e.rolling_friction = mu;
+    plan.push_back({"mu_r " + fmt("%.4f", mu), o.out / "runs" / run_name(mu), scenario::self_contained_scenario(o.scenario, e)});
+  }
+  // the fit needs enough points: refuse before anything runs
+  {
+    std::vector<double> y(values.size(), 0);
+    for (std::size_t i = 0; i < y.size(); ++i) y[i] = double(i);
+    fit_polynomial(values, y, o.fit_degree);
+  }
+  const auto failed = [](const std::vector<RunOutcome>& outcomes, const std::vector<PlannedRun>& p) {
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      if (outcomes[i].status == RunOutcome::Status::interrupted)
+        throw Interrupted("interrupted; the heaps wrote their checkpoints: run the same command again to resume");
+      if (outcomes[i].status == RunOutcome::Status::failed)
+        throw core::RunError(p[i].label + " failed: " + outcomes[i].message + " (" + p[i].dir.string() + ")");
+    }
+  };
+  const auto outcomes = run_all(plan, o.runs);
+  failed(outcomes, plan);
+
+  RollingCalibration c;
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < plan.size(); ++i) {
+    auto h = measure_heap(plan[i].dir, values[i]);
+    h.wall_s = outcomes[i].wall_s;
+    x.push_back(h.mu_r), y.push_back(h.angle_deg);
+    c.points.push_back(h);
+  }
+  c.fit = fit_polynomial(x, y, o.fit_degree);
+  // a change smaller than the points' own scatter about the trend, or than half a degree (the
+  // resolution of a flank fit), cannot pick a value
+  const double min_change = std::max(0.5, 2 * c.fit.rms_residual);
+  c.solution = solve_for(c.fit, o.target_deg, values.front(), values.back(), min_change);
+
+  if (c.calibrated() && o.check_run) {
+    scenario::ScenarioEdits e;
+    e.rolling_friction = c.solution.x;
+    const std::vector<PlannedRun> check{{"check mu_r " + fmt("%.4f", c.solution.x), o.out / "runs" / ("check-" + run_name(c.solution.x)),
+                                         scenario::self_contained_scenario(o.scenario, e)}};
+    const auto oc = run_all(check, o.runs);
+    failed(oc, check);
+    c.check = measure_heap(check[0].dir, c.solution.x);
+    c.check->wall_s = oc[0].wall_s;
+  }
+
+  // calibration.json
+  nlohmann::json j = {{"tool", "segheap calibrate rolling"},
+                      {"version", SEGHEAP_VERSION},
+                      {"scenario", o.scenario.string()},
+                      {"varied", "rolling_friction of every interaction a particle takes part in (particle-particle and "
+                                 "particle-wall together)"},
+                      {"angle", "mean of the two flanks' line fits (segheap repose)"},
+                      {"target_angle", o.target_deg}};
+  for (const auto& h : c.points) j["values"].push_back(heap_json(h));
+  j["fit"] = {{"kind", o.fit_degree == 1 ? "linear" : "quadratic"},
+              {"coefficients", c.fit.coefficients},
+              {"r2", c.fit.r2},
+              {"rms_residual_deg", c.fit.rms_residual}};
+  j["solution"] = {{"status", kind_name(c.solution.kind)},
+                   {"explanation", c.solution.explanation},
+                   {"angle_range", {c.solution.reached_lo, c.solution.reached_hi}}};
+  j["mu_r"] = c.calibrated() ? nlohmann::json(c.solution.x) : nlohmann::json(nullptr);
+  j["check"] = c.check ? heap_json(*c.check) : nlohmann::json(nullptr);
+  if (c.check) j["check"]["angle_minus_target"] = c.check->angle_deg - o.target_deg;
+
+  core::StagedOutput out(o.out);
+  out.write("calibration.json", j.dump(1) + "\n");
+  if (c.calibrated()) {
+    scenario::ScenarioEdits e;
+    e.rolling_friction = c.solution.x;
+    const std::string header = "# Rolling friction calibrated by segheap calibrate rolling: mu_r = " + fmt("%.4f", c.solution.x) +
+                               " on every particle pair,\n# reaching the target angle " + fmt("%.2f", o.target_deg) +
+                               " deg on the trend (calibration.json). Include this file in place of the\n"
+                               "# file(s) that held the scenario's [[interaction]] tables.";
+    out.write("rolling-calibrated.toml", scenario::interactions_include(o.scenario, e, header));
+  }
+  report::TrendChart chart;
+  chart.title = "Angle of repose against rolling friction (" + o.scenario.filename().string() + ")";
+  chart.x_label = "rolling friction coefficient mu_r (every particle pair)";
+  chart.y_label = "angle of repose (deg, mean of both flanks)";
+  chart.x = x, chart.y = y;
+  chart.points_label = "heaps";
+  for (int i = 0; i <= 100; ++i) {
+    const double xv = values.front() + (values.back() - values.front()) * i / 100.0;
+    chart.fit_x.push_back(xv), chart.fit_y.push_back(c.fit(xv));
+  }
+  chart.fit_label = std::string(o.fit_degree == 1 ? "linear" : "quadratic") + " fit, r2 = " + fmt("%.3f", c.fit.r2);
+  chart.target = o.target_deg;
+  chart.target_label = "target " + fmt("%.1f deg", o.target_deg);
+  if (c.check) {
+    chart.check_x = c.check->mu_r, chart.check_y = c.check->angle_deg;
+    chart.check_label = "check heap at mu_r = " + fmt("%.4f", c.check->mu_r);
+  }
+  out.path("calibration.png");
+  report::run_gnuplot(report::trend_chart_script(chart, "calibration.png"), out.path("calibration.json").parent_path());
+  c.files = out.commit();
+  // a calibrated file from an earlier call with other inputs would now be wrong
+  if (!c.calibrated()) std::filesystem::remove(o.out / "rolling-calibrated.toml");
+  return c;
+}
+
+}  // namespace study

@@ -174,6 +174,13 @@ std::string trend_chart_script(const TrendChart& c, const std::string& png_name)
     s << "$check << EOD\n" << c.check_x << " " << c.check_y << "\nEOD\n";
     plots.push_back("$check using 1:2 with points pt 5 ps 2 lc rgb '#228833' title " + string_literal(c.check_label));
   }
+  if (!c.y2.empty()) {
+    s << "set y2label " << string_literal(c.y2_axis_label) << "\nset y2tics\nset ytics nomirror\nset y2range [0:*]\n$cost << EOD\n";
+    for (std::size_t i = 0; i < c.y2.size() && i < c.x.size(); ++i) s << c.x[i] << " " << c.y2[i] << "\n";
+    s << "EOD\n";
+    plots.push_back("$cost using 1:2 axes x1y2 with linespoints pt 4 ps 1.4 dt 3 lc rgb '#aa3377' title " +
+                    string_literal(c.y2_label));
+  }
   s << "plot ";
   for (std::size_t i = 0; i < plots.size(); ++i) s << (i ? ", \\\n     " : "") << plots[i];
   s << "\n";

@@ -55,6 +55,8 @@ struct TrendChart {
   std::string target_label;
   double check_x = NAN, check_y = NAN;     // NaN: none
   std::string check_label;
+  std::vector<double> y2;                  // a second quantity at the same x, on the right axis
+  std::string y2_label, y2_axis_label;
 };
 std::string trend_chart_script(const TrendChart& c, const std::string& png_name);
 

@@ -1,5 +1,6 @@
 #include "scenario/variant.hpp"
 
+#include <cctype>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -66,6 +67,36 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
     std::ostringstream w;
     w << "rolling_friction = " << *edits.rolling_friction << " on " << edited << " particle pair" << (edited == 1 ? "" : "s");
     what += "\n#   " + w.str();
+  }
+  if (edits.poured_shape) {
+    const std::string& to = *edits.poured_shape;
+    std::set<std::string> poured;
+    auto* factories = root["factory"].as_array();
+    if (factories)
+      for (auto& f : *factories)
+        if (auto* mix = (*f.as_table())["mix"].as_array())
+          for (auto& e : *mix)
+            if (auto v = (*e.as_table())["shape"].value<std::string>()) poured.insert(*v);
+    if (poured.size() != 1)
+      throw core::InputError(name, "to swap the shape poured, the factories must pour one shape (they pour " +
+                                       std::to_string(poured.size()) + ")");
+    bool defined = false;
+    for (const auto& sh : model.shapes) defined |= sh.name == to;
+    if (!defined) {
+      std::string lower = to;
+      for (auto& c : lower) c = char(std::tolower(static_cast<unsigned char>(c)));
+      const auto template_file = resolve_path("clumps/" + lower + ".toml", base);
+      if (!std::filesystem::exists(template_file))
+        throw core::InputError(name, "shape '" + to + "' is neither in the scenario nor a shipped template (assets/clumps/" +
+                                         lower + ".toml)");
+      toml::table shape;
+      shape.insert("file", std::filesystem::absolute(template_file).lexically_normal().string());
+      array_of_tables(root, "shape").push_back(std::move(shape));
+    }
+    for (auto& f : *factories)
+      if (auto* mix = (*f.as_table())["mix"].as_array())
+        for (auto& e : *mix) e.as_table()->insert_or_assign("shape", to);
+    what += "\n#   the factories pour " + core::one_line(to) + " instead of " + core::one_line(*poured.begin());
   }
   if (edits.seed) {
     if (!root.contains("simulation")) root.insert("simulation", toml::table{});

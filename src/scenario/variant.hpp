@@ -14,19 +14,17 @@ struct ScenarioEdits {
   // a shape's material) gets this rolling_friction; pairs of wall materials stay as written
   std::optional<double> rolling_friction;
   std::optional<unsigned long> seed;  // simulation.seed
-  // every factory mix entry naming `from` names `to` instead (a shape the scenario defines
-  // or includes, or a file under assets/clumps added as a [[shape]])
-  struct ShapeSwap {
-    std::string from, to;
-  };
-  std::vector<ShapeSwap> shape_swaps;
+  // the one shape the scenario's factories pour is replaced by this one: a shape the scenario
+  // defines or includes, else a shipped template (assets/clumps/NAME.toml, lower case); a
+  // scenario pouring several shapes is refused
+  std::optional<std::string> poured_shape;
 };
 
 // The scenario at `file` with its `include`d tables appended to its own (as the loader counts
 // them), every shape and mesh file path made absolute, and `edits` applied; the text is
 // checked by compiling it. Throws InputError naming the file for a scenario that does not
-// load, or an edit that cannot apply (a rolling friction where every pair has rolling_model
-// "none", an unknown shape).
+// load, or an edit that cannot apply (a particle pair with rolling_model "none" given a rolling
+// friction, an unknown shape, several shapes poured).
 std::string self_contained_scenario(const std::filesystem::path& file, const ScenarioEdits& edits = {});
 
 // Every [[interaction]] table of that scenario (its own and its includes'), edited, as a file

@@ -1,7 +1,9 @@
 add_library(segheap_study
   fit.cpp
   run_set.cpp
-  calibrate_rolling.cpp)
+  heap_angle.cpp
+  calibrate_rolling.cpp
+  calibrate_clumps.cpp)
 target_include_directories(segheap_study PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_study
   PUBLIC segheap_report segheap_scenario segheap_analysis segheap_core

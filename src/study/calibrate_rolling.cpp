@@ -6,12 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "analysis/snapshot_bodies.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "report/gnuplot.hpp"
 #include "scenario/variant.hpp"
-#include "snapshot/snapshot.hpp"
 
 namespace study {
 
@@ -26,13 +24,6 @@ std::string fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
-}
-
-nlohmann::json heap_json(const HeapAngle& h) {
-  auto opt = [](const std::optional<double>& v) -> nlohmann::json { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  return {{"mu_r", h.mu_r},         {"angle_left", opt(h.left_deg)},   {"angle_right", opt(h.right_deg)},
-          {"angle", h.angle_deg},   {"peak_height_mm", h.peak_height_mm}, {"wall_seconds", h.wall_s},
-          {"run", h.run_dir.string()}};
 }
 
 const char* kind_name(TargetSolution::Kind k) {
@@ -54,21 +45,6 @@ void check_options(const RollingCalibrationOptions& o) {
     throw core::InputError("--values", "a value is given twice");
 }
 }  // namespace
-
-HeapAngle measure_heap(const std::filesystem::path& run_dir, double mu_r) {
-  const auto snap = snapshot::read_snapshot(run_dir / "final.snap");
-  const auto r = analysis::snapshot_repose(analysis::snapshot_bodies(snap));
-  HeapAngle h;
-  h.mu_r = mu_r;
-  h.run_dir = run_dir;
-  if (r.repose.left) h.left_deg = r.repose.left->angle_deg;
-  if (r.repose.right) h.right_deg = r.repose.right->angle_deg;
-  if (!h.left_deg && !h.right_deg)
-    throw core::RunError((run_dir / "final.snap").string() + ": the settled bodies have no flank to fit (no heap formed)");
-  h.angle_deg = h.left_deg && h.right_deg ? 0.5 * (*h.left_deg + *h.right_deg) : (h.left_deg ? *h.left_deg : *h.right_deg);
-  h.peak_height_mm = r.repose.peak_height_mm;
-  return h;
-}
 
 RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
   check_options(o);
@@ -101,8 +77,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
   std::vector<double> x, y;
   for (std::size_t i = 0; i < plan.size(); ++i) {
     auto h = measure_heap(plan[i].dir, values[i]);
-    h.wall_s = outcomes[i].wall_s;
-    x.push_back(h.mu_r), y.push_back(h.angle_deg);
+    x.push_back(h.value), y.push_back(h.angle_deg);
     c.points.push_back(h);
   }
   c.fit = fit_polynomial(x, y, o.fit_degree);
@@ -119,7 +94,6 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
     const auto oc = run_all(check, o.runs);
     failed(oc, check);
     c.check = measure_heap(check[0].dir, c.solution.x);
-    c.check->wall_s = oc[0].wall_s;
   }
 
   // calibration.json
@@ -130,7 +104,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
                                  "particle-wall together)"},
                       {"angle", "mean of the two flanks' line fits (segheap repose)"},
                       {"target_angle", o.target_deg}};
-  for (const auto& h : c.points) j["values"].push_back(heap_json(h));
+  for (const auto& h : c.points) j["values"].push_back(heap_json(h, "mu_r"));
   j["fit"] = {{"kind", o.fit_degree == 1 ? "linear" : "quadratic"},
               {"coefficients", c.fit.coefficients},
               {"r2", c.fit.r2},
@@ -139,7 +113,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
                    {"explanation", c.solution.explanation},
                    {"angle_range", {c.solution.reached_lo, c.solution.reached_hi}}};
   j["mu_r"] = c.calibrated() ? nlohmann::json(c.solution.x) : nlohmann::json(nullptr);
-  j["check"] = c.check ? heap_json(*c.check) : nlohmann::json(nullptr);
+  j["check"] = c.check ? heap_json(*c.check, "mu_r") : nlohmann::json(nullptr);
   if (c.check) j["check"]["angle_minus_target"] = c.check->angle_deg - o.target_deg;
 
   core::StagedOutput out(o.out);
@@ -167,8 +141,8 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
   chart.target = o.target_deg;
   chart.target_label = "target " + fmt("%.1f deg", o.target_deg);
   if (c.check) {
-    chart.check_x = c.check->mu_r, chart.check_y = c.check->angle_deg;
-    chart.check_label = "check heap at mu_r = " + fmt("%.4f", c.check->mu_r);
+    chart.check_x = c.check->value, chart.check_y = c.check->angle_deg;
+    chart.check_label = "check heap at mu_r = " + fmt("%.4f", c.check->value);
   }
   out.path("calibration.png");
   report::run_gnuplot(report::trend_chart_script(chart, "calibration.png"), out.path("calibration.json").parent_path());

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "study/fit.hpp"
+#include "study/heap_angle.hpp"
 #include "study/run_set.hpp"
 
 namespace study {
@@ -22,15 +23,6 @@ struct RollingCalibrationOptions {
   bool check_run = true;        // run one heap at the calibrated value
   std::filesystem::path out;
   RunSetOptions runs;
-};
-
-struct HeapAngle {
-  double mu_r = 0;
-  std::optional<double> left_deg, right_deg;
-  double angle_deg = 0;         // mean of the flanks found
-  double peak_height_mm = 0;
-  double wall_s = 0;
-  std::filesystem::path run_dir;
 };
 
 struct RollingCalibration {
@@ -48,8 +40,5 @@ struct RollingCalibration {
 // Throws InputError for bad options or a scenario that cannot be calibrated, RunError when a
 // run fails; an unreached target is a result (calibrated() false), not an exception.
 RollingCalibration calibrate_rolling(const RollingCalibrationOptions& options);
-
-// A heap's angle of repose from a run folder's final.snap; RunError when it has no flank.
-HeapAngle measure_heap(const std::filesystem::path& run_dir, double mu_r);
 
 }  // namespace study

@@ -4,6 +4,7 @@
 # a changed scenario refused, an interrupted calibration resumed, bad options.
 set -u
 segheap=$1
+here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
@@ -117,4 +118,26 @@ check "interrupted: exit 1, checkpoints kept" '[[ $rc -eq 1 ]] && ls cal2/runs/*
 rc=$?
 check "re-run resumes the interrupted heaps and finishes" \
   '[[ $rc -eq 0 || $rc -eq 3 ]] && grep -q "resumed from its checkpoint" log2 && [[ -s cal2/calibration.json ]] || { cat log2; false; }'
+
+# calibrate clumps: the same tiny heap poured as single spheres and as three-sphere clumps
+python3 - <<'PY'
+s = open("tiny.toml").read()
+s = s.replace('[[wall]]', '[[shape]]\nname = "tri"\nmaterial = "grain"\n'
+              'spheres = [[-4e-4, 0.0, 0.0, 4e-4], [0.0, 0.0, 0.0, 4e-4], [4e-4, 0.0, 0.0, 4e-4]]\n[[wall]]', 1)
+s = s.replace('count = 800', 'count = 300')
+open("clumps.toml", "w").write(s)
+open("two.toml", "w").write(s.replace('mix = [{ shape = "ball", count = 300 }]',
+                                      'mix = [{ shape = "ball", count = 150 }, { shape = "tri", count = 150 }]'))
+PY
+"$segheap" calibrate clumps clumps.toml --shapes ball,tri --out clumps >log 2>&1
+rc=$?
+check "calibrate clumps: exit 0, json and chart" '[[ $rc -eq 0 && -s clumps/clumps.json && -s clumps/clumps.png ]] || { cat log; false; }'
+check "calibrate clumps: spheres per clump and cost per shape" \
+  '[[ $(json clumps/clumps.json "[(r[\"shape\"], r[\"spheres_per_clump\"], r[\"bodies\"], r[\"steps\"] > 0) for r in d[\"shapes\"]]") == "[(\x27ball\x27, 1.0, 300, True), (\x27tri\x27, 3.0, 300, True)]" ]] || cat clumps/clumps.json'
+source "$here/expect_refusal.sh"
+expect_refusal clumps-unknown "TAED-77" "$work/c1" calibrate clumps clumps.toml --shapes TAED-77
+expect_refusal clumps-two-poured "pour one shape" "$work/c2" calibrate clumps two.toml --shapes tri
+expect_refusal rolling-target "--target-angle" "$work/c3" calibrate rolling tiny.toml --target-angle 95
+expect_refusal rolling-fit "--fit" "$work/c4" calibrate rolling tiny.toml --target-angle 30 --fit cubic
+expect_refusal rolling-values "--values" "$work/c5" calibrate rolling tiny.toml --target-angle 30 --values 0.1,-0.2,0.3
 exit $fail

@@ -1,0 +1,30 @@
+// A finished heap run measured: its angle of repose (both flanks, from the settled bodies, as
+// `segheap repose`) and what it cost (from its summary.json), for the calibrations and the study.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+namespace study {
+
+struct HeapAngle {
+  double value = 0;             // the swept parameter of the run (mu_r, spheres per clump)
+  std::optional<double> left_deg, right_deg;
+  double angle_deg = 0;         // mean of the flanks found
+  double peak_height_mm = 0;
+  // cost, from summary.json
+  std::size_t bodies = 0, spheres = 0;
+  double time_step = 0, wall_s = 0;
+  std::int64_t steps = 0;
+  std::filesystem::path run_dir;
+};
+
+// Reads run_dir/final.snap and run_dir/summary.json; RunError when the bodies have no flank.
+HeapAngle measure_heap(const std::filesystem::path& run_dir, double value);
+
+// {value_key: value, angle_left, angle_right, angle, peak_height_mm, bodies, spheres,
+//  time_step, steps, wall_seconds, run}
+nlohmann::json heap_json(const HeapAngle& h, const std::string& value_key);
+
+}  // namespace study

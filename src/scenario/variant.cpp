@@ -1,6 +1,7 @@
 #include "scenario/variant.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -97,6 +98,56 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
       if (auto* mix = (*f.as_table())["mix"].as_array())
         for (auto& e : *mix) e.as_table()->insert_or_assign("shape", to);
     what += "\n#   the factories pour " + core::one_line(to) + " instead of " + core::one_line(*poured.begin());
+  }
+  if (edits.width_scale) {
+    const double sc = *edits.width_scale;
+    if (!(sc > 0 && std::isfinite(sc))) throw core::InputError(name, "width scale must be > 0");
+    auto* walls = root["wall"].as_array();
+    toml::table* box = nullptr;
+    if (walls)
+      for (auto& w : *walls) {
+        auto& t = *w.as_table();
+        const std::string type = t["type"].value_or(std::string());
+        if (type == "mesh") throw core::InputError(name, "a scenario with a mesh wall cannot be scaled (its mesh does not follow)");
+        if (type == "box") {
+          if (box) throw core::InputError(name, "a scaled scenario needs exactly one box wall (it has several)");
+          box = &t;
+        }
+      }
+    if (!box) throw core::InputError(name, "a scaled scenario needs a box wall (its width is what scales)");
+    auto x_of = [](toml::node_view<toml::node> v) { return v[0].value_or(0.0); };
+    const double x0 = x_of((*box)["min"]), x1 = x_of((*box)["max"]);
+    const double width = x1 - x0, shift = (sc - 1) * width / 2;  // the centre moves by this
+    auto set_x = [](toml::node_view<toml::node> v, double x) {
+      if (auto* a = v.as_array(); a && !a->empty()) a->replace(a->cbegin(), x);  // an integer 0 becomes a float
+    };
+    set_x((*box)["max"], x0 + sc * width);
+    for (auto& w : *walls) {
+      auto& t = *w.as_table();
+      if (t["type"].value_or(std::string()) == "funnel") set_x(t["outlet_centre"], x_of(t["outlet_centre"]) + shift);
+    }
+    if (auto* sim = root["simulation"].as_table())
+      if (auto* dom = (*sim)["domain"].as_table()) set_x((*dom)["max"], x_of((*dom)["max"]) - (1 - sc) * width);
+    const double area = sc * sc;
+    if (auto* factories = root["factory"].as_array())
+      for (auto& f : *factories) {
+        auto& t = *f.as_table();
+        if (auto* reg = t["region"].as_table())
+          for (const char* k : {"base", "min", "max"})
+            if (reg->contains(k)) set_x((*reg)[k], x_of((*reg)[k]) + shift);
+        if (auto* mix = t["mix"].as_array())
+          for (auto& e : *mix) {
+            auto& item = *e.as_table();
+            if (auto c = item["count"].value<std::int64_t>())
+              item.insert_or_assign("count", std::max<std::int64_t>(1, std::llround(double(*c) * area)));
+          }
+        if (auto c = t["total_count"].value<double>()) t.insert_or_assign("total_count", std::max(1.0, std::round(*c * area)));
+        for (const char* k : {"total_mass", "total_volume"})
+          if (auto v = t[k].value<double>()) t.insert_or_assign(k, *v * area);
+      }
+    std::ostringstream w;
+    w << "box width x " << sc << " (" << width * 1e3 << " -> " << sc * width * 1e3 << " mm), factory amounts x " << area;
+    what += "\n#   " + w.str();
   }
   if (edits.seed) {
     if (!root.contains("simulation")) root.insert("simulation", toml::table{});

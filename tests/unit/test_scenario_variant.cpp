@@ -95,3 +95,28 @@ TEST(ScenarioVariant, RollingFrictionOnAPairWithoutARollingModelIsRefused) {
     EXPECT_NE(std::string(e.what()).find("rolling_model \"none\""), std::string::npos) << e.what();
   }
 }
+
+TEST(ScenarioVariant, WidthScaleKeepsTheHeapWallToWall) {
+  const auto paper = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/paper-clumped.toml";
+  const auto original = scenario::load_scenario(paper);
+  scenario::ScenarioEdits edits;
+  edits.width_scale = 0.25;
+  const auto scaled = load_copy(scenario::self_contained_scenario(paper, edits), "variant-scale");
+  // box faces: the right wall moved in to a quarter of the width, the left one stayed
+  double x_max = -1, x_min = 1;
+  for (const auto& r : scaled.rects)
+    if (std::abs(r.normal.x()) > 0.5) x_max = std::max(x_max, r.centre.x()), x_min = std::min(x_min, r.centre.x());
+  EXPECT_NEAR(x_min, 0.0, 1e-12);
+  EXPECT_NEAR(x_max, 0.191 / 4, 1e-12);
+  ASSERT_EQ(scaled.factories.size(), 1u);
+  EXPECT_NEAR(scaled.factories[0].region.base.x(), 0.191 / 8, 1e-12);  // over the new centre
+  EXPECT_EQ(scaled.factories[0].counts[0], std::llround(57902 / 16.0));
+  EXPECT_EQ(scaled.factories[0].counts[1], std::llround(52098 / 16.0));
+  EXPECT_NEAR(scaled.domain_max.x(), original.domain_max.x() - 0.75 * 0.191, 1e-12);
+  // the funnel follows the centre: its triangles' mean x
+  double fx = 0;
+  for (const auto& t : scaled.mesh_triangles) fx += (t.a.x() + t.b.x() + t.c.x()) / 3;
+  EXPECT_NEAR(fx / double(scaled.mesh_triangles.size()), 0.191 / 8, 1e-4);
+  EXPECT_EQ(scaled.shapes.size(), original.shapes.size());
+  EXPECT_EQ(scaled.time_step, original.time_step);
+}

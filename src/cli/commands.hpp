@@ -19,5 +19,6 @@ Action add_repose(CLI::App& app);
 Action add_export(CLI::App& app);
 Action add_import(CLI::App& app);
 Action add_calibrate(CLI::App& app);
+Action add_study(CLI::App& app);
 
 }  // namespace cli

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_export);
   reg(&cli::add_import);
   reg(&cli::add_calibrate);
+  reg(&cli::add_study);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

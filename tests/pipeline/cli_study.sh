@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# `segheap study` end to end on the shipped tiny study (assets/studies/tiny.toml): two models,
+# the rolling one calibrated to the clumped heap's angle, views, layers, baselines, compare,
+# maps and findings; a re-run resumes without running a heap; a changed study is refused;
+# bad study files are one-line errors with nothing run.
+set -u
+segheap=$1 root=$2
+here=$(cd "$(dirname "$0")" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work" || exit 1
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
+
+"$segheap" study "$root/assets/studies/tiny.toml" --out st >log 2>&1
+rc=$?
+check "tiny study: exit 0" '[[ $rc -eq 0 ]] || { tail -20 log; false; }'
+check "tiny study: outputs" '[[ -s st/study.json && -s st/maps.png && -s st/comparison/cov.png && -s st/calibration/ROLLING/calibration.json \
+  && -s st/CLUMPED/front-view/result.json && -s st/ROLLING/layers/result.json && -s st/runs/ROLLING/final.snap ]]'
+check "tiny study: both models measured, every part with its baseline" \
+  '[[ $(json st/study.json "all(m[\"angle_of_repose\"][\"mean\"] > 0 and all(len(m[p][\"species\"]) == 2 and all(s[\"cov\"] > 0 for s in m[p][\"species\"]) and all(s[\"cov\"] > 0 for s in m[p][\"baseline\"][\"species\"]) for p in (\"front_view\", \"front_layer\", \"middle_layer\")) for m in d[\"models\"])") == True ]] || cat st/study.json'
+check "tiny study: the rolling model calibrated to the clumped angle" \
+  '[[ $(json st/study.json "[m for m in d[\"models\"] if m[\"name\"] == \"ROLLING\"][0][\"calibration\"][\"target_angle\"] == [m for m in d[\"models\"] if m[\"name\"] == \"CLUMPED\"][0][\"angle_of_repose\"][\"mean\"]") == True ]]'
+check "tiny study: findings table printed and stored" \
+  'grep -q "ROLLING / CLUMPED front-view CoV" log && [[ $(json st/study.json "len(d[\"findings\"]) >= 10") == True ]]'
+cp st/study.json first.json
+
+"$segheap" study "$root/assets/studies/tiny.toml" --out st >log 2>&1
+check "re-run: no heap is run again, same figures" \
+  '[[ $? -eq 0 ]] && ! grep -q ": started in" log && (( $(grep -c "done before" log) == 5 )) && [[ "$(json st/study.json "d[\"findings\"]")" == "$(json first.json "d[\"findings\"]")" ]] || { cat log; false; }'
+
+# the same study at another scale changes every heap: refused, nothing rerun
+"$segheap" study "$root/assets/studies/tiny.toml" --out st --scale 0.9 --quiet >/dev/null 2>err
+check "changed study refused (exit 2, one line)" '[[ $? -eq 2 && $(wc -l <err) -eq 1 ]] && grep -q "holds another scenario" err || { cat err; false; }'
+
+source "$here/expect_refusal.sh"
+cp "$root"/assets/studies/tiny-*.toml .
+study() { printf 'name = "t"\n%s\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\n[[model]]\nname = "B"\nscenario = "%s"\n%s\n' "$1" "$2" "$3" >"$4"; }
+study "" tiny-rolling.toml 'calibrate = { target = "C" }' bad-target.toml
+study "" tiny-rolling.toml 'calibrate = { target = "B" }' self-target.toml
+study "" nope.toml "" missing.toml
+study "scale = 0" tiny-rolling.toml "" scale0.toml
+study "scale = 1.5" tiny-rolling.toml "" scale2.toml
+study "replicas = 0" tiny-rolling.toml "" replicas.toml
+study "colour = 1" tiny-rolling.toml "" unknown.toml
+expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
+expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
+expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml
+expect_refusal study-scale-zero "missing.toml\|scale" "$work/o4" study scale0.toml
+expect_refusal study-scale-big "scale: must be in (0, 1]" "$work/o5" study scale2.toml
+expect_refusal study-replicas "replicas" "$work/o6" study replicas.toml
+expect_refusal study-unknown-key "colour: unknown key" "$work/o7" study unknown.toml
+expect_refusal study-option-scale "--scale" "$work/o8" study "$root/assets/studies/tiny.toml" --scale 0
+expect_refusal study-option-replicas "--replicas" "$work/o9" study "$root/assets/studies/tiny.toml" --replicas 0
+exit $fail

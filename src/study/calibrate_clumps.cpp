@@ -22,13 +22,7 @@ ClumpSweep calibrate_clumps(const ClumpSweepOptions& o) {
     e.poured_shape = shape;
     plan.push_back({shape, o.out / "runs" / core::file_safe(shape), scenario::self_contained_scenario(o.scenario, e)});
   }
-  const auto outcomes = run_all(plan, o.runs);
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    if (outcomes[i].status == RunOutcome::Status::interrupted)
-      throw Interrupted("interrupted; the heaps wrote their checkpoints: run the same command again to resume");
-    if (outcomes[i].status == RunOutcome::Status::failed)
-      throw core::RunError(plan[i].label + " failed: " + outcomes[i].message + " (" + plan[i].dir.string() + ")");
-  }
+  run_all_finished(plan, o.runs);
   ClumpSweep c;
   c.shapes = o.shapes;
   nlohmann::json j = {{"tool", "segheap calibrate clumps"},

@@ -62,16 +62,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
     for (std::size_t i = 0; i < y.size(); ++i) y[i] = double(i);
     fit_polynomial(values, y, o.fit_degree);
   }
-  const auto failed = [](const std::vector<RunOutcome>& outcomes, const std::vector<PlannedRun>& p) {
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      if (outcomes[i].status == RunOutcome::Status::interrupted)
-        throw Interrupted("interrupted; the heaps wrote their checkpoints: run the same command again to resume");
-      if (outcomes[i].status == RunOutcome::Status::failed)
-        throw core::RunError(p[i].label + " failed: " + outcomes[i].message + " (" + p[i].dir.string() + ")");
-    }
-  };
-  const auto outcomes = run_all(plan, o.runs);
-  failed(outcomes, plan);
+  run_all_finished(plan, o.runs);
 
   RollingCalibration c;
   std::vector<double> x, y;
@@ -91,8 +82,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
     e.rolling_friction = c.solution.x;
     const std::vector<PlannedRun> check{{"check mu_r " + fmt("%.4f", c.solution.x), o.out / "runs" / ("check-" + run_name(c.solution.x)),
                                          scenario::self_contained_scenario(o.scenario, e)}};
-    const auto oc = run_all(check, o.runs);
-    failed(oc, check);
+    run_all_finished(check, o.runs);
     c.check = measure_heap(check[0].dir, c.solution.x);
   }
 

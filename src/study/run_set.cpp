@@ -195,4 +195,15 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
   return out;
 }
 
+std::vector<RunOutcome> run_all_finished(const std::vector<PlannedRun>& runs, const RunSetOptions& options) {
+  const auto outcomes = run_all(runs, options);
+  for (const auto& o : outcomes)
+    if (o.status == RunOutcome::Status::interrupted)
+      throw Interrupted("interrupted; the heaps wrote their checkpoints: run the same command again to resume");
+  for (std::size_t i = 0; i < outcomes.size(); ++i)
+    if (outcomes[i].status == RunOutcome::Status::failed)
+      throw core::RunError(runs[i].label + " failed: " + outcomes[i].message + " (" + runs[i].dir.string() + ")");
+  return outcomes;
+}
+
 }  // namespace study

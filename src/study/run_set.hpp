@@ -42,6 +42,10 @@ struct Interrupted : std::runtime_error {
 // changed), then runs what is not done. Returns one outcome per planned run, in order.
 std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSetOptions& options);
 
+// run_all, then Interrupted when a run was interrupted and RunError naming the first that
+// failed: for callers that need every run finished to go on.
+std::vector<RunOutcome> run_all_finished(const std::vector<PlannedRun>& runs, const RunSetOptions& options);
+
 // How the jobs and threads are chosen for `n` runs on `cores` cores.
 struct Parallelism {
   int jobs, threads;

@@ -198,23 +198,13 @@ StudyResult run_study(const StudyOptions& o) {
     }
     return plan;
   };
-  const auto run_checked = [&](const std::vector<PlannedRun>& plan) {
-    const auto outcomes = run_all(plan, o.runs);
-    for (std::size_t i = 0; i < outcomes.size(); ++i) {
-      if (outcomes[i].status == RunOutcome::Status::interrupted)
-        throw Interrupted("interrupted; the heaps wrote their checkpoints: run the same command again to resume");
-      if (outcomes[i].status == RunOutcome::Status::failed)
-        throw core::RunError(plan[i].label + " failed: " + outcomes[i].message + " (" + plan[i].dir.string() + ")");
-    }
-  };
-
   // 1. the models that need no calibration, all their heaps side by side
   std::vector<PlannedRun> first;
   for (const auto& m : spec.models)
     if (!m.calibrate)
       for (auto& p : plan_for(m, std::nullopt)) first.push_back(std::move(p));
   say("heaps of the models without calibration: " + std::to_string(first.size()));
-  run_checked(first);
+  run_all_finished(first, o.runs);
   std::map<std::string, std::vector<HeapAngle>> angles;
   const auto measure = [&](const StudyModel& m) {
     for (int r = 0; r < spec.replicas; ++r) angles[m.name].push_back(measure_heap(run_dir(m.name, r), 0));
@@ -250,7 +240,7 @@ StudyResult run_study(const StudyOptions& o) {
                            (c.out / "calibration.png").string() + ")");
     calibrations[m.name] = {{"mu_r", cal.solution.x}, {"target_angle", target}, {"fit_r2", cal.fit.r2},
                             {"folder", c.out.string()}};
-    run_checked(plan_for(m, cal.solution.x));
+    run_all_finished(plan_for(m, cal.solution.x), o.runs);
     measure(m);
   }
 

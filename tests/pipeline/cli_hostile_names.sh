@@ -4,11 +4,12 @@
 # export liggghts as text: every command succeeds, every chart is drawn, nothing runs.
 set -u
 segheap=$1
+here=$(cd "$(dirname "$0")" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1  # a relative `touch CANARY` that ran would land here or in an output folder
 fail=0
-check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+source "$here/checks.sh"
 
 cat >hostile.toml <<'TOML'
 [simulation]

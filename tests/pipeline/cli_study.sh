@@ -10,8 +10,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cd "$work" || exit 1
 fail=0
-check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
-json() { python3 -c "import json,sys; d=json.load(open('$1')); print($2)"; }
+source "$here/checks.sh"
 
 "$segheap" study "$root/assets/studies/tiny.toml" --out st >log 2>&1
 rc=$?

@@ -155,7 +155,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     } else if (auto v = n->value<double>()) {
       dt_auto = false;
       dt_user = *v;
-      if (!(dt_user > 0)) throw core::InputError(s.where("time_step"), "must be > 0");
+      if (!(dt_user > 0) || !std::isfinite(dt_user)) throw core::InputError(s.where("time_step"), "must be a finite number > 0");
     } else {
       throw core::InputError(s.where("time_step"), "expected \"auto\" or seconds");
     }
@@ -195,7 +195,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     dem::Material mat;
     mat.name = r.text("name");
     mat.density = r.number("density");
-    mat.shear_modulus = r.number("shear_modulus");
+    mat.shear_modulus = r.modulus("shear_modulus");
     mat.poisson_ratio = r.number("poisson_ratio");
     if (r.has("colour")) {
       const auto c = r.numbers("colour", 3);
@@ -518,7 +518,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       if (*t != "once") throw core::InputError(r.where("rate"), "expected bodies per second or \"once\"");
       f.once = true;
     } else if (auto v = rate->value<double>()) {
-      if (!(*v > 0)) throw core::InputError(r.where("rate"), "must be > 0");
+      if (!(*v > 0) || !std::isfinite(*v)) throw core::InputError(r.where("rate"), "must be a finite number > 0");
       f.rate = *v;
     } else {
       throw core::InputError(r.where("rate"), "expected bodies per second or \"once\"");
@@ -582,6 +582,10 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       rmin = std::min(rmin, r);
     }
   if (m.shapes.empty()) throw core::InputError(file, "needs at least one [[shape]]");
+  for (const auto& sh : m.shapes)
+    if (!std::isfinite(m.materials[sh.material].shear_modulus))
+      throw core::InputError(file, "material '" + m.materials[sh.material].name + "' of shape '" + sh.name +
+                                       "': shear_modulus = inf is for rigid walls; a particle needs a finite one");
   m.rayleigh_time = tr;
   m.time_step_auto = dt_auto;
   m.time_step = dt_auto ? m.rayleigh_fraction * tr : dt_user;
@@ -592,6 +596,17 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     m.warnings.push_back(w.str());
   }
   if (!skin_given) m.skin = 0.5 * rmax;
+  // a run that could never end: more steps than any machine takes (e.g. a time step of 1e-300 s,
+  // a duration of 1e300 s, a modulus that makes the Rayleigh time vanish)
+  constexpr double kMaxSteps = 1e12;
+  if (!(m.time_step > 0) || m.duration / m.time_step > kMaxSteps) {
+    std::ostringstream w;
+    w << "simulation.duration " << m.duration << " s at a time step of " << m.time_step << " s is " << m.duration / m.time_step
+      << " steps, more than " << kMaxSteps << " (check duration, time_step and the materials' shear moduli)";
+    // blame a given time step far below the auto one, else the duration
+    const bool tiny_step = !dt_auto && dt_user < 1e-3 * m.rayleigh_fraction * tr;
+    throw core::InputError(s.where(tiny_step ? "time_step" : "duration"), w.str());
+  }
 
   // [output]
   if (const toml::table* out = table(root, "output", file)) {
@@ -601,6 +616,11 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     m.checkpoint_every = r.number("checkpoint_every", 0.0);
     r.reject_unknown();
     if (m.snapshot_every < 0) throw core::InputError(r.where("snapshot_every"), "must be >= 0");
+    if (m.snapshot_every > 0 && m.snapshot_every < m.time_step) {
+      std::ostringstream w;
+      w << "is shorter than the time step (" << m.time_step << " s): a snapshot every step; give 0 for none, or longer";
+      throw core::InputError(r.where("snapshot_every"), w.str());
+    }
     if (m.checkpoint_every < 0) throw core::InputError(r.where("checkpoint_every"), "must be >= 0");
   }
   return m;

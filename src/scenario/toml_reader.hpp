@@ -2,6 +2,7 @@
 // keys it was not asked about (so a typo is an error, not a silently ignored setting).
 #pragma once
 #include <array>
+#include <cmath>
 #include <optional>
 #include <set>
 #include <string>
@@ -39,8 +40,20 @@ class TableReader {
       if (fallback) return *fallback;
       throw core::InputError(where(key), "missing (a number)");
     }
-    if (auto v = n->value<double>()) return *v;
+    if (auto v = n->value<double>()) {
+      if (!std::isfinite(*v)) throw core::InputError(where(key), "must be a finite number");
+      return *v;
+    }
     throw core::InputError(where(key), "expected a number");
+  }
+  // A modulus: a finite number, or inf (a rigid wall)
+  double modulus(const std::string& key) {
+    const toml::node* n = node(key);
+    if (!n) throw core::InputError(where(key), "missing (a number)");
+    const auto v = n->value<double>();
+    if (!v) throw core::InputError(where(key), "expected a number");
+    if (std::isnan(*v)) throw core::InputError(where(key), "must be a number (inf for a rigid wall), not nan");
+    return *v;
   }
   std::string text(const std::string& key, std::optional<std::string> fallback = std::nullopt) {
     const toml::node* n = node(key);
@@ -64,6 +77,7 @@ class TableReader {
     for (const auto& e : *a) {
       auto d = e.value<double>();
       if (!d) throw core::InputError(where(key), "expected numbers in the list");
+      if (!std::isfinite(*d)) throw core::InputError(where(key), "expected finite numbers in the list");
       v.push_back(*d);
     }
     return v;

@@ -164,3 +164,46 @@ TEST(Scenario, ErrorsInAnIncludedFileNameThatFile) {
   std::ofstream(dir / "run2.toml") << "include = [\"nope.toml\"]\n[simulation]\nduration = 0.1\n";
   EXPECT_THROW(scenario::load_scenario(dir / "run2.toml"), core::InputError);
 }
+
+// the first line of `text` that starts with `key = ` becomes `line`
+std::string with_line(std::string text, const std::string& key, const std::string& line) {
+  const auto at = text.find("\n" + key + " = ");
+  EXPECT_NE(at, std::string::npos) << key << "\n" << text;
+  if (at == std::string::npos) return text;
+  text.replace(at + 1, text.find('\n', at + 1) - at - 1, line);
+  return text;
+}
+
+TEST(Scenario, NonFiniteNumbersAreRefusedAtLoadNamingTheKey) {
+  struct Case {
+    std::string key, line, where;
+  };
+  const std::vector<Case> cases = {
+      {"duration", "duration = inf", "simulation.duration"},
+      {"duration", "duration = nan", "simulation.duration"},
+      {"time_step", "time_step = inf", "simulation.time_step"},
+      {"gravity", "gravity = [0, nan, -9.81]", "simulation.gravity"},
+      {"density", "density = inf", "material[0].density"},
+      {"shear_modulus", "shear_modulus = nan", "material[0].shear_modulus"},
+      {"spheres", "spheres = [[0, 0, 0, inf]]", "shape[0].spheres"},
+      {"spheres", "spheres = [[nan, 0, 0, 0.0005]]", "shape[0].spheres"},
+      {"position", "position = [inf, 0, 0.01]", "particle[0].position"},
+  };
+  for (const auto& c : cases) {
+    const std::string e = error_of(with_line(good(), c.key, c.line));
+    EXPECT_NE(e.find(c.where), std::string::npos) << c.line << " -> " << e;
+  }
+}
+
+TEST(Scenario, RunsThatCouldNeverEndOrSnapshotEveryStepAreRefused) {
+  std::string e = error_of(with_line(good(), "time_step", "time_step = 1e-300"));
+  EXPECT_NE(e.find("simulation.time_step: simulation.duration 1 s at a time step of 1e-300 s"), std::string::npos) << e;
+  e = error_of(with_line(good(), "duration", "duration = 1e300"));
+  EXPECT_NE(e.find("simulation.duration: simulation.duration 1e+300 s"), std::string::npos) << e;
+  EXPECT_NE(e.find("more than 1e+12"), std::string::npos) << e;
+  e = error_of(good() + "[output]\nsnapshot_every = 1e-9\n");
+  EXPECT_NE(e.find("output.snapshot_every: is shorter than the time step"), std::string::npos) << e;
+  // inf stays the rigid wall's modulus, but a particle's material must be finite
+  e = error_of(with_line(good(), "shear_modulus", "shear_modulus = inf"));
+  EXPECT_NE(e.find("shear_modulus = inf is for rigid walls"), std::string::npos) << e;
+}

@@ -166,6 +166,11 @@ Calibrated calibrate(const cv::Mat3b& input, const CalibrationRequest& req) {
     cal.method = "mm-per-px";
     cal.mm_per_px = *req.mm_per_px;
     cal.origin_px = req.origin_px.value_or(cv::Point2d(0.0, double(input.rows)));
+    // a box corner more than the image's own size off the image is a typo, and would overflow
+    // the pixel arithmetic of the bins
+    if (std::abs(cal.origin_px.x - input.cols / 2.0) > 1.5 * input.cols || std::abs(cal.origin_px.y - input.rows / 2.0) > 1.5 * input.rows)
+      throw core::InputError("--origin-px", "lies more than the image's size outside the " + std::to_string(input.cols) + " x " +
+                                                std::to_string(input.rows) + " px image");
     if (req.box_mm) {
       cal.box_mm = req.box_mm;
       default_roi = box_rectangle(cal.origin_px, *req.box_mm, cal.mm_per_px);

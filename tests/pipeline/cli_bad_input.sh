@@ -28,6 +28,8 @@ expect trunc-jpeg  "truncated JPEG"        "$work/truncated.jpg" --mm-per-px 0.1
 expect not-image   "not an image"          "$work/text.png" --mm-per-px 0.1
 expect bad-key     "badkey.toml:4: species\[0\].hue"    "$work/good.png" --mm-per-px 0.33 --profile "$work/badkey.toml"
 expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10
+expect origin-huge  "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px 1e300,5
+expect origin-int   "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px -2147483648,2147483647
 corners=$(python3 -c 'import json,sys; print(";".join("%.2f,%.2f" % tuple(c) for c in json.load(open(sys.argv[1]))["corners_px"]))' "$work/good.truth.json")
 expect no-bins     "--min-coverage"        "$work/good.png" --corners "$corners" --box-mm 191,200 --bin-mm 150
 expect no-cal      "no calibration"        "$work/good.png"

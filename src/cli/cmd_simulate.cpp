@@ -88,8 +88,9 @@ Action add_simulate(CLI::App& app) {
         record.duration = a->duration;
       }
       model.duration = record.duration;
-      if (state.n_bodies() && std::size_t(*std::max_element(state.body_shape.begin(), state.body_shape.end())) >= model.shapes.size())
-        throw core::InputError(a->resume, "checkpoint does not match its scenario");
+      // every index read from the file, checked before a step reads it
+      if (const std::string bad = dem::check_state(model, state); !bad.empty())
+        throw core::InputError((out / "checkpoint.bin").string(), "does not match its scenario: " + bad);
     } else {
       if (cmd->count("--duration")) {
         if (!(a->duration > 0)) throw core::InputError("--duration", "must be > 0");

@@ -98,4 +98,61 @@ std::size_t state_bytes(const State& s) {
   return n;
 }
 
+namespace {
+// a CSR index array: n + 1 non-decreasing offsets from 0 to `items`
+bool csr_ok(const std::vector<std::int32_t>& start, std::size_t n, std::size_t items) {
+  if (start.size() != n + 1 || start.front() != 0 || std::size_t(start.back()) != items) return false;
+  for (std::size_t k = 0; k < n; ++k)
+    if (start[k + 1] < start[k]) return false;
+  return true;
+}
+template <class V>
+bool all_below(const V& v, std::size_t n) {
+  for (const auto x : v)
+    if (x < 0 || std::size_t(x) >= n) return false;
+  return true;
+}
+}  // namespace
+
+std::string check_state(const Model& m, const State& s) {
+  const std::size_t nb = s.n_bodies(), ns = s.n_spheres();
+  for (std::size_t len : {s.body_id.size(), s.body_shape.size(), s.alive.size(), s.velocity.size(), s.orientation.size(),
+                          s.angular_momentum.size(), s.angular_velocity.size(), s.force.size(), s.torque.size(),
+                          s.body_mass.size(), s.body_inertia_min.size()})
+    if (len != nb) return "body arrays of different lengths";
+  for (std::size_t len : {s.sphere_index.size(), s.sphere_radius.size(), s.sphere_material.size(), s.sphere_position.size(),
+                          s.sphere_force.size(), s.sphere_torque.size()})
+    if (len != ns) return "sphere arrays of different lengths";
+  if (!all_below(s.body_shape, m.shapes.size())) return "a body's shape is not one of the scenario's";
+  if (!csr_ok(s.first_sphere, nb, ns)) return "the bodies' first spheres are out of range";
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto& shape = m.shapes[std::size_t(s.body_shape[b])];
+    if (std::size_t(s.first_sphere[b + 1] - s.first_sphere[b]) != shape.radii.size()) return "a body has another number of spheres than its shape";
+    for (std::int32_t k = s.first_sphere[b]; k < s.first_sphere[b + 1]; ++k)
+      if (std::size_t(s.sphere_body[std::size_t(k)]) != b || !(s.sphere_index[std::size_t(k)] >= 0) ||
+          std::size_t(s.sphere_index[std::size_t(k)]) >= shape.radii.size())
+        return "a sphere's body or template slot is out of range";
+  }
+  if (!all_below(s.sphere_material, m.materials.size())) return "a sphere's material is not one of the scenario's";
+  const auto& nl = s.neighbours;
+  if (!nl.start.empty()) {
+    if (!csr_ok(nl.start, ns, nl.partner.size()) || !all_below(nl.partner, ns)) return "a neighbour list partner is out of range";
+    for (std::size_t len : {nl.history.tangential.size(), nl.touching.size(), nl.force.size(), nl.torque_j.size()})
+      if (len != nl.partner.size()) return "neighbour list arrays of different lengths";
+    if (!nl.history.rolling.empty() && nl.history.rolling.size() != nl.partner.size()) return "neighbour list arrays of different lengths";
+    if (!nl.gather_start.empty() && (!csr_ok(nl.gather_start, ns, nl.gather.size()) || !all_below(nl.gather, nl.partner.size())))
+      return "the neighbour list's reverse index is out of range";
+    if (nl.wall_mask.size() != ns || nl.position_at_build.size() != ns) return "neighbour list arrays of different lengths";
+    if (!nl.mesh_start.empty() && (!csr_ok(nl.mesh_start, ns, nl.mesh_candidate.size()) ||
+                                   !all_below(nl.mesh_candidate, m.mesh_triangles.size())))
+      return "a mesh candidate is out of range";
+    if (!nl.mesh_slot_key.empty() && (nl.mesh_slot_key.size() != ns * kMeshSlots || nl.mesh_slot_history.size() != ns * kMeshSlots))
+      return "mesh history slots of the wrong size";
+  }
+  if (s.factories.size() != m.factories.size()) return "another number of factories than the scenario's";
+  for (std::size_t f = 0; f < s.factories.size(); ++f)
+    if (s.factories[f].remaining.size() != m.factories[f].shapes.size()) return "a factory's mix differs from the scenario's";
+  return "";
+}
+
 }  // namespace dem

@@ -3,6 +3,7 @@
 // once its buffers have reached their working size.
 #pragma once
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "dem/contact_batch.hpp"
@@ -160,6 +161,11 @@ inline Vec3 angular_velocity_of(const Model& model, const State& s, std::size_t 
 }
 // Bytes held by the state's arrays (capacity, neighbour list and work buffers included).
 std::size_t state_bytes(const State& state);
+
+// A state read from a file checked against the model before any step reads it: every array
+// its length, every index (a body's shape and spheres, a sphere's body and template slot, a
+// list partner, a mesh candidate, a factory's mix) in range. Returns what is wrong, or "".
+std::string check_state(const Model& model, const State& state);
 // Kinetic energy (translational + rotational) of the live bodies.
 double kinetic_energy(const Model& model, const State& state);
 

@@ -1,7 +1,11 @@
 #include <fstream>
+#include <functional>
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "dem/simulation.hpp"
+#include "scenario/scenario.hpp"
+#include "snapshot/checkpoint.hpp"
 #include "snapshot/from_state.hpp"
 #include "snapshot/snapshot.hpp"
 #include "snapshot/vtk.hpp"
@@ -77,4 +81,34 @@ TEST(Snapshot, CarriesMaterialColoursAndTheContainerBox) {
   EXPECT_DOUBLE_EQ(back.container_max[0], 0.05);
   EXPECT_DOUBLE_EQ(back.container_max[1], 0.016);
   EXPECT_DOUBLE_EQ(back.container_min[2], 0.0);
+}
+
+// A checkpoint whose checksum is valid but whose indices are not (a body's shape, its first
+// sphere, a list partner, a sphere's body) is caught by check_state before a step reads it.
+
+TEST(Checkpoint, OutOfRangeIndicesAreFoundBeforeAStep) {
+  const auto model = scenario::load_scenario(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/validation/pour.toml");
+  dem::State state = dem::initial_state(model);
+  dem::RunOptions opt;
+  opt.duration = 0.01;  // bodies inserted, a neighbour list built
+  dem::run(model, state, opt);
+  ASSERT_GT(state.n_bodies(), 10u);
+  ASSERT_FALSE(state.neighbours.partner.empty());
+  EXPECT_EQ(dem::check_state(model, state), "");
+  const auto file = testing_support::scratch("checkpoint-indices") / "checkpoint.bin";
+  const std::vector<std::pair<std::string, std::function<void(dem::State&)>>> damage = {
+      {"shape", [](dem::State& s) { s.body_shape[3] = 99; }},
+      {"first sphere", [](dem::State& s) { s.first_sphere[2] = 1 << 30; }},
+      {"partner", [](dem::State& s) { s.neighbours.partner[0] = std::int32_t(s.n_spheres() + 5); }},
+      {"sphere body", [](dem::State& s) { s.sphere_body[1] = std::int32_t(s.n_bodies()); }},
+      {"material", [](dem::State& s) { s.sphere_material[0] = -1; }},
+      {"factory", [](dem::State& s) { s.factories.clear(); }},
+  };
+  for (const auto& [what, hurt] : damage) {
+    dem::State bad = state;
+    hurt(bad);
+    snapshot::write_checkpoint(file, {}, bad);  // a valid checksum over bad indices
+    auto [rec, read] = snapshot::read_checkpoint(file);
+    EXPECT_NE(dem::check_state(model, read), "") << what;
+  }
 }

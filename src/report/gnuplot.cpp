@@ -152,7 +152,7 @@ std::string trend_chart_script(const TrendChart& c, const std::string& png_name)
     << "set output " << string_literal(png_name) << "\n"
     << "set title " << string_literal(c.title) << "\n"
     << "set xlabel " << string_literal(c.x_label) << "\nset ylabel " << string_literal(c.y_label) << "\n"
-    << "set grid\nset key top left box opaque\nset offsets graph 0.05, graph 0.05, graph 0.1, graph 0.1\n";
+    << "set grid\nset key top left box opaque\nset offsets graph 0.05, graph 0.05, 0, 0\n";
   s << "$points << EOD\n";
   for (std::size_t i = 0; i < c.x.size(); ++i) s << c.x[i] << " " << c.y[i] << "\n";
   s << "EOD\n";
@@ -165,6 +165,13 @@ std::string trend_chart_script(const TrendChart& c, const std::string& png_name)
     plots.push_back("$fit using 1:2 with lines lw 2 lc rgb '#4477aa' title " + string_literal(c.fit_label));
   }
   if (!std::isnan(c.target)) {
+    // the y range holds the target too (an arrow does not widen it)
+    double lo = c.target, hi = c.target;
+    for (const auto* v : {&c.y, &c.fit_y})
+      for (double y : *v) lo = std::min(lo, y), hi = std::max(hi, y);
+    if (!std::isnan(c.check_y)) lo = std::min(lo, c.check_y), hi = std::max(hi, c.check_y);
+    const double pad = std::max(0.5, 0.1 * (hi - lo));
+    s << "set yrange [" << lo - pad << ":" << hi + pad << "]\n";
     // across the whole plot, whatever the x range; the key entry comes from an empty curve
     s << "set arrow from graph 0, first " << c.target << " to graph 1, first " << c.target
       << " nohead dt 2 lw 2 lc rgb '#ee6677'\n";

@@ -9,6 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "cli/output_lock.hpp"
 #include "core/text.hpp"
 #include "study/calibrate_clumps.hpp"
 #include "study/calibrate_rolling.hpp"
@@ -116,6 +117,7 @@ Action add_calibrate(CLI::App& app) {
         if (sh.empty()) throw core::InputError("--shapes", "an empty shape name in '" + a->shapes + "'");
       o.out = out_dir(*a, "clumps");
       o.runs = run_options(*a);
+      const auto lock = lock_when_writing(o.runs, o.out);
       std::printf("segheap calibrate clumps  %s, shapes %s\n", a->scenario.c_str(), a->shapes.c_str());
       std::fflush(stdout);
       study::ClumpSweep c;
@@ -146,6 +148,7 @@ Action add_calibrate(CLI::App& app) {
     o.check_run = !a->no_check;
     o.out = out_dir(*a, "rolling");
     o.runs = run_options(*a);
+    const auto lock = lock_when_writing(o.runs, o.out);
     std::printf("segheap calibrate rolling  %s -> %.1f deg, values %s\n", a->scenario.c_str(), a->target, a->values.c_str());
     std::fflush(stdout);
     study::RollingCalibration c;

@@ -15,6 +15,7 @@
 #include "cli/repose_json.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/folder_lock.hpp"
 #include "dem/simulation.hpp"
 #include "dem/state.hpp"
 #include "scenario/scenario.hpp"
@@ -103,6 +104,7 @@ Action add_simulate(CLI::App& app) {
       if (a->checkpoint_every < 0) throw core::InputError("--checkpoint-every", "must be >= 0");
       model.checkpoint_every = a->checkpoint_every;
     }
+    const core::FolderLock lock(out);  // one run at a time in a folder
     for (const auto& w : model.warnings) std::cerr << "segheap: warning: " << w << "\n";
     std::error_code ec;
     std::filesystem::create_directories(out / "snapshots", ec);

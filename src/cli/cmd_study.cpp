@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/output_lock.hpp"
 #include "core/error.hpp"
 #include "study/study.hpp"
 
@@ -55,6 +56,7 @@ Action add_study(CLI::App& app) {
     o.runs.checkpoint_every_s = a->checkpoint_every;
     o.runs.force = a->force;
     if (!a->quiet) o.runs.progress = [](const std::string& s) { std::cerr << "  " << s << "\n" << std::flush; };
+    const auto lock = lock_when_writing(o.runs, study::study_output_folder(o));
     study::StudyResult r;
     try {
       r = study::run_study(o);

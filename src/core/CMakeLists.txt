@@ -3,5 +3,6 @@ add_library(segheap_core
   atomic_file.cpp
   text.cpp
   assets.cpp
-  process.cpp)
+  process.cpp
+  folder_lock.cpp)
 target_include_directories(segheap_core PUBLIC ${PROJECT_SOURCE_DIR}/src)

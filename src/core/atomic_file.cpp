@@ -36,8 +36,9 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) {
-    fs::remove(tmp, ec);
-    throw RunError(path.string() + ": cannot move into place: " + ec.message());
+    const std::string why = fs::is_directory(path) ? "a folder has that name" : ec.message();
+    fs::remove(tmp, ec);  // (resets ec: the reason is taken first)
+    throw RunError(path.string() + ": cannot move into place: " + why);
   }
 }
 
@@ -75,6 +76,12 @@ void StagedOutput::write(const std::string& name, const std::string& content) {
 }
 
 std::vector<fs::path> StagedOutput::commit() {
+  // a name taken by a folder would stop the moves half-way: refuse before the first one
+  for (const auto& name : names_) {
+    std::error_code ec;
+    if (fs::exists(staging_ / name) && fs::is_directory(out_dir_ / name, ec))
+      throw InputError((out_dir_ / name).string(), "is a folder: an output file of that name cannot replace it");
+  }
   std::vector<fs::path> done;
   for (const auto& name : names_) {
     std::error_code ec;

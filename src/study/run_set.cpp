@@ -107,6 +107,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
       out[i].wall_s = wall_of(r.dir);
     }
   }
+  if (options.before_writing) options.before_writing();
   std::size_t n_todo = 0;
   for (bool t : todo) n_todo += t;
   const auto par = choose_parallelism(n_todo, int(std::thread::hardware_concurrency()), options.jobs, options.threads);

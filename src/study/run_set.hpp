@@ -24,6 +24,9 @@ struct RunSetOptions {
   double checkpoint_every_s = 60;  // wall seconds between a run's checkpoints
   bool force = false;           // restart runs whose folder holds a different scenario
   std::function<void(const std::string&)> progress;  // lines for a person; none: quiet
+  // called once the inputs are checked, before anything is written (the CLI takes its
+  // output folder's lock here, so a refused command leaves no folder behind); may repeat
+  std::function<void()> before_writing;
 };
 
 struct RunOutcome {

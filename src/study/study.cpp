@@ -140,6 +140,14 @@ void write_maps(const std::vector<std::string>& models, const std::vector<fs::pa
 
 }  // namespace
 
+namespace {
+fs::path out_for(const StudyOptions& o, const std::string& name) {
+  return o.out.empty() ? fs::path("out") / ("study-" + core::file_safe(name)) : o.out;
+}
+}  // namespace
+
+fs::path study_output_folder(const StudyOptions& o) { return out_for(o, read_study(o.file).name); }
+
 StudyResult run_study(const StudyOptions& o) {
   StudySpec spec = read_study(o.file);
   if (o.scale) {
@@ -150,7 +158,7 @@ StudyResult run_study(const StudyOptions& o) {
     if (!(*o.replicas >= 1 && *o.replicas <= 1000)) throw core::InputError("--replicas", "must be from 1 to 1000");
     spec.replicas = *o.replicas;
   }
-  const fs::path out = o.out.empty() ? fs::path("out") / ("study-" + core::file_safe(spec.name)) : o.out;
+  const fs::path out = out_for(o, spec.name);
   const auto say = [&](const std::string& s) {
     if (o.runs.progress) o.runs.progress(s);
   };
@@ -176,6 +184,7 @@ StudyResult run_study(const StudyOptions& o) {
       throw core::InputError(p.string(), "holds another scenario than this study now gives model " + m.name +
                                              " (the study file, its scenario or --scale changed); use another --out, or --force");
   }
+  if (o.runs.before_writing) o.runs.before_writing();
   for (const auto& m : spec.models) {
     const auto p = out / "scenarios" / (m.name + ".toml");
     fs::create_directories(p.parent_path());

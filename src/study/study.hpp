@@ -30,4 +30,8 @@ struct StudyResult {
 
 StudyResult run_study(const StudyOptions& options);
 
+// Where run_study writes: options.out, else out/study-NAME (NAME from the study file, read
+// and checked here: InputError for a bad one).
+std::filesystem::path study_output_folder(const StudyOptions& options);
+
 }  // namespace study

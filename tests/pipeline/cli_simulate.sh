@@ -48,4 +48,13 @@ printf 'name = "pair"\nspheres = [[0.0, 0.0, 0.0, 1.0e-3], [1.2e-3, 0.0, 0.0, 1.
 grep -q "union volume" "$work/info" && grep -q "principal inertia" "$work/info" || fail "$(cat "$work/info")"
 "$segheap" shape info "$work/missing.toml" 2>/dev/null
 [[ $? -eq 2 ]] || fail "shape info on a missing file should exit 2"
+# two runs into one folder at once: the second is refused while the first goes on
+"$segheap" simulate "$root/assets/scenarios/validation/pour.toml" --duration 0.1 --out "$work/busy" --quiet &
+first=$!
+for _ in $(seq 100); do [[ -e $work/busy/.segheap.lock ]] && break; sleep 0.05; done
+"$segheap" simulate "$root/assets/scenarios/validation/pour.toml" --duration 0.05 --out "$work/busy" --quiet 2>"$work/err"
+rc=$?
+wait $first || fail "the first of two runs into one folder exited $?"
+[[ $rc -eq 2 ]] && grep -q "another segheap command is writing in this folder" "$work/err" || fail "second run into a busy folder: exit $rc, $(cat "$work/err")"
+[[ -s $work/busy/final.csv ]] || fail "the first run's results are missing"
 echo "simulate ok"

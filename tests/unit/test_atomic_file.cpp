@@ -36,3 +36,32 @@ TEST(AtomicFile, CommitMovesEveryFileIntoPlace) {
   EXPECT_TRUE(std::filesystem::exists(out / "a.txt"));
   EXPECT_TRUE(std::filesystem::exists(out / "b.txt"));
 }
+
+TEST(AtomicFile, AFolderInPlaceOfAnOutputStopsTheSetBeforeAnyFileMoves) {
+  const auto out = testing_support::scratch("staged-folder") / "out";
+  std::filesystem::create_directories(out / "b.txt");  // a folder where an output file goes
+  core::StagedOutput staged(out);
+  staged.write("a.txt", "a");
+  staged.write("b.txt", "b");
+  try {
+    staged.commit();
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a folder"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "a.txt"));  // nothing of the set moved
+}
+
+TEST(AtomicFile, AFolderInPlaceOfAFileIsNamedAsTheReason) {
+  const auto dir = testing_support::scratch("atomic-folder");
+  std::filesystem::create_directories(dir / "x.json");
+  try {
+    core::write_file_atomic(dir / "x.json", "{}");
+    FAIL() << "no error";
+  } catch (const core::RunError& e) {
+    EXPECT_NE(std::string(e.what()).find("a folder has that name"), std::string::npos) << e.what();
+  }
+  int files = 0;
+  for (auto& e : std::filesystem::directory_iterator(dir)) (void)e, ++files;
+  EXPECT_EQ(files, 1);  // the temporary is gone
+}

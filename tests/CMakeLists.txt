@@ -108,8 +108,8 @@ set_tests_properties(cli_hostile_names PROPERTIES LABELS pipeline)
 
 # calibrate rolling on a tiny heap: outputs, unreachable target, resume, changed scenario, interrupt
 add_test(NAME cli_calibrate COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_calibrate.sh $<TARGET_FILE:segheap>)
-set_tests_properties(cli_calibrate PROPERTIES LABELS pipeline RUN_SERIAL TRUE)
+set_tests_properties(cli_calibrate PROPERTIES LABELS pipeline)
 
 # the shipped tiny study end to end: calibration, views, layers, compare, findings, resume, bad files
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_study.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cli_study PROPERTIES LABELS pipeline RUN_SERIAL TRUE)
+set_tests_properties(cli_study PROPERTIES LABELS pipeline)

@@ -9,7 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "cli/output_lock.hpp"
+#include "cli/heap_commands.hpp"
 #include "core/text.hpp"
 #include "study/calibrate_clumps.hpp"
 #include "study/calibrate_rolling.hpp"
@@ -121,12 +121,7 @@ Action add_calibrate(CLI::App& app) {
       std::printf("segheap calibrate clumps  %s, shapes %s\n", a->scenario.c_str(), a->shapes.c_str());
       std::fflush(stdout);
       study::ClumpSweep c;
-      try {
-        c = study::calibrate_clumps(o);
-      } catch (const study::Interrupted& e) {
-        std::cerr << "segheap: " << e.what() << "\n";
-        return 1;
-      }
+      if (interrupted([&] { c = study::calibrate_clumps(o); })) return 1;
       std::printf("\n  %-10s %7s %7s %7s %7s %9s %10s %9s %8s\n", "shape", "sph/body", "left", "right", "angle", "spheres",
                   "time step", "steps", "wall s");
       for (std::size_t i = 0; i < c.heaps.size(); ++i) {
@@ -152,12 +147,7 @@ Action add_calibrate(CLI::App& app) {
     std::printf("segheap calibrate rolling  %s -> %.1f deg, values %s\n", a->scenario.c_str(), a->target, a->values.c_str());
     std::fflush(stdout);
     study::RollingCalibration c;
-    try {
-      c = study::calibrate_rolling(o);
-    } catch (const study::Interrupted& e) {
-      std::cerr << "segheap: " << e.what() << "\n";
-      return 1;
-    }
+    if (interrupted([&] { c = study::calibrate_rolling(o); })) return 1;
     print(c, a->target);
     std::printf("  results      %s/ (calibration.json, calibration.png%s, runs/)\n", o.out.string().c_str(),
                 c.calibrated() ? ", rolling-calibrated.toml" : "");

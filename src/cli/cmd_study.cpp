@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/output_lock.hpp"
+#include "cli/heap_commands.hpp"
 #include "core/error.hpp"
 #include "study/study.hpp"
 
@@ -58,12 +58,7 @@ Action add_study(CLI::App& app) {
     if (!a->quiet) o.runs.progress = [](const std::string& s) { std::cerr << "  " << s << "\n" << std::flush; };
     const auto lock = lock_when_writing(o.runs, study::study_output_folder(o));
     study::StudyResult r;
-    try {
-      r = study::run_study(o);
-    } catch (const study::Interrupted& e) {
-      std::cerr << "segheap: " << e.what() << "\n";
-      return 1;
-    }
+    if (interrupted([&] { r = study::run_study(o); })) return 1;
     std::printf("segheap study  %s (scale %g, %d replica%s)\n", a->file.c_str(), r.study["scale"].get<double>(),
                 r.study["replicas"].get<int>(), r.study["replicas"].get<int>() > 1 ? "s" : "");
     for (const auto& m : r.study["models"]) {

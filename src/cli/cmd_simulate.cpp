@@ -16,6 +16,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/folder_lock.hpp"
+#include "core/text.hpp"
 #include "dem/simulation.hpp"
 #include "dem/state.hpp"
 #include "scenario/scenario.hpp"
@@ -37,11 +38,8 @@ struct SimulateArgs {
 };
 
 std::string read_text(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw core::InputError(path, "no such scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  if (!std::filesystem::exists(path)) throw core::InputError(path, "no such scenario file");
+  return core::read_text_file(path, path);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "core/error.hpp"
 
@@ -54,6 +56,24 @@ std::string file_safe(std::string name) {
   for (auto& c : name)
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
   return name;
+}
+
+std::string read_text_file(const std::string& path, const std::string& where, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) throw InputError(where, "no such file");
+  if (!std::filesystem::is_regular_file(status)) throw InputError(where, "is not a regular file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(where, "cannot read: " + ec.message());
+  if (size > max_bytes)
+    throw InputError(where, "is " + std::to_string(size) + " bytes, more than the " + std::to_string(max_bytes) +
+                                " a text input may have");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(where, "cannot open");
+  std::string text(size, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  if (!in) throw InputError(where, "cannot read");
+  return text;
 }
 
 std::string one_line(std::string text) {

@@ -1,6 +1,7 @@
 // Small text helpers: parsing option values ("1.5,2", "x,y;x,y") with errors that name the
 // option, and names made safe for file names.
 #pragma once
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ std::vector<double> parse_doubles(const std::string& text, const std::string& wh
 std::vector<std::vector<double>> parse_points(const std::string& text, const std::string& where);
 // A species or layer name as part of a file name: anything but letters, digits, - and _ becomes _.
 std::string file_safe(std::string name);
+// The whole of a text input file (a scenario, an include, a study, a profile): a regular file
+// of at most `max_bytes` (default 16 MiB, far above any such file; /dev/zero or a folder is
+// refused at once, never read). Throws InputError(where, ...) naming what is wrong.
+std::string read_text_file(const std::string& path, const std::string& where, std::size_t max_bytes = 16u << 20);
 // Text from an input written into a line-oriented file (a deck comment, an STL solid name):
 // control characters (a newline would start a new line, hence a new command) become spaces.
 std::string one_line(std::string text);

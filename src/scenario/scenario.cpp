@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/assets.hpp"
+#include "core/text.hpp"
 #include "geometry/clump_mass.hpp"
 #include "geometry/mesh.hpp"
 #include "scenario/scenario_files.hpp"
@@ -107,10 +108,7 @@ std::vector<toml::table> load_includes(const toml::table& root, const std::strin
     if (!name) throw core::InputError(where, "expected file names (strings)");
     const auto path = resolve_path(*name, base);
     if (!std::filesystem::exists(path)) throw core::InputError(where, "no such file '" + *name + "'");
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    parts.push_back(parse(ss.str(), path.string()));
+    parts.push_back(parse(core::read_text_file(path.string(), path.string()), path.string()));
     for (auto&& [k, v] : parts.back()) {
       const std::string key(k.str());
       if (key != "material" && key != "interaction" && key != "shape" && key != "wall")
@@ -639,10 +637,7 @@ toml::table parse(const std::string& text, const std::string& name) {
 dem::Model load_scenario(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw core::InputError(file, "no such scenario file");
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return compile(parse(ss.str(), file), file, path.parent_path());
+  return compile(parse(core::read_text_file(file, file), file), file, path.parent_path());
 }
 
 dem::Model compile_scenario_text(const std::string& text, const std::string& name, const std::filesystem::path& base) {

@@ -34,10 +34,7 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
   std::set<std::string> particle_materials;
   for (const auto& s : model.shapes) particle_materials.insert(model.materials[s.material].name);
 
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  toml::table root = parse(ss.str(), name);
+  toml::table root = parse(core::read_text_file(name, name), name);
   const auto base = file.parent_path();
   for (auto& part : load_includes(root, name, base))
     for (auto&& [key, node] : part)

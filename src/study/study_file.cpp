@@ -62,10 +62,7 @@ std::vector<double> numbers(const toml::node* n, const std::string& key, const W
 StudySpec read_study(const std::filesystem::path& file) {
   const std::string name = file.string();
   if (!std::filesystem::is_regular_file(file)) throw core::InputError(name, "no such study file");
-  std::ifstream in(file);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const toml::table root = scenario::parse(ss.str(), name);
+  const toml::table root = scenario::parse(core::read_text_file(name, name), name);
   const Where at{name};
   reject_unknown(root, {"name", "scale", "replicas", "model", "analysis", "experiment"}, at, "");
   StudySpec s;

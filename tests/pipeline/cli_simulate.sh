@@ -48,6 +48,16 @@ printf 'name = "pair"\nspheres = [[0.0, 0.0, 0.0, 1.0e-3], [1.2e-3, 0.0, 0.0, 1.
 grep -q "union volume" "$work/info" && grep -q "principal inertia" "$work/info" || fail "$(cat "$work/info")"
 "$segheap" shape info "$work/missing.toml" 2>/dev/null
 [[ $? -eq 2 ]] || fail "shape info on a missing file should exit 2"
+# /dev/zero or a folder as a scenario or an include: refused at once, never read (exit 2)
+printf 'include = ["/dev/zero"]\n' >"$work/zero.toml"
+cat "$root/assets/scenarios/validation/drop.toml" >>"$work/zero.toml"
+for bad in /dev/zero "$work" "$work/zero.toml"; do
+  timeout 20 "$segheap" simulate "$bad" --out "$work/never" --quiet 2>"$work/err"
+  rc=$?
+  [[ $rc -eq 2 && $(wc -l <"$work/err") -eq 1 ]] && grep -q "is not a regular file" "$work/err" && [[ ! -e $work/never ]] ||
+    fail "simulate $bad: exit $rc, $(cat "$work/err")"
+done
+
 # two runs into one folder at once: the second is refused while the first goes on
 "$segheap" simulate "$root/assets/scenarios/validation/pour.toml" --duration 0.1 --out "$work/busy" --quiet &
 first=$!

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -112,26 +113,49 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
         }
       }
     if (!box) throw core::InputError(name, "a scaled scenario needs a box wall (its width is what scales)");
-    auto x_of = [](toml::node_view<toml::node> v) { return v[0].value_or(0.0); };
-    const double x0 = x_of((*box)["min"]), x1 = x_of((*box)["max"]);
-    const double width = x1 - x0, shift = (sc - 1) * width / 2;  // the centre moves by this
-    auto set_x = [](toml::node_view<toml::node> v, double x) {
-      if (auto* a = v.as_array(); a && !a->empty()) a->replace(a->cbegin(), x);  // an integer 0 becomes a float
+    auto at = [](toml::node_view<toml::node> v, std::size_t k) { return v[k].value_or(0.0); };
+    auto set_at = [](toml::node_view<toml::node> v, std::size_t k, double x) {
+      if (auto* a = v.as_array(); a && a->size() > k) a->replace(a->cbegin() + std::ptrdiff_t(k), x);  // an integer becomes a float
     };
-    set_x((*box)["max"], x0 + sc * width);
+    const double x0 = at((*box)["min"], 0), x1 = at((*box)["max"], 0), z0 = at((*box)["min"], 2), z1 = at((*box)["max"], 2);
+    const double width = x1 - x0, shift = (sc - 1) * width / 2;  // the centre moves by this
+    // heights too: the drop from the feed onto the heap is what spreads a heap, so the feed
+    // (funnel and factories, as one) comes down by what scaling its height above the floor
+    // asks; the funnel's own shape stays
+    double feed_z = std::numeric_limits<double>::quiet_NaN();
+    for (auto& w : *walls)
+      if ((*w.as_table())["type"].value_or(std::string()) == "funnel") feed_z = at((*w.as_table())["outlet_centre"], 2);
+    if (std::isnan(feed_z))
+      if (auto* factories = root["factory"].as_array())
+        for (auto& f : *factories)
+          if (auto* reg = (*f.as_table())["region"].as_table())
+            for (const char* k : {"base", "min"})
+              if (reg->contains(k)) feed_z = std::isnan(feed_z) ? at((*reg)[k], 2) : std::min(feed_z, at((*reg)[k], 2));
+    const double drop = std::isnan(feed_z) ? 0 : (sc - 1) * (feed_z - z0);
+    set_at((*box)["max"], 0, x0 + sc * width);
+    set_at((*box)["max"], 2, z0 + sc * (z1 - z0));
     for (auto& w : *walls) {
       auto& t = *w.as_table();
-      if (t["type"].value_or(std::string()) == "funnel") set_x(t["outlet_centre"], x_of(t["outlet_centre"]) + shift);
+      if (t["type"].value_or(std::string()) == "funnel") {
+        set_at(t["outlet_centre"], 0, at(t["outlet_centre"], 0) + shift);
+        set_at(t["outlet_centre"], 2, at(t["outlet_centre"], 2) + drop);
+      }
     }
     if (auto* sim = root["simulation"].as_table())
-      if (auto* dom = (*sim)["domain"].as_table()) set_x((*dom)["max"], x_of((*dom)["max"]) - (1 - sc) * width);
+      if (auto* dom = (*sim)["domain"].as_table()) {
+        set_at((*dom)["max"], 0, at((*dom)["max"], 0) - (1 - sc) * width);
+        set_at((*dom)["max"], 2, std::max(at((*dom)["max"], 2) + drop, z0 + sc * (z1 - z0)));
+      }
     const double area = sc * sc;
     if (auto* factories = root["factory"].as_array())
       for (auto& f : *factories) {
         auto& t = *f.as_table();
         if (auto* reg = t["region"].as_table())
           for (const char* k : {"base", "min", "max"})
-            if (reg->contains(k)) set_x((*reg)[k], x_of((*reg)[k]) + shift);
+            if (reg->contains(k)) {
+              set_at((*reg)[k], 0, at((*reg)[k], 0) + shift);
+              set_at((*reg)[k], 2, at((*reg)[k], 2) + drop);
+            }
         if (auto* mix = t["mix"].as_array())
           for (auto& e : *mix) {
             auto& item = *e.as_table();
@@ -143,7 +167,8 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
           if (auto v = t[k].value<double>()) t.insert_or_assign(k, *v * area);
       }
     std::ostringstream w;
-    w << "box width x " << sc << " (" << width * 1e3 << " -> " << sc * width * 1e3 << " mm), factory amounts x " << area;
+    w << "box width and height x " << sc << " (" << width * 1e3 << " -> " << sc * width * 1e3 << " mm wide), the feed moved "
+      << drop * 1e3 << " mm in height, factory amounts x " << area;
     what += "\n#   " + w.str();
   }
   if (edits.seed) {

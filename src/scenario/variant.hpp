@@ -14,12 +14,14 @@ struct ScenarioEdits {
   // a shape's material) gets this rolling_friction; pairs of wall materials stay as written
   std::optional<double> rolling_friction;
   std::optional<unsigned long> seed;  // simulation.seed
-  // geometric similarity for a smaller (or larger) heap: the one [[wall]] box's width times
-  // this (its left wall stays), the domain's right edge and every funnel and factory region
-  // moved with the box's centre, and every factory's count (counts, total_count, total_mass,
-  // total_volume) times its square, so the heap fills the box wall to wall as before. Particle
-  // sizes, the depth, heights and materials stay. Scenarios with mesh walls are refused (a
-  // mesh cannot be told how to follow).
+  // geometric similarity in the plane of the front wall, for a smaller heap: the one [[wall]]
+  // box's width and height times this (its left wall and floor stay), the funnel and factory
+  // regions moved with the box's centre and lowered so the feed's height above the floor
+  // scales too (the drop onto the heap is what spreads it), the domain following, and every
+  // factory's count (counts, total_count, total_mass, total_volume) times its square, so the
+  // heap fills the box wall to wall as before. Particle sizes, the depth, the funnel's shape
+  // and the materials stay. Scenarios with mesh walls are refused (a mesh cannot be told how
+  // to follow).
   std::optional<double> width_scale;
   // the one shape the scenario's factories pour is replaced by this one: a shape the scenario
   // defines or includes, else a shipped template (assets/clumps/NAME.toml, lower case); a

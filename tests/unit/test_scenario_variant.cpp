@@ -117,6 +117,17 @@ TEST(ScenarioVariant, WidthScaleKeepsTheHeapWallToWall) {
   double fx = 0;
   for (const auto& t : scaled.mesh_triangles) fx += (t.a.x() + t.b.x() + t.c.x()) / 3;
   EXPECT_NEAR(fx / double(scaled.mesh_triangles.size()), 0.191 / 8, 1e-4);
+  // heights: the box a quarter as tall, the feed lowered so its height above the floor is a
+  // quarter (outlet 215 -> 53.75 mm, the factory with it), the funnel's shape kept
+  double side_z = 0, fz_min = 1, fz_max = -1;
+  for (const auto& r : scaled.rects)
+    if (std::abs(r.normal.x()) > 0.5) side_z = r.centre.z();
+  for (const auto& t : scaled.mesh_triangles)
+    for (const auto& v : {t.a, t.b, t.c}) fz_min = std::min(fz_min, v.z()), fz_max = std::max(fz_max, v.z());
+  EXPECT_NEAR(side_z, 0.200 / 8, 1e-12);
+  EXPECT_NEAR(fz_min, 0.215 / 4, 1e-9);
+  EXPECT_NEAR(fz_max - fz_min, 0.050, 1e-9);
+  EXPECT_NEAR(scaled.factories[0].region.base.z(), 0.250 - 0.75 * 0.215, 1e-12);
   EXPECT_EQ(scaled.shapes.size(), original.shapes.size());
   EXPECT_EQ(scaled.time_step, original.time_step);
 }

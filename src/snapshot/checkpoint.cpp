@@ -111,6 +111,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
 std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& file) {
   const std::string where = file.string();
   if (!std::filesystem::exists(file)) throw core::InputError(where, "no checkpoint here (was the run started with output.checkpoint_every, or interrupted?)");
+  if (!std::filesystem::is_regular_file(file)) throw core::InputError(where, "is not a regular file (a checkpoint is)");
   std::ifstream in(file, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();

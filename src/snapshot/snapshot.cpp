@@ -137,6 +137,8 @@ void write_snapshot(const std::filesystem::path& file, const Snapshot& s) { core
 
 Snapshot read_snapshot(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw core::InputError(file.string(), "no such snapshot");
+  // a folder or a device (/dev/zero) has no size to read: refused, never read
+  if (!std::filesystem::is_regular_file(file)) throw core::InputError(file.string(), "is not a regular file (a snapshot is)");
   std::ifstream in(file, std::ios::binary);
   std::string bytes(std::filesystem::file_size(file), '\0');
   if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))

@@ -30,4 +30,7 @@ expect_refusal foreign       "other.json"     "$work/o5" compare "$work/other.js
 expect_refusal missing       "no such result" "$work/o6" compare "$work/nope.json"
 expect_refusal labels        "--label"        "$work/o7" compare "$work/layers/result.json" --label one
 expect_refusal experiment    "--experiment"   "$work/o8" compare "$work/layers/result.json" --experiment photo
+expect_refusal snap-device   "is not a regular file" "$work/o9" layers /dev/zero
+expect_refusal snap-folder   "is not a regular file" "$work/o10" layers "$work"
+expect_refusal render-device "is not a regular file" "$work/o11.png" render /dev/zero
 exit $fail

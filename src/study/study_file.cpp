@@ -109,6 +109,12 @@ StudySpec read_study(const std::filesystem::path& file) {
       if (fit == "linear") c.fit_degree = 1;
       else if (fit == "quadratic") c.fit_degree = 2;
       else throw core::InputError(at(ct->get("fit"), prefix + "calibrate.fit"), "expected \"linear\" or \"quadratic\"");
+      // checked here, not when the calibration starts (hours later, after its target's heaps)
+      for (double v : c.values)
+        if (!(v >= 0 && v < 1))
+          throw core::InputError(at(ct->get("values"), prefix + "calibrate.values"), "rolling friction values must be in [0, 1)");
+      if (std::set<double>(c.values.begin(), c.values.end()).size() != c.values.size())
+        throw core::InputError(at(ct->get("values"), prefix + "calibrate.values"), "a value is given twice");
       if (c.values.size() < std::size_t(c.fit_degree) + 2)
         throw core::InputError(at(ct->get("values"), prefix + "calibrate.values"),
                                "the fit needs at least " + std::to_string(c.fit_degree + 2) + " values");

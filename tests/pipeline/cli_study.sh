@@ -43,6 +43,7 @@ study "scale = 0" tiny-rolling.toml "" scale0.toml
 study "scale = 1.5" tiny-rolling.toml "" scale2.toml
 study "replicas = 0" tiny-rolling.toml "" replicas.toml
 study "colour = 1" tiny-rolling.toml "" unknown.toml
+study "" tiny-rolling.toml 'calibrate = { target = "A", values = [0.1, 1.5, 0.3] }' values.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
 expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml
@@ -50,6 +51,7 @@ expect_refusal study-scale-zero "missing.toml\|scale" "$work/o4" study scale0.to
 expect_refusal study-scale-big "scale: must be in (0, 1]" "$work/o5" study scale2.toml
 expect_refusal study-replicas "replicas" "$work/o6" study replicas.toml
 expect_refusal study-unknown-key "colour: unknown key" "$work/o7" study unknown.toml
+expect_refusal study-values "calibrate.values: rolling friction values must be in" "$work/o10" study values.toml
 expect_refusal study-option-scale "--scale" "$work/o8" study "$root/assets/studies/tiny.toml" --scale 0
 expect_refusal study-option-replicas "--replicas" "$work/o9" study "$root/assets/studies/tiny.toml" --replicas 0
 exit $fail

@@ -26,13 +26,6 @@ std::string read_text(const std::filesystem::path& p) {
   return ss.str();
 }
 
-std::string last_line(const std::filesystem::path& p) {
-  const std::string s = read_text(p);
-  std::size_t end = s.find_last_not_of("\r\n ");
-  if (end == std::string::npos) return "";
-  std::size_t start = s.find_last_of("\r\n", end);
-  return s.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1));
-}
 
 bool finished(const std::filesystem::path& dir) {
   return std::filesystem::exists(dir / "summary.json") && std::filesystem::exists(dir / "final.snap") &&
@@ -73,6 +66,14 @@ struct Active {
   std::chrono::steady_clock::time_point started;
 };
 }  // namespace
+
+std::string last_line_of(const std::filesystem::path& p) {
+  const std::string s = read_text(p);
+  std::size_t end = s.find_last_not_of("\r\n ");
+  if (end == std::string::npos) return "";
+  std::size_t start = s.find_last_of("\r\n", end);
+  return s.substr(start == std::string::npos ? 0 : start + 1, end + 1 - (start == std::string::npos ? 0 : start + 1));
+}
 
 Parallelism choose_parallelism(std::size_t n_runs, int cores, int jobs, int threads) {
   cores = std::max(1, cores);
@@ -173,7 +174,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
         say(r.label + ": interrupted (checkpoint kept)");
       } else {
         o.status = RunOutcome::Status::failed;
-        o.message = last_line(r.dir / "progress.log");
+        o.message = last_line_of(r.dir / "progress.log");
         if (o.message.empty()) o.message = "exit " + std::to_string(res.exit_code);
         say(r.label + ": failed: " + o.message);
       }
@@ -184,7 +185,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
     if (now - last_report > std::chrono::seconds(10)) {
       last_report = now;
       for (const auto& a : active) {
-        const std::string line = last_line(runs[a.index].dir / "progress.log");
+        const std::string line = last_line_of(runs[a.index].dir / "progress.log");
         if (!line.empty()) say(runs[a.index].label + ": " + line);
       }
     }

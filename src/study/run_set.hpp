@@ -49,6 +49,9 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
 // failed: for callers that need every run finished to go on.
 std::vector<RunOutcome> run_all_finished(const std::vector<PlannedRun>& runs, const RunSetOptions& options);
 
+// The last non-blank line of a log (a run's progress.log, a child's output): "" if none.
+std::string last_line_of(const std::filesystem::path& log);
+
 // How the jobs and threads are chosen for `n` runs on `cores` cores.
 struct Parallelism {
   int jobs, threads;

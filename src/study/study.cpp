@@ -48,10 +48,7 @@ void segheap(const std::vector<std::string>& args, const fs::path& log, const st
   fs::create_directories(log.parent_path());
   const auto r = core::run_process(argv, {{}, log, log});
   if (r.ok()) return;
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
+  const std::string last = last_line_of(log);
   throw core::RunError(step + " failed: " + (last.empty() ? "exit " + std::to_string(r.exit_code) : last) + " (log: " +
                        log.string() + ")");
 }

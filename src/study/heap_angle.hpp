@@ -22,6 +22,9 @@ struct HeapAngle {
 
 // Reads run_dir/final.snap and run_dir/summary.json; RunError when the bodies have no flank.
 HeapAngle measure_heap(const std::filesystem::path& run_dir, double value);
+// A heap given by its snapshot alone: the cost comes from STEM.summary.json beside it, or
+// summary.json beside a final.snap (a simulate folder), when there is one; else it stays 0.
+HeapAngle measure_snapshot(const std::filesystem::path& snapshot, double value);
 
 // {value_key: value, angle_left, angle_right, angle, peak_height_mm, bodies, spheres,
 //  time_step, steps, wall_seconds, run}

@@ -167,6 +167,7 @@ StudyResult run_study(const StudyOptions& o) {
   std::map<std::string, fs::path> scaled;
   std::map<std::string, std::string> texts;
   for (const auto& m : spec.models) {
+    if (m.from_snapshots()) continue;
     scenario::ScenarioEdits e;
     if (spec.scale != 1) e.width_scale = spec.scale;
     texts[m.name] = scenario::self_contained_scenario(m.scenario, e);
@@ -174,6 +175,7 @@ StudyResult run_study(const StudyOptions& o) {
   // a study folder keeps the scenarios its heaps ran: another one (the study file, a scenario
   // or --scale changed) is refused before anything is written, unless --force
   for (const auto& m : spec.models) {
+    if (m.from_snapshots()) continue;
     const auto p = out / "scenarios" / (m.name + ".toml");
     std::ifstream in(p);
     const std::string had{std::istreambuf_iterator<char>(in), {}};
@@ -183,6 +185,7 @@ StudyResult run_study(const StudyOptions& o) {
   }
   if (o.runs.before_writing) o.runs.before_writing();
   for (const auto& m : spec.models) {
+    if (m.from_snapshots()) continue;
     const auto p = out / "scenarios" / (m.name + ".toml");
     fs::create_directories(p.parent_path());
     core::write_file_atomic(p, texts[m.name]);
@@ -191,6 +194,20 @@ StudyResult run_study(const StudyOptions& o) {
   const auto run_dir = [&](const std::string& model, int r) {
     return out / "runs" / (spec.replicas > 1 ? model + "-r" + std::to_string(r + 1) : model);
   };
+  // every model's heaps: the snapshot to analyse and the folder its analyses go in
+  // (OUT/MODEL[-rN]); a model given by snapshots has one heap per snapshot
+  struct Heap {
+    fs::path snapshot, dir;
+  };
+  std::map<std::string, std::vector<Heap>> heaps;
+  for (const auto& m : spec.models) {
+    const int n = m.from_snapshots() ? int(m.snapshots.size()) : spec.replicas;
+    for (int r = 0; r < n; ++r) {
+      const std::string dir = n > 1 ? m.name + "-r" + std::to_string(r + 1) : m.name;
+      heaps[m.name].push_back(m.from_snapshots() ? Heap{m.snapshots[std::size_t(r)], out / dir}
+                                                 : Heap{run_dir(m.name, r) / "final.snap", out / dir});
+    }
+  }
   // replica r runs with the scenario's seed + r (replica 1 is the scenario as written)
   const auto plan_for = [&](const StudyModel& m, std::optional<double> mu_r) {
     std::vector<PlannedRun> plan;
@@ -207,13 +224,14 @@ StudyResult run_study(const StudyOptions& o) {
   // 1. the models that need no calibration, all their heaps side by side
   std::vector<PlannedRun> first;
   for (const auto& m : spec.models)
-    if (!m.calibrate)
+    if (!m.calibrate && !m.from_snapshots())
       for (auto& p : plan_for(m, std::nullopt)) first.push_back(std::move(p));
   say("heaps of the models without calibration: " + std::to_string(first.size()));
   run_all_finished(first, o.runs);
   std::map<std::string, std::vector<HeapAngle>> angles;
   const auto measure = [&](const StudyModel& m) {
-    for (int r = 0; r < spec.replicas; ++r) angles[m.name].push_back(measure_heap(run_dir(m.name, r), 0));
+    for (std::size_t r = 0; r < heaps[m.name].size(); ++r)
+      angles[m.name].push_back(m.from_snapshots() ? measure_snapshot(m.snapshots[r], 0) : measure_heap(run_dir(m.name, int(r)), 0));
   };
   for (const auto& m : spec.models)
     if (!m.calibrate) measure(m);
@@ -255,19 +273,19 @@ StudyResult run_study(const StudyOptions& o) {
                     seed = std::to_string(an.seed);
   std::map<std::string, std::vector<json>> front_views, layer_results;
   for (const auto& m : spec.models)
-    for (int r = 0; r < spec.replicas; ++r) {
-      const fs::path run = run_dir(m.name, r), dir = out / run.filename();
-      const std::string snap = (run / "final.snap").string(), image = (dir / "front-view.png").string();
-      say(run.filename().string() + ": render, analyse, layers");
+    for (const auto& h : heaps[m.name]) {
+      const fs::path& dir = h.dir;
+      const std::string snap = h.snapshot.string(), image = (dir / "front-view.png").string(), what = dir.filename().string();
+      say(what + ": render, analyse, layers");
       segheap({"render", snap, "--view", "front", "--px-per-mm", fmt("%g", an.px_per_mm), "--out", image, "--quiet"},
-              dir / "logs" / "render.log", run.filename().string() + " render");
+              dir / "logs" / "render.log", what + " render");
       segheap({"analyse", image, "--bin-mm", bin, "--min-coverage", cover, "--realisations", real, "--seed", seed, "--out",
                (dir / "front-view").string()},
-              dir / "logs" / "analyse.log", run.filename().string() + " analyse");
+              dir / "logs" / "analyse.log", what + " analyse");
       std::vector<std::string> layers{"layers", snap, "--bin-mm", bin, "--min-coverage", cover, "--realisations", real, "--seed", seed,
                                       "--out", (dir / "layers").string()};
       for (const auto& l : an.layers) layers.insert(layers.end(), {"--layer", l});
-      segheap(layers, dir / "logs" / "layers.log", run.filename().string() + " layers");
+      segheap(layers, dir / "logs" / "layers.log", what + " layers");
       front_views[m.name].push_back(read_json(dir / "front-view" / "result.json"));
       layer_results[m.name].push_back(read_json(dir / "layers" / "result.json"));
     }
@@ -288,7 +306,7 @@ StudyResult run_study(const StudyOptions& o) {
   std::vector<std::string> labels;
   if (spec.experiment) cmp.push_back((out / "experiment" / "result.json").string()), labels.push_back("experiment");
   for (const auto& m : spec.models) {
-    const fs::path dir = out / run_dir(m.name, 0).filename();
+    const fs::path& dir = heaps[m.name].front().dir;
     cmp.push_back((dir / "front-view" / "result.json").string());
     labels.push_back(m.name + " front view");
     cmp.push_back((dir / "layers" / "result.json").string());
@@ -303,8 +321,8 @@ StudyResult run_study(const StudyOptions& o) {
   for (const auto& s : front_views[spec.models.front().name].front()["species"]) species.push_back(s["name"]);
   for (const auto& m : spec.models) {
     names.push_back(m.name);
-    fronts.push_back(out / run_dir(m.name, 0).filename() / "front-view");
-    layer_dirs.push_back(out / run_dir(m.name, 0).filename() / "layers");
+    fronts.push_back(heaps[m.name].front().dir / "front-view");
+    layer_dirs.push_back(heaps[m.name].front().dir / "layers");
   }
 
   // 6. study.json: per model, and the paper's claims checked
@@ -325,10 +343,12 @@ StudyResult run_study(const StudyOptions& o) {
     double wall_sum = 0;
     for (double w : wall) wall_sum += w;
     json runs = json::array();
-    for (int r = 0; r < spec.replicas; ++r) runs.push_back(run_dir(m.name, r).string());
+    for (std::size_t r = 0; r < heaps[m.name].size(); ++r)
+      runs.push_back(m.from_snapshots() ? m.snapshots[r].string() : run_dir(m.name, int(r)).string());
     models.push_back({{"name", m.name},
-                      {"scenario", m.scenario.string()},
-                      {"runs", runs},
+                      {"scenario", m.from_snapshots() ? json(nullptr) : json(m.scenario.string())},
+                      {m.from_snapshots() ? "snapshots" : "runs", runs},
+                      {"replicas", heaps[m.name].size()},
                       {"calibration", calibrations.count(m.name) ? calibrations[m.name] : json(nullptr)},
                       {"angle_of_repose",
                        {{"left", num(stat(left).mean)}, {"right", num(stat(right).mean)}, {"mean", num(stat(mean).mean)},
@@ -343,8 +363,8 @@ StudyResult run_study(const StudyOptions& o) {
     findings.push_back({{"claim", claim}, {"value", num(value)}, {"paper", paper}, {"holds", holds}});
   };
   for (const auto& m : spec.models) {
-    if (m.calibrate && m.calibrate->target_model) {
-      const auto& t = *m.calibrate->target_model;
+    if (m.reference) {
+      const auto& t = *m.reference;
       for (const auto& sp : species) {
         const double r = cov_of(front_of[m.name], sp) / cov_of(front_of[t], sp);
         finding(m.name + " / " + t + " front-view CoV, " + sp, r, "~0.65 (rolling ~35 % below clumped)", std::isfinite(r) ? json(r < 1) : json(nullptr));

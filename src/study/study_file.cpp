@@ -84,16 +84,39 @@ StudySpec read_study(const std::filesystem::path& file) {
   for (const auto& e : *models->as_array()) {
     const auto& t = *e.as_table();
     const std::string prefix = "model[" + std::to_string(idx++) + "].";
-    reject_unknown(t, {"name", "scenario", "calibrate"}, at, prefix);
+    reject_unknown(t, {"name", "scenario", "snapshot", "calibrate", "reference"}, at, prefix);
     StudyModel m;
     m.name = text(t, "name", at, prefix);
     if (m.name.empty() || core::file_safe(m.name) != m.name)
       throw core::InputError(at(t.get("name"), prefix + "name"), "use letters, digits, - and _ (it names folders)");
     if (!names.insert(m.name).second) throw core::InputError(at(t.get("name"), prefix + "name"), "model '" + m.name + "' given twice");
-    const std::string sc = text(t, "scenario", at, prefix);
-    m.scenario = scenario::resolve_path(sc, file.parent_path());
-    if (!std::filesystem::is_regular_file(m.scenario))
-      throw core::InputError(at(t.get("scenario"), prefix + "scenario"), "no such scenario file '" + sc + "'");
+    const toml::node* snap = t.get("snapshot");
+    if (t.get("scenario") && snap)
+      throw core::InputError(at(snap, prefix + "snapshot"), "give a scenario (heaps to run) or snapshots (heaps formed), not both");
+    if (snap) {
+      std::vector<std::string> given;
+      if (auto v = snap->value<std::string>()) given.push_back(*v);
+      else if (const auto* a = snap->as_array(); a && !a->empty())
+        for (const auto& e : *a) {
+          const auto v = e.value<std::string>();
+          if (!v) throw core::InputError(at(snap, prefix + "snapshot"), "expected a file name or a list of them (one per replica)");
+          given.push_back(*v);
+        }
+      else throw core::InputError(at(snap, prefix + "snapshot"), "expected a file name or a list of them (one per replica)");
+      for (const auto& g : given) {
+        m.snapshots.push_back(scenario::resolve_path(g, file.parent_path()));
+        if (!std::filesystem::is_regular_file(m.snapshots.back()))
+          throw core::InputError(at(snap, prefix + "snapshot"), "no such snapshot file '" + g + "'");
+      }
+      if (t.get("calibrate"))
+        throw core::InputError(at(t.get("calibrate"), prefix + "calibrate"), "a model given by snapshots is not run, so it cannot be calibrated");
+    } else {
+      const std::string sc = text(t, "scenario", at, prefix);
+      m.scenario = scenario::resolve_path(sc, file.parent_path());
+      if (!std::filesystem::is_regular_file(m.scenario))
+        throw core::InputError(at(t.get("scenario"), prefix + "scenario"), "no such scenario file '" + sc + "'");
+    }
+    if (t.get("reference")) m.reference = text(t, "reference", at, prefix);
     if (const toml::node* cal = t.get("calibrate")) {
       const auto* ct = cal->as_table();
       if (!ct) throw core::InputError(at(cal, prefix + "calibrate"), "expected { target = MODEL or DEGREES, values = [...] }");
@@ -119,6 +142,7 @@ StudySpec read_study(const std::filesystem::path& file) {
         throw core::InputError(at(ct->get("values"), prefix + "calibrate.values"),
                                "the fit needs at least " + std::to_string(c.fit_degree + 2) + " values");
       m.calibrate = c;
+      if (!m.reference && c.target_model) m.reference = c.target_model;
     }
     listed.push_back(m);
   }
@@ -129,6 +153,9 @@ StudySpec read_study(const std::filesystem::path& file) {
         throw core::InputError(name, "model " + m.name + ": calibrate.target names no model ('" + *m.calibrate->target_model + "')");
       if (*m.calibrate->target_model == m.name) throw core::InputError(name, "model " + m.name + ": calibrate.target is itself");
     }
+  for (const auto& m : listed)
+    if (m.reference && (!names.count(*m.reference) || *m.reference == m.name))
+      throw core::InputError(name, "model " + m.name + ": reference names no other model ('" + *m.reference + "')");
   std::set<std::string> placed;
   while (s.models.size() < listed.size()) {
     bool progress = false;

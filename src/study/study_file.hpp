@@ -16,10 +16,16 @@ struct ModelCalibration {
   int fit_degree = 1;
 };
 
+// A model is a scenario the study runs (at its scale, once per replica), or heaps formed
+// elsewhere (a segheap snapshot each, e.g. imported from LIGGGHTS dumps), analysed as they are.
 struct StudyModel {
   std::string name;
-  std::filesystem::path scenario;           // resolved: beside the study file, else assets/
+  std::filesystem::path scenario;           // resolved: beside the study file, else assets/; empty with snapshots
+  std::vector<std::filesystem::path> snapshots;  // resolved the same way; one per replica
   std::optional<ModelCalibration> calibrate;
+  // the model its CoVs are compared with in the findings (default: its calibration target)
+  std::optional<std::string> reference;
+  bool from_snapshots() const { return !snapshots.empty(); }
 };
 
 struct StudyAnalysis {

@@ -33,6 +33,21 @@ check "re-run: no heap is run again, same figures" \
 "$segheap" study "$root/assets/studies/tiny.toml" --out st --scale 0.9 --quiet >/dev/null 2>err
 check "changed study refused (exit 2, one line)" '[[ $? -eq 2 && $(wc -l <err) -eq 1 ]] && grep -q "holds another scenario" err || { cat err; false; }'
 
+# models given by heaps formed elsewhere: the tiny study's own final snapshots, analysed as they
+# are (nothing run) with the same settings, give the same figures; a summary.json beside
+# final.snap gives the cost
+cp "$root/assets/studies/tiny.toml" tiny.toml
+sed -e '/^scenario = /d' -e '/^calibrate = /d' tiny.toml | awk '
+  /^name = "CLUMPED"/ { print; print "snapshot = \"st/runs/CLUMPED/final.snap\""; next }
+  /^name = "ROLLING"/ { print; print "snapshot = [\"st/runs/ROLLING/final.snap\"]"; print "reference = \"CLUMPED\""; next }
+  { print }' >heaps.toml
+"$segheap" study heaps.toml --out sh >log2 2>&1
+check "study of snapshots: exit 0, no heap run" '[[ $? -eq 0 ]] && ! grep -q "started in" log2 && [[ ! -e sh/runs ]] || { cat log2 heaps.toml; false; }'
+check "study of snapshots: the same CoVs and angles as the study that formed them" \
+  '[[ "$(json sh/study.json "[(m[\"angle_of_repose\"], m[\"front_view\"], m[\"front_layer\"], m[\"middle_layer\"]) for m in d[\"models\"]]")" == "$(json st/study.json "[(m[\"angle_of_repose\"], m[\"front_view\"], m[\"front_layer\"], m[\"middle_layer\"]) for m in d[\"models\"]]")" ]]'
+check "study of snapshots: the reference gives the ratio findings; the cost read from summary.json" \
+  'grep -q "ROLLING / CLUMPED front-view CoV" log2 && [[ $(json sh/study.json "all(m[\"wall_seconds\"] > 0 and m[\"scenario\"] is None for m in d[\"models\"])") == True ]]'
+
 source "$here/expect_refusal.sh"
 cp "$root"/assets/studies/tiny-*.toml .
 study() { printf 'name = "t"\n%s\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\n[[model]]\nname = "B"\nscenario = "%s"\n%s\n' "$1" "$2" "$3" >"$4"; }
@@ -44,6 +59,14 @@ study "scale = 1.5" tiny-rolling.toml "" scale2.toml
 study "replicas = 0" tiny-rolling.toml "" replicas.toml
 study "colour = 1" tiny-rolling.toml "" unknown.toml
 study "" tiny-rolling.toml 'calibrate = { target = "A", values = [0.1, 1.5, 0.3] }' values.toml
+printf 'name = "t"\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\nsnapshot = "x.snap"\n' >both.toml
+printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = ["st/runs/CLUMPED/final.snap", "gone.snap"]\n' >nosnap.toml
+printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = "st/runs/CLUMPED/final.snap"\ncalibrate = { target = 30 }\n' >snapcal.toml
+printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = "st/runs/CLUMPED/final.snap"\nreference = "Z"\n' >badref.toml
+expect_refusal study-scenario-and-snapshot "not both" "$work/o11" study both.toml
+expect_refusal study-missing-snapshot "no such snapshot file 'gone.snap'" "$work/o12" study nosnap.toml
+expect_refusal study-snapshot-calibrated "cannot be calibrated" "$work/o13" study snapcal.toml
+expect_refusal study-bad-reference "reference names no other model ('Z')" "$work/o14" study badref.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
 expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml

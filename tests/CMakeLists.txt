@@ -24,7 +24,8 @@ segheap_test(unit_analysis unit
   unit/test_gnuplot.cpp)
 
 segheap_test(unit_study unit
-  unit/test_study_fit.cpp)
+  unit/test_study_fit.cpp
+  unit/test_study_replicas.cpp)
 target_link_libraries(unit_study PRIVATE segheap_study)
 
 segheap_test(pipeline_analyse pipeline

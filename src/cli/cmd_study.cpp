@@ -61,17 +61,6 @@ Action add_study(CLI::App& app) {
     if (interrupted([&] { r = study::run_study(o); })) return 1;
     std::printf("segheap study  %s (scale %g, %d replica%s)\n", a->file.c_str(), r.study["scale"].get<double>(),
                 r.study["replicas"].get<int>(), r.study["replicas"].get<int>() > 1 ? "s" : "");
-    for (const auto& m : r.study["models"]) {
-      const auto& ang = m["angle_of_repose"];
-      std::printf("  %-12s angle %s deg", m["name"].get<std::string>().c_str(),
-                  ang["mean"].is_number() ? std::to_string(ang["mean"].get<double>()).substr(0, 5).c_str() : "-");
-      for (const char* part : {"front_view", "front_layer", "middle_layer"}) {
-        std::printf("  %s", part);
-        for (const auto& s : m[part]["species"])
-          std::printf(" %s %.3f", s["name"].get<std::string>().c_str(), s["cov"].is_number() ? s["cov"].get<double>() : NAN);
-      }
-      std::printf("\n");
-    }
     std::printf("%s", r.findings_table.c_str());
     std::printf("  results      %s/ (study.json, maps.png, comparison/, runs/)\n", r.out.string().c_str());
     return 0;

@@ -1,5 +1,6 @@
 add_library(segheap_study
   fit.cpp
+  replicas.cpp
   run_set.cpp
   heap_angle.cpp
   calibrate_rolling.cpp

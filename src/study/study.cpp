@@ -16,6 +16,7 @@
 #include "scenario/variant.hpp"
 #include "study/calibrate_rolling.hpp"
 #include "study/heap_angle.hpp"
+#include "study/replicas.hpp"
 #include "study/study_file.hpp"
 
 namespace study {
@@ -51,53 +52,6 @@ void segheap(const std::vector<std::string>& args, const fs::path& log, const st
   const std::string last = last_line_of(log);
   throw core::RunError(step + " failed: " + (last.empty() ? "exit " + std::to_string(r.exit_code) : last) + " (log: " +
                        log.string() + ")");
-}
-
-struct Stat {
-  double mean = NAN, sd = NAN;  // sd over replicas (n - 1); NaN with one
-};
-Stat stat(const std::vector<double>& v) {
-  Stat s;
-  if (v.empty()) return s;
-  double m = 0;
-  for (double x : v) m += x;
-  m /= double(v.size());
-  s.mean = m;
-  if (v.size() > 1) {
-    double ss = 0;
-    for (double x : v) ss += (x - m) * (x - m);
-    s.sd = std::sqrt(ss / double(v.size() - 1));
-  }
-  return s;
-}
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-// per species: CoV over replicas and the random-mixture baseline, from result-like objects
-// ({species: [{name, cov}], baseline: {species: [{name, cov, cov_sd}]}})
-json aggregate(const std::vector<json>& results) {
-  std::vector<std::string> names;
-  for (const auto& s : results.front()["species"]) names.push_back(s["name"]);
-  json out = {{"species", json::array()}, {"baseline", {{"species", json::array()}}}};
-  for (const auto& n : names) {
-    std::vector<double> cov, base, base_sd;
-    for (const auto& r : results) {
-      for (const auto& s : r["species"])
-        if (s["name"] == n && s["cov"].is_number()) cov.push_back(s["cov"]);
-      for (const auto& s : r["baseline"]["species"])
-        if (s["name"] == n && s["cov"].is_number()) base.push_back(s["cov"]), base_sd.push_back(s.value("cov_sd", NAN));
-    }
-    const Stat c = stat(cov), b = stat(base), bs = stat(base_sd);
-    out["species"].push_back({{"name", n}, {"cov", num(c.mean)}, {"cov_sd", num(c.sd)}, {"replicas", cov}});
-    out["baseline"]["species"].push_back({{"name", n}, {"cov", num(b.mean)}, {"cov_sd", num(bs.mean)}});
-  }
-  return out;
-}
-
-double cov_of(const json& agg, const std::string& species, const char* part = "species") {
-  const auto& list = std::string(part) == "baseline" ? agg["baseline"]["species"] : agg["species"];
-  for (const auto& s : list)
-    if (s["name"] == species && s["cov"].is_number()) return s["cov"];
-  return NAN;
 }
 
 // Each model's front-view map and middle-layer map per species, a row per model (Fig. 12).
@@ -136,6 +90,45 @@ void write_maps(const std::vector<std::string>& models, const std::vector<fs::pa
 }
 
 }  // namespace
+
+std::string models_table(const json& study) {
+  std::ostringstream t;
+  char line[400];
+  std::vector<std::string> species;
+  if (!study["models"].empty())
+    for (const auto& s : study["models"].front()["front_view"]["species"]) species.push_back(s["name"]);
+  std::snprintf(line, sizeof line, "  %-12s %-16s %-14s", "model", "angle", "CoV in");
+  t << line;
+  for (const auto& sp : species) {
+    std::snprintf(line, sizeof line, " %-24s", (core::one_line(sp) + " (random)").c_str());
+    t << line;
+  }
+  t << "\n";
+  const auto value = [](const json& v, const char* f) { return v.is_number() ? fmt(f, v.get<double>()) : std::string("-"); };
+  for (const auto& m : study["models"]) {
+    const auto& a = m["angle_of_repose"];
+    std::string angle = value(a["mean"], "%.1f");
+    if (a.contains("mean_sd") && a["mean_sd"].is_number()) angle += " +-" + value(a["mean_sd"], "%.1f");
+    bool first = true;
+    for (const auto& [part, title] : {std::pair{"front_view", "front view"}, {"front_layer", "front layer"}, {"middle_layer", "middle layer"}}) {
+      std::snprintf(line, sizeof line, "  %-12s %-16s %-14s", first ? core::one_line(m["name"]).c_str() : "",
+                    first ? (angle + " deg").c_str() : "", title);
+      t << line;
+      first = false;
+      for (const auto& sp : species) {
+        std::string cell = "-", base = "-";
+        for (const auto& s : m[part]["species"])
+          if (s["name"] == sp) cell = value(s["cov"], "%.3f") + (s["cov_sd"].is_number() ? " +-" + value(s["cov_sd"], "%.3f") : "");
+        for (const auto& s : m[part]["baseline"]["species"])
+          if (s["name"] == sp) base = value(s["cov"], "%.3f");
+        std::snprintf(line, sizeof line, " %-24s", (cell + " (" + base + ")").c_str());
+        t << line;
+      }
+      t << "\n";
+    }
+  }
+  return t.str();
+}
 
 namespace {
 fs::path out_for(const StudyOptions& o, const std::string& name) {
@@ -359,19 +352,23 @@ StudyResult run_study(const StudyOptions& o) {
                       {"wall_seconds", wall_sum}});
   }
   json findings = json::array();
-  auto finding = [&](const std::string& claim, double value, const std::string& paper, json holds = nullptr) {
-    findings.push_back({{"claim", claim}, {"value", num(value)}, {"paper", paper}, {"holds", holds}});
+  auto finding = [&](const std::string& claim, double value, const std::string& paper, json holds = nullptr,
+                     json beyond = nullptr) {
+    findings.push_back({{"claim", claim}, {"value", num(value)}, {"paper", paper}, {"holds", holds}, {"beyond_scatter", beyond}});
   };
   for (const auto& m : spec.models) {
     if (m.reference) {
       const auto& t = *m.reference;
       for (const auto& sp : species) {
         const double r = cov_of(front_of[m.name], sp) / cov_of(front_of[t], sp);
-        finding(m.name + " / " + t + " front-view CoV, " + sp, r, "~0.65 (rolling ~35 % below clumped)", std::isfinite(r) ? json(r < 1) : json(nullptr));
+        finding(m.name + " / " + t + " front-view CoV, " + sp, r, "~0.65 (rolling ~35 % below clumped)",
+                std::isfinite(r) ? json(r < 1) : json(nullptr), beyond_scatter(front_of[m.name], front_of[t], sp));
       }
-      for (const auto& sp : species)
-        finding(m.name + " / " + t + " " + front_layer + "-layer CoV, " + sp, cov_of(flayer_of[m.name], sp) / cov_of(flayer_of[t], sp),
-                "below 1 (rolling under-predicts)");
+      for (const auto& sp : species) {
+        const double r = cov_of(flayer_of[m.name], sp) / cov_of(flayer_of[t], sp);
+        finding(m.name + " / " + t + " " + front_layer + "-layer CoV, " + sp, r, "below 1 (rolling under-predicts)",
+                std::isfinite(r) ? json(r < 1) : json(nullptr), beyond_scatter(flayer_of[m.name], flayer_of[t], sp));
+      }
     }
     if (calibrations.count(m.name)) {
       std::vector<double> a;
@@ -383,7 +380,8 @@ StudyResult run_study(const StudyOptions& o) {
   for (const auto& m : spec.models)
     for (const auto& sp : species) {
       const double f = cov_of(flayer_of[m.name], sp), mid = cov_of(mlayer_of[m.name], sp);
-      finding(m.name + " " + middle_layer + " / " + front_layer + " layer CoV, " + sp, mid / f, "~0.5", std::isfinite(mid / f) ? json(mid < f) : json(nullptr));
+      finding(m.name + " " + middle_layer + " / " + front_layer + " layer CoV, " + sp, mid / f, "~0.5",
+              std::isfinite(mid / f) ? json(mid < f) : json(nullptr), beyond_scatter(mlayer_of[m.name], flayer_of[m.name], sp));
       const double base = cov_of(flayer_of[m.name], sp, "baseline");
       finding(m.name + " random CoV (" + front_layer + ") between " + front_layer + " and " + middle_layer + " CoV, " + sp,
               base, "0.14-0.15, between front and middle", std::isfinite(base) ? json(f > base && base > mid) : json(nullptr));
@@ -416,14 +414,16 @@ StudyResult run_study(const StudyOptions& o) {
   staged.commit();
 
   std::ostringstream t;
+  t << models_table(study);
   t << "  " << std::string(100, '-') << "\n";
   char line[400];
-  std::snprintf(line, sizeof line, "  %-56s %8s  %s\n", "finding", "value", "paper; holds = the paper's direction");
+  std::snprintf(line, sizeof line, "  %-64s %8s  %s\n", "finding", "value", "paper; holds = the paper's direction");
   t << line;
   for (const auto& f : findings) {
     const std::string v = f["value"].is_number() ? fmt("%.3f", f["value"].get<double>()) : "-";
-    const std::string h = f["holds"].is_boolean() ? (f["holds"].get<bool>() ? "; holds" : "; does not hold") : "";
-    std::snprintf(line, sizeof line, "  %-56s %8s  %s%s\n", core::one_line(f["claim"]).c_str(), v.c_str(),
+    std::string h = f["holds"].is_boolean() ? (f["holds"].get<bool>() ? "; holds" : "; does not hold") : "";
+    if (f["beyond_scatter"].is_boolean()) h += f["beyond_scatter"].get<bool>() ? " (beyond the seeds' scatter)" : " (within the seeds' scatter)";
+    std::snprintf(line, sizeof line, "  %-64s %8s  %s%s\n", core::one_line(f["claim"]).c_str(), v.c_str(),
                   f["paper"].get<std::string>().c_str(), h.c_str());
     t << line;
   }

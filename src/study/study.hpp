@@ -24,11 +24,15 @@ struct StudyOptions {
 
 struct StudyResult {
   nlohmann::json study;            // what study.json holds
-  std::string findings_table;      // the findings as text, for the terminal
+  std::string findings_table;      // models_table and the findings as text, for the terminal
   std::filesystem::path out;
 };
 
 StudyResult run_study(const StudyOptions& options);
+
+// Each model of a study.json as text: its angle of repose, then per part (front view, front
+// and middle layer) every species' CoV (+- sd over replicas) with its random-mixture CoV.
+std::string models_table(const nlohmann::json& study);
 
 // Where run_study writes: options.out, else out/study-NAME (NAME from the study file, read
 // and checked here: InputError for a bad one).

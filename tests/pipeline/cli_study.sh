@@ -22,7 +22,7 @@ check "tiny study: both models measured, every part with its baseline" \
 check "tiny study: the rolling model calibrated to the clumped angle" \
   '[[ $(json st/study.json "[m for m in d[\"models\"] if m[\"name\"] == \"ROLLING\"][0][\"calibration\"][\"target_angle\"] == [m for m in d[\"models\"] if m[\"name\"] == \"CLUMPED\"][0][\"angle_of_repose\"][\"mean\"]") == True ]]'
 check "tiny study: findings table printed and stored" \
-  'grep -q "ROLLING / CLUMPED front-view CoV" log && [[ $(json st/study.json "len(d[\"findings\"]) >= 10") == True ]]'
+  'grep -q "ROLLING / CLUMPED front-view CoV" log && [[ $(json st/study.json "len(d[\"findings\"]) >= 10 and all(\"beyond_scatter\" in f for f in d[\"findings\"])") == True ]]'
 cp st/study.json first.json
 
 "$segheap" study "$root/assets/studies/tiny.toml" --out st >log 2>&1

@@ -1,8 +1,10 @@
 #include "analysis/image_io.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
 #include <vector>
 
 #include "core/error.hpp"
@@ -10,11 +12,54 @@
 namespace analysis {
 namespace {
 
+constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // 2 GiB
+
+// The width and height a PNG (IHDR) or JPEG (its first SOF segment) declares, read from the
+// header before anything is decoded; nullopt for other formats or when none is found.
+std::optional<std::pair<std::uint64_t, std::uint64_t>> declared_size(const std::vector<unsigned char>& b) {
+  const auto be16 = [&](std::size_t i) { return std::uint64_t(b[i]) << 8 | b[i + 1]; };
+  const auto be32 = [&](std::size_t i) { return be16(i) << 16 | be16(i + 2); };
+  if (b.size() >= 24 && b[0] == 0x89 && b[1] == 'P' && b[12] == 'I' && b[13] == 'H' && b[14] == 'D' && b[15] == 'R')
+    return std::pair{be32(16), be32(20)};
+  if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return std::nullopt;
+  std::size_t i = 2;
+  while (i + 3 < b.size()) {
+    if (b[i] != 0xFF) return std::nullopt;
+    while (i + 1 < b.size() && b[i + 1] == 0xFF) ++i;  // fill bytes
+    if (i + 1 >= b.size()) return std::nullopt;
+    const unsigned m = b[i + 1];
+    if (m == 0x01 || (m >= 0xD0 && m <= 0xD7)) {  // markers without a length
+      i += 2;
+      continue;
+    }
+    if (m == 0xD9 || m == 0xDA || i + 3 >= b.size()) return std::nullopt;  // image data before any SOF
+    const std::size_t len = be16(i + 2);
+    const bool sof = m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC;
+    if (sof && i + 8 < b.size()) return std::pair{be16(i + 7), be16(i + 5)};
+    i += 2 + len;
+  }
+  return std::nullopt;
+}
+
+// The most pixels an image may declare: SEGHEAP_MAX_IMAGE_PIXELS, else 250 million (a
+// 20000 x 12500 photo; decoding one takes ~0.75 GB before any analysis).
+std::uint64_t max_image_pixels() {
+  if (const char* e = std::getenv("SEGHEAP_MAX_IMAGE_PIXELS")) {
+    char* end = nullptr;
+    const unsigned long long v = std::strtoull(e, &end, 10);
+    if (end != e && *end == 0 && v > 0) return v;
+    throw core::InputError("SEGHEAP_MAX_IMAGE_PIXELS", "expected a whole number of pixels > 0, not '" + std::string(e) + "'");
+  }
+  return 250'000'000;
+}
+
 std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   const std::string name = file.string();
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) throw core::InputError(name, "no such file");
   if (std::filesystem::is_directory(file, ec)) throw core::InputError(name, "is a folder, not an image");
+  if (!std::filesystem::is_regular_file(file, ec)) throw core::InputError(name, "is not a regular file (a device or a pipe?)");
+  if (std::filesystem::file_size(file, ec) > kMaxFileBytes) throw core::InputError(name, "is larger than 2 GiB: not an image segheap reads");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw core::InputError(name, "cannot be read (permissions?)");
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -29,6 +74,14 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   } else if (n >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G') {
     static const unsigned char iend[] = {'I', 'E', 'N', 'D'};
     if (n < 12 || !std::equal(iend, iend + 4, bytes.end() - 8)) throw core::InputError(name, "truncated PNG (no IEND chunk)");
+  }
+  if (const auto size = declared_size(bytes)) {
+    const auto [w, h] = *size;
+    const std::uint64_t limit = max_image_pixels();
+    if (w == 0 || h == 0) throw core::InputError(name, "declares an image of " + std::to_string(w) + " x " + std::to_string(h) + " px");
+    if (w * h > limit)
+      throw core::InputError(name, "declares " + std::to_string(w) + " x " + std::to_string(h) + " px, more than the " +
+                                       std::to_string(limit) + " pixels segheap decodes (SEGHEAP_MAX_IMAGE_PIXELS raises it)");
   }
   return bytes;
 }

@@ -13,6 +13,30 @@ head -c 5000 "$work/good.png" >"$work/truncated.png"
 echo "this is not an image" >"$work/text.png"
 printf '\xff\xd8\xff\xe0garbage' >"$work/truncated.jpg"
 printf '[[species]]\nname = "A"\ncolour = [1, 2, 3]\nhue = 4\n' >"$work/badkey.toml"
+# decompression bombs: a valid 1 MB PNG of 30000 x 30000 grey pixels (0.9 GB decoded), and a
+# JPEG whose frame header claims 60000 x 60000
+python3 - "$work" <<'EOF'
+import struct, sys, zlib
+work = sys.argv[1]
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+w = h = 30000
+z = zlib.compressobj(9)
+row = b"\0" * (w + 1)
+idat = b"".join(z.compress(row) for _ in range(h)) + z.flush()
+with open(work + "/bomb.png", "wb") as f:
+    f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + chunk(b"IDAT", idat) + chunk(b"IEND", b""))
+EOF
+"$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
+python3 - "$work/small.jpg" "$work/bomb.jpg" <<'EOF'
+import sys
+b = bytearray(open(sys.argv[1], "rb").read())
+i = 2
+while b[i] == 0xFF and not (0xC0 <= b[i + 1] <= 0xC3):
+    i += 2 + (b[i + 2] << 8 | b[i + 3])
+b[i + 5:i + 9] = bytes([0xEA, 0x60, 0xEA, 0x60])  # height, width 60000
+open(sys.argv[2], "wb").write(bytes(b))
+EOF
 
 source "$(dirname "$0")/expect_refusal.sh"
 expect() {  # expect NAME PATTERN ARGS...: `segheap analyse ARGS` must refuse
@@ -23,6 +47,11 @@ expect() {  # expect NAME PATTERN ARGS...: `segheap analyse ARGS` must refuse
 
 expect missing     "no such file"          "$work/nope.jpg" --mm-per-px 0.1
 expect empty       "is empty"              "$work/empty.jpg" --mm-per-px 0.1
+expect png-bomb    "bomb.png: declares 30000 x 30000 px, more than" "$work/bomb.png" --mm-per-px 0.1
+expect jpeg-bomb   "bomb.jpg: declares 60000 x 60000 px, more than" "$work/bomb.jpg" --mm-per-px 0.1
+expect device      "/dev/zero: is not a regular file"  /dev/zero --mm-per-px 0.1
+SEGHEAP_MAX_IMAGE_PIXELS=1000 expect pixel-limit "SEGHEAP_MAX_IMAGE_PIXELS raises it" "$work/good.png" --mm-per-px 0.33
+SEGHEAP_MAX_IMAGE_PIXELS=lots expect bad-limit "SEGHEAP_MAX_IMAGE_PIXELS: expected a whole number" "$work/good.png" --mm-per-px 0.33
 expect truncated   "truncated PNG"         "$work/truncated.png" --mm-per-px 0.1
 expect trunc-jpeg  "truncated JPEG"        "$work/truncated.jpg" --mm-per-px 0.1
 expect not-image   "not an image"          "$work/text.png" --mm-per-px 0.1

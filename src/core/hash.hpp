@@ -1,4 +1,7 @@
-// FNV-1a, 64 bit: the integrity check at the end of snapshots and checkpoints.
+// FNV-1a, 64 bit: the integrity check at the end of snapshots and checkpoints. The offset
+// basis is 1469598103934665603, not the published 14695981039346656037 (a digit short): every
+// snapshot and checkpoint written so far carries this hash, so it stays; it detects damage
+// just as well. Tools that write segheap files must use the same constant.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -98,6 +98,15 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
     s.has_container = r.get<std::uint8_t>() != 0;
     for (auto& v : s.container_min) v = r.get<double>();
     for (auto& v : s.container_max) v = r.get<double>();
+    // layers and repose lay columns and bins across the box: a box no DEM run has (not
+    // finite, inside out, or over 100 m) would have them allocate without bound
+    if (s.has_container)
+      for (int k = 0; k < 3; ++k) {
+        const double lo = s.container_min[k], hi = s.container_max[k];
+        if (!(std::isfinite(lo) && std::isfinite(hi) && lo < hi && hi - lo <= 100))
+          throw core::InputError(where, "corrupt snapshot (container from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                                            " m along axis " + std::to_string(k) + ")");
+      }
   }
   s.materials.resize(r.count(r.get<std::uint32_t>(), 12));
   for (auto& m : s.materials) {

@@ -33,4 +33,19 @@ expect_refusal experiment    "--experiment"   "$work/o8" compare "$work/layers/r
 expect_refusal snap-device   "is not a regular file" "$work/o9" layers /dev/zero
 expect_refusal snap-folder   "is not a regular file" "$work/o10" layers "$work"
 expect_refusal render-device "is not a regular file" "$work/o11.png" render /dev/zero
+# a snapshot whose checksum is valid but whose container is 1e6 m wide (layers and repose would
+# lay a billion columns across it): refused as corrupt
+python3 - "$work/heap.snap" "$work/huge-box.snap" <<'EOF'
+import struct, sys
+b = bytearray(open(sys.argv[1], "rb").read())
+b[32] = 1                                   # has_container, then min[3] and max[3] as f64
+b[33:81] = struct.pack("<6d", 0, 0, 0, 1e6, 0.016, 0.2)
+h = 1469598103934665603                     # core::fnv1a of every byte before the hash
+for c in b[:-8]:
+    h = ((h ^ c) * 0x100000001b3) & 0xffffffffffffffff
+b[-8:] = struct.pack("<Q", h)
+open(sys.argv[2], "wb").write(bytes(b))
+EOF
+expect_refusal huge-box-layers "huge-box.snap: corrupt snapshot (container" "$work/o12" layers "$work/huge-box.snap"
+expect_refusal huge-box-render "huge-box.snap: corrupt snapshot (container" "$work/o13.png" render "$work/huge-box.snap"
 exit $fail

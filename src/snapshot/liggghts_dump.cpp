@@ -52,7 +52,7 @@ void require_columns(const Columns& c, const std::vector<std::string>& names, co
 bool all3(const std::array<int, 3>& a) { return a[0] >= 0 && a[1] >= 0 && a[2] >= 0; }
 
 // --- dump custom (text): ITEM: TIMESTEP / NUMBER OF ATOMS / BOX BOUNDS / ATOMS columns...
-std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file) {
+std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file, std::uintmax_t file_bytes) {
   std::vector<DumpFrame> frames;
   std::string line;
   int lineno = 0;
@@ -86,6 +86,11 @@ std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file)
     f.has_mol = c.mol >= 0;
     f.has_velocity = all3(c.v);
     f.has_omega = all3(c.omega);
+    // every value of a row takes at least two bytes (a digit and a separator): a count the
+    // file cannot hold is refused before anything is allocated for it
+    if (n_atoms * 2 * double(names.size()) > double(file_bytes))
+      throw core::InputError(where(), "claims " + core::one_line(std::to_string(std::int64_t(std::min(n_atoms, 9e18)))) +
+                                          " atoms, more rows than the file's " + std::to_string(file_bytes) + " bytes can hold");
     f.atoms.reserve(std::size_t(n_atoms));
     std::vector<double> vals(names.size());
     for (std::int64_t i = 0; i < std::int64_t(n_atoms); ++i) {
@@ -209,8 +214,12 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
 
 std::vector<DumpFrame> read_dump(const std::filesystem::path& path) {
   const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw core::InputError(file, "no such dump file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw core::InputError(file, "is not a regular file (a device, a pipe or a folder?)");
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::InputError(file, "cannot open the dump");
+  if (!in || ec) throw core::InputError(file, "cannot open the dump");
   std::string first;
   std::getline(in, first);
   in.seekg(0);
@@ -219,7 +228,7 @@ std::vector<DumpFrame> read_dump(const std::filesystem::path& path) {
       throw core::InputError(file, "a LIGGGHTS bounding-box file, not particles: give the particle .vtk files");
     return {read_vtk_dump(in, file)};
   }
-  return read_text_dump(in, file);
+  return read_text_dump(in, file, bytes);
 }
 
 }  // namespace snapshot

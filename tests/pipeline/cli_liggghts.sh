@@ -81,4 +81,7 @@ sed 's/^\([0-9]* \)1 /\17 /' "$work/deck/post/final.liggghts" >"$work/deck/post/
 expect_refusal "atom type not in the map" "has type 7" "$work/bad.snap" import liggghts "$work/deck/post/badtype.liggghts"
 head -c 2000 "$work/deck/post/final.liggghts" >"$work/deck/post/cut.liggghts"
 expect_refusal "truncated dump" "cut.liggghts" "$work/bad.snap" import liggghts "$work/deck/post/cut.liggghts"
+awk 'prev == "ITEM: NUMBER OF ATOMS" { $0 = "1000000000000" } { prev = $0; print }' "$work/deck/post/final.liggghts" >"$work/deck/post/huge.liggghts"
+expect_refusal "dump claiming 10^12 atoms" "huge.liggghts:9: claims 1000000000000 atoms, more rows than" "$work/bad.snap" import liggghts "$work/deck/post/huge.liggghts"
+expect_refusal "device as a dump" "/dev/zero: is not a regular file" "$work/bad.snap" import liggghts /dev/zero --map "$work/deck/segheap-map.json"
 exit $fail

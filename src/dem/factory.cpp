@@ -119,8 +119,9 @@ std::int64_t run_factories(const Model& model, State& s) {
     FactoryState& fs = s.factories[f];
     if (fs.finished || s.time + 1e-12 < fs.next_time) continue;
     const std::int64_t total = fac.total();
-    const std::int64_t due =
-        fac.once ? total : std::min<std::int64_t>(total, std::llround(fac.rate * (s.time - fac.start + fac.insert_every)));
+    // in double first: a rate so high that rate x time passes what an int64 holds means "all"
+    const double wanted = fac.rate * (s.time - fac.start + fac.insert_every);
+    const std::int64_t due = fac.once || !(wanted < double(total)) ? total : std::llround(wanted);
     fs.next_time += fac.insert_every;
     if (due <= fs.inserted) continue;
     // hash the live spheres around the region

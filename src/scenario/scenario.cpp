@@ -183,6 +183,9 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   }
   m.max_overlap = s.number("max_overlap", 0.05);
   if (!(m.max_overlap > 0 && m.max_overlap < 1)) throw core::InputError(s.where("max_overlap"), "must be in (0, 1)");
+  const double max_spheres = s.number("max_spheres", 1e8);
+  if (!(max_spheres >= 1)) throw core::InputError(s.where("max_spheres"), "must be >= 1");
+  const std::string max_spheres_at = s.where("max_spheres");
   s.reject_unknown();
 
   // [[material]]
@@ -409,6 +412,10 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
 
   // [[factory]]
   idx = 0;
+  double spheres = 0;
+  for (const auto& b : m.bodies) spheres += double(m.shapes[b.shape].radii.size());
+  if (spheres > max_spheres)
+    throw core::InputError(max_spheres_at, "the particles hold " + std::to_string(std::int64_t(spheres)) + " spheres, more than simulation.max_spheres");
   for (const auto* t : tables(root, "factory", file)) {
     TableReader r(*t, file, "factory[" + std::to_string(idx++) + "].");
     dem::Factory f;
@@ -535,6 +542,14 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     if (!(f.give_up_after > 0)) throw core::InputError(r.where("give_up_after"), "must be > 0");
     r.reject_unknown();
     m.factories.push_back(f);
+    // every sphere the run will hold, counted before anything is allocated for them
+    for (std::size_t q = 0; q < f.shapes.size(); ++q) spheres += double(f.counts[q]) * double(m.shapes[f.shapes[q]].radii.size());
+    if (spheres > max_spheres) {
+      std::ostringstream msg;
+      msg << "the particles and factories so far add up to " << spheres << " spheres, more than simulation.max_spheres = "
+          << max_spheres << " (raise it where the machine has the memory)";
+      throw core::InputError(r.where("mix"), msg.str());
+    }
   }
 
   // [stop]

@@ -207,3 +207,18 @@ TEST(Scenario, RunsThatCouldNeverEndOrSnapshotEveryStepAreRefused) {
   e = error_of(with_line(good(), "shear_modulus", "shear_modulus = inf"));
   EXPECT_NE(e.find("shear_modulus = inf is for rigid walls"), std::string::npos) << e;
 }
+
+TEST(Scenario, FactoryCountsBeyondMaxSpheresAreRefusedBeforeAnythingIsAllocated) {
+  const std::string factory =
+      "[[factory]]\nregion = { type = \"box\", min = [-0.01, -0.01, 0.02], max = [0.01, 0.01, 0.04] }\n"
+      "mix = [{ shape = \"ball\", count = 1000000000000 }]\nrate = 1000.0\n";
+  std::string e = error_of(good() + factory);
+  EXPECT_NE(e.find("factory[0].mix: the particles and factories so far add up to 1e+12 spheres, more than simulation.max_spheres = 1e+08"),
+            std::string::npos) << e;
+  // the limit is the scenario's to raise or lower
+  std::string thousand = factory;
+  replace(thousand, "count = 1000000000000", "count = 1000");
+  e = error_of(with_line(good(), "duration", "duration = 1.0\nmax_spheres = 500") + thousand);
+  EXPECT_NE(e.find("more than simulation.max_spheres = 500"), std::string::npos) << e;
+  EXPECT_EQ(error_of(with_line(good(), "duration", "duration = 1.0\nmax_spheres = 2000") + thousand), "(no error)");
+}

@@ -87,6 +87,15 @@ TEST(Factories, RateFactoryInsertsOnScheduleWithSeededOrientations) {
   EXPECT_NE(a.orientation[5].coeffs(), c.orientation[5].coeffs());
 }
 
+TEST(Factories, ARateBeyondWhatAnInt64CountsInsertsEverythingAtOnce) {
+  // 1e300 bodies per second: every body is due at the first insertion, as with "once"
+  const auto m = compile(base() + factory("[{ shape = \"ball\", count = 200 }]", "1e300"));
+  dem::State s = dem::initial_state(m);
+  dem::run_factories(m, s);
+  EXPECT_EQ(s.n_bodies(), 200u);
+  EXPECT_TRUE(dem::factories_finished(s));
+}
+
 TEST(Factories, OnceFactoryThatCannotPlaceItsBodiesSaysSo) {
   const auto m = compile(base() + factory("[{ shape = \"ball\", count = 200000 }]", "\"once\"", "max_attempts = 50\n"));
   dem::State s = dem::initial_state(m);

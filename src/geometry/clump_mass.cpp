@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace geometry {
 
@@ -24,9 +25,16 @@ UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres) {
     rmin = std::min(rmin, s.radius);
   }
   const Eigen::Vector3d size = hi - lo;
-  const double cell = std::max(rmin / 24.0, size.maxCoeff() / 400.0);
+  // cell: fine enough for the smallest sphere, coarse enough that the grid holds at most 64
+  // million cells (400³) and that marking every sphere's cells stays within ~1e9 visits (many
+  // small, spread-out spheres)
+  double sphere_boxes = 0;
+  for (const auto& s : spheres) sphere_boxes += std::pow(2 * s.radius, 3);
+  const double cell = std::max({rmin / 24.0, std::cbrt(size.prod() / 64e6), std::cbrt(sphere_boxes / 1e9)});
   const int nx = int(std::ceil(size.x() / cell)), ny = int(std::ceil(size.y() / cell)), nz = int(std::ceil(size.z() / cell));
-  // moments of the occupied cell centres: count, first and second moments
+  // moments of the occupied cell centres: count, first and second moments. Per z slab, each
+  // sphere crossing it marks its cells (cost: the spheres' own cells, not cells x spheres),
+  // then the slab's marked cells are summed in i, j order.
   double n = 0;
   Eigen::Vector3d m1 = Eigen::Vector3d::Zero();
   Eigen::Matrix3d m2 = Eigen::Matrix3d::Zero();
@@ -35,22 +43,34 @@ UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres) {
     double ln = 0;
     Eigen::Vector3d l1 = Eigen::Vector3d::Zero();
     Eigen::Matrix3d l2 = Eigen::Matrix3d::Zero();
+    std::vector<unsigned char> inside(std::size_t(nx) * std::size_t(ny));
 #pragma omp for schedule(static)
-    for (int k = 0; k < nz; ++k)
+    for (int k = 0; k < nz; ++k) {
+      std::fill(inside.begin(), inside.end(), 0);
+      const double z = lo.z() + cell * (k + 0.5);
+      for (const auto& s : spheres) {
+        const double dz = z - s.centre.z(), r2 = s.radius * s.radius;
+        if (dz * dz > r2) continue;
+        const double reach = std::sqrt(r2 - dz * dz);
+        const auto first = [&](double from, double o) { return std::max(0, int(std::floor((from - o) / cell - 0.5))); };
+        const int i0 = first(s.centre.x() - reach, lo.x()), j0 = first(s.centre.y() - reach, lo.y());
+        const int i1 = std::min(nx - 1, int(std::ceil((s.centre.x() + reach - lo.x()) / cell))),
+                  j1 = std::min(ny - 1, int(std::ceil((s.centre.y() + reach - lo.y()) / cell)));
+        for (int j = j0; j <= j1; ++j)
+          for (int i = i0; i <= i1; ++i) {
+            const Eigen::Vector3d c = lo + cell * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
+            if ((c - s.centre).squaredNorm() <= r2) inside[std::size_t(j) * std::size_t(nx) + std::size_t(i)] = 1;
+          }
+      }
       for (int j = 0; j < ny; ++j)
         for (int i = 0; i < nx; ++i) {
+          if (!inside[std::size_t(j) * std::size_t(nx) + std::size_t(i)]) continue;
           const Eigen::Vector3d c = lo + cell * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
-          bool inside = false;
-          for (const auto& s : spheres)
-            if ((c - s.centre).squaredNorm() <= s.radius * s.radius) {
-              inside = true;
-              break;
-            }
-          if (!inside) continue;
           ln += 1;
           l1 += c;
           l2 += c * c.transpose();
         }
+    }
 #pragma omp critical
     {
       n += ln;
@@ -79,6 +99,30 @@ UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres) {
   }
   p.extents = emax - emin;
   return p;
+}
+
+std::size_t connected_pieces(const std::vector<Sphere>& spheres, std::size_t* apart) {
+  std::vector<std::size_t> parent(spheres.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  const auto root = [&](std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    return i;
+  };
+  std::size_t pieces = spheres.size();
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < spheres.size(); ++j) {
+      const double reach = spheres[i].radius + spheres[j].radius;
+      if ((spheres[i].centre - spheres[j].centre).squaredNorm() >= reach * reach) continue;
+      const std::size_t a = root(i), b = root(j);
+      if (a != b) parent[b] = a, --pieces;
+    }
+  if (apart)
+    for (std::size_t i = 1; i < spheres.size(); ++i)
+      if (root(i) != root(0)) {
+        *apart = i;
+        break;
+      }
+  return pieces;
 }
 
 std::vector<Sphere> to_principal_frame(const std::vector<Sphere>& spheres, const UnionMassProperties& props) {

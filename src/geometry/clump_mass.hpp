@@ -21,9 +21,16 @@ struct UnionMassProperties {
 };
 
 // Voxel integration on a grid fine enough that the smallest sphere spans >= 24 cells in
-// radius (capped at 400 cells along the longest side); volume within ~0.2 % and the centre
-// of mass within a fraction of a cell. A single sphere is computed exactly.
+// radius (coarsened only where the grid would pass 64 million cells, or the spheres' own
+// cells ~1e9); volume within ~0.2 % and the centre of mass within a fraction of a cell. A
+// single sphere is computed exactly. Cost: the grid plus each sphere's cells, never cells x
+// spheres, so a long chain of small spheres takes a second, not minutes.
 UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres);
+
+// How many separate bodies the spheres form, two spheres joining when they overlap (centres
+// closer than the sum of their radii). A clump must be one; `apart`, when given, receives a
+// sphere that is not joined to sphere 0.
+std::size_t connected_pieces(const std::vector<Sphere>& spheres, std::size_t* apart = nullptr);
 
 // The clump re-expressed in its principal frame: centres moved so the centre of mass is at
 // the origin and rotated onto the principal axes (as EDEM and LIGGGHTS expect).

@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/text.hpp"
+#include "geometry/clump_mass.hpp"
+#include "scenario/scenario_files.hpp"
 #include "scenario/toml_reader.hpp"
 
 namespace scenario {
@@ -13,12 +16,7 @@ namespace scenario {
 ShapeFile load_shape_file(const std::filesystem::path& path) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw core::InputError(file, "no such shape file");
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw core::InputError(file + ":" + std::to_string(e.source().begin.line), std::string(e.description()));
-  }
+  const toml::table root = parse(core::read_text_file(file, file), file);
   TableReader r(root, file, "");
   ShapeFile s;
   s.name = r.text("name", path.stem().string());
@@ -26,6 +24,10 @@ ShapeFile load_shape_file(const std::filesystem::path& path) {
   s.spheres = r.spheres("spheres");
   r.node("description");  // free text, allowed
   r.reject_unknown();
+  std::size_t apart = 0;
+  if (const std::size_t pieces = geometry::connected_pieces(s.spheres, &apart); pieces > 1)
+    throw core::InputError(r.where("spheres"), "its spheres form " + std::to_string(pieces) + " separate bodies (sphere " +
+                                                   std::to_string(apart + 1) + " overlaps nothing joined to sphere 1); a clump's spheres must overlap into one");
   return s;
 }
 

@@ -222,3 +222,17 @@ TEST(Scenario, FactoryCountsBeyondMaxSpheresAreRefusedBeforeAnythingIsAllocated)
   EXPECT_NE(e.find("more than simulation.max_spheres = 500"), std::string::npos) << e;
   EXPECT_EQ(error_of(with_line(good(), "duration", "duration = 1.0\nmax_spheres = 2000") + thousand), "(no error)");
 }
+
+TEST(Scenario, AClumpWhoseSpheresDoNotOverlapIsRefused) {
+  // two 0.5 mm spheres 2 mm apart: two bodies, not a clump (its mass properties would be nonsense)
+  const std::string apart = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[0.0, 0.0, 0.0, 5e-4], [2e-3, 0.0, 0.0, 5e-4]]\n";
+  std::string e = error_of(good() + apart);
+  EXPECT_NE(e.find("shape[1].spheres: shape 'pair': its spheres form 2 separate bodies (sphere 2 overlaps nothing joined to sphere 1)"),
+            std::string::npos) << e;
+  // a chain joined only through its middle sphere is one body; touching without overlap is not
+  const std::string chain =
+      "[[shape]]\nname = \"chain\"\nmaterial = \"A\"\nspheres = [[0.0, 0.0, 0.0, 5e-4], [1.6e-3, 0.0, 0.0, 5e-4], [8e-4, 0.0, 0.0, 5e-4]]\n";
+  EXPECT_EQ(error_of(good() + chain), "(no error)");
+  const std::string touching = "[[shape]]\nname = \"kiss\"\nmaterial = \"A\"\nspheres = [[0.0, 0.0, 0.0, 5e-4], [1e-3, 0.0, 0.0, 5e-4]]\n";
+  EXPECT_NE(error_of(good() + touching).find("2 separate bodies"), std::string::npos);
+}

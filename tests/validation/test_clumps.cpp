@@ -154,3 +154,19 @@ TEST(ClumpFit, UnionHasTheTargetVolumeEquivalentDiameterInItsPrincipalFrame) {
   const std::vector<geometry::Sphere> one = {{Eigen::Vector3d::Zero(), 1e-3}};
   EXPECT_NEAR(geometry::union_surface_area(one), 4 * M_PI * 1e-6, 1e-9);
 }
+
+TEST(ClumpMass, ManySmallSpreadOutSpheresIntegrateFastAndStillExactly) {
+  // a chain of 1,000 spheres of 0.1 mm radius, 160 mm long: the grid of cells x spheres
+  // (64 million x 1,000) took minutes, and a grid of 400 along the longest side would have
+  // cells larger than the spheres. Exact volume: the spheres less the lens each neighbour
+  // pair at distance d shares, pi (4r + d)(2r - d)^2 / 12.
+  std::vector<geometry::Sphere> spheres;
+  const double r = 1e-4, d = 1.6e-4;
+  for (int i = 0; i < 1000; ++i) spheres.push_back({{i * d, 0.0, 0.0}, r});
+  const auto p = geometry::union_mass_properties(spheres);
+  const double lens = M_PI * (4 * r + d) * std::pow(2 * r - d, 2) / 12;
+  const double exact = 1000 * 4.0 / 3.0 * M_PI * r * r * r - 999 * lens;
+  EXPECT_NEAR(p.volume / exact, 1, 0.02);
+  EXPECT_NEAR(p.centre_of_mass.x(), 999 * d / 2, 0.01 * d);
+  EXPECT_EQ(geometry::connected_pieces(spheres), 1u);
+}

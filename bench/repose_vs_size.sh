@@ -21,7 +21,7 @@ for n in "${sizes[@]}"; do
   scenario="$out/TAED-$n.toml"
   # one species, N bodies; everything else as the paper's rolling heap
   sed -e "s|^mix = .*|mix = [{ shape = \"TAED-1\", count = $n }]|" \
-      -e "/^file = \"clumps\/bp-1.toml\"/d" \
+      -e '/^\[\[shape\]\]$/{N;/bp-1/d;}' \
       -e "s|^directory = .*|directory = \"$run\"|" \
       -e "s|^checkpoint_every = .*|checkpoint_every = 120|" \
       "$root/assets/scenarios/paper-rolling.toml" > "$scenario"

@@ -1,7 +1,9 @@
-// `segheap demo`: the main job end to end. By default: the scaled-down paper experiment
-// (assets/scenarios/demo.toml) simulated, its angle of repose, its front and mid views
-// rendered and analysed, its front and middle layers counted, a sample photo analysed, and
-// all of it compared. `--photo-only` analyses the sample photo alone (seconds).
+// `segheap demo`: the main job end to end. First the paper's study at a quarter of its size
+// from its shipped heaps (assets/studies/demo.toml: both models' settled heaps analysed,
+// compared and the findings printed, in seconds); then a sample photo analysed; then a small
+// fresh heap (assets/scenarios/demo.toml) simulated, its angle of repose, its front and mid
+// views rendered and analysed, its layers counted, and all of it compared.
+// `--photo-only` analyses the sample photo alone; `--study-only` the shipped study alone.
 // Each step runs this same executable's subcommand, so the demo prints exactly what a user
 // running them by hand would see.
 #include <fstream>
@@ -11,6 +13,7 @@
 
 #include "analysis/pipeline.hpp"
 #include "cli/commands.hpp"
+#include "core/assets.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
 #include "report/analysis_report.hpp"
@@ -55,13 +58,33 @@ std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
 
 Action add_demo(CLI::App& app) {
   auto out = std::make_shared<std::string>("out/demo");
-  auto photo_only = std::make_shared<bool>(false);
+  auto photo_only = std::make_shared<bool>(false), study_only = std::make_shared<bool>(false);
   auto* cmd = app.add_subcommand("demo", "Simulate, render, analyse and compare a small paper-style heap, and a sample photo");
   cmd->add_option("--out", *out, "output folder")->capture_default_str();
   cmd->add_flag("--photo-only", *photo_only, "only analyse the shipped sample photo (seconds instead of minutes)");
-  return [out, photo_only] {
+  cmd->add_flag("--study-only", *study_only, "only the study of the shipped heaps (seconds instead of minutes)");
+  return [out, photo_only, study_only] {
     const std::filesystem::path o = *out;
-    std::cout << "segheap demo: a photo-like synthetic heap (BP beige + TAED blue), taken at an angle,\n"
+    if (*photo_only && *study_only) throw core::InputError("--study-only", "cannot be given with --photo-only");
+    if (!*photo_only) {
+      std::cout << "segheap demo: the paper's study at a quarter of its size, from its shipped heaps. Two\n"
+                   "models of the same TAED + BP heap (6,875 bodies in a 47.75 x 16 x 50 mm box): CLUMPED\n"
+                   "(elongated and lumpy clumps of spheres) and ROLLING (single spheres whose rolling\n"
+                   "friction was calibrated to the clumped heap's angle of repose). Each heap's front wall\n"
+                   "is rendered and analysed like a photo, its front and middle layers counted, all in 5 mm\n"
+                   "bins. CoV: how much a species' concentration varies from bin to bin (0 = evenly mixed);\n"
+                   "(random): the CoV a perfectly random mixture shows on the same bins, from counting noise\n"
+                   "alone. A CoV above its random value is segregation.\n";
+      step("The study of the shipped heaps (how they were made: " + core::asset("heaps/README.md").string() + ")",
+           {"study", core::asset("studies/demo.toml").string(), "--out", (o / "study").string(), "--quiet"});
+      std::cout << "\nMaps of both models side by side: " << std::filesystem::absolute(o / "study/maps.png").string() << "\n";
+      if (*study_only) {
+        std::cout << "Results in " << std::filesystem::absolute(o / "study").string() << "/\n";
+        return 0;
+      }
+      std::cout << "\n";
+    }
+    std::cout << "A photo-like synthetic heap (BP beige + TAED blue), taken at an angle,\n"
                  "with uneven light, noise and JPEG. segheap rectifies it from the box's four corners,\n"
                  "classifies every pixel, bins it in 10 mm squares and compares with a random mixture.\n\n";
     const auto photo = analyse_sample_photo(*photo_only ? o : o / "photo");
@@ -79,6 +102,7 @@ Action add_demo(CLI::App& app) {
       args.insert(args.end(), tail.begin(), tail.end());
       return args;
     };
+    std::cout << "\nNow a small heap formed from scratch, so the engine is seen at work (a few minutes).\n";
     step("Simulate the scaled-down experiment: 1,500 clumps poured through a funnel into a 50 x 16 mm box (a few minutes)",
          {"simulate", scenario, "--out", run});
     step("Angle of repose of the settled heap", {"repose", snap});
@@ -97,7 +121,8 @@ Action add_demo(CLI::App& app) {
           "render mid", "--label", "front layer", "--label", "middle layer", "--experiment", "render front", "--out",
           (o / "compare").string()});
     std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n"
-              << "Results in " << std::filesystem::absolute(o).string() << "/ (run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
+              << "Results in " << std::filesystem::absolute(o).string()
+              << "/ (study/, run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
     return 0;
   };
 }

@@ -54,6 +54,17 @@ json beyond_scatter(const json& a, const json& b, const std::string& species) {
   return std::abs(sa.mean - sb.mean) > 2 * se;
 }
 
+json beyond_scatter_of_baseline(const json& agg, const std::string& species) {
+  std::vector<double> v;
+  for (const auto& s : agg["species"])
+    if (s["name"] == species)
+      for (const auto& x : s["replicas"]) v.push_back(x);
+  const double base = cov_of(agg, species, "baseline");
+  if (v.size() < 2 || !std::isfinite(base)) return nullptr;
+  const Stat st = stat(v);
+  return std::abs(st.mean - base) > 2 * st.sd / std::sqrt(double(v.size()));
+}
+
 double cov_of(const json& agg, const std::string& species, const char* part) {
   const auto& list = std::string(part) == "baseline" ? agg["baseline"]["species"] : agg["species"];
   for (const auto& s : list)

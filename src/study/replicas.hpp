@@ -30,4 +30,8 @@ double cov_of(const nlohmann::json& aggregate, const std::string& species, const
 // two replicas on either side (no scatter to judge by).
 nlohmann::json beyond_scatter(const nlohmann::json& a, const nlohmann::json& b, const std::string& species);
 
+// Whether one species' CoV over replicas differs from its random-mixture CoV by more than two
+// standard errors of its mean. Null with fewer than two replicas.
+nlohmann::json beyond_scatter_of_baseline(const nlohmann::json& aggregate, const std::string& species);
+
 }  // namespace study

@@ -377,6 +377,16 @@ StudyResult run_study(const StudyOptions& o) {
               "0 (calibrated to match)");
     }
   }
+  // segregation at all: how many times its random-mixture CoV each CoV at the front is (a
+  // CoV at or below random is counting noise, however the models compare)
+  for (const auto& m : spec.models)
+    for (const auto& [part, agg] : {std::pair<std::string, std::map<std::string, json>*>{"front-view", &front_of}, {front_layer + "-layer", &flayer_of}})
+      for (const auto& sp : species) {
+        const json& a = (*agg)[m.name];
+        const double r = cov_of(a, sp) / cov_of(a, sp, "baseline");
+        finding(m.name + " " + part + " CoV / random CoV, " + sp, r, "above 1 (segregated beyond counting noise)",
+                std::isfinite(r) ? json(r > 1) : json(nullptr), beyond_scatter_of_baseline(a, sp));
+      }
   for (const auto& m : spec.models)
     for (const auto& sp : species) {
       const double f = cov_of(flayer_of[m.name], sp), mid = cov_of(mlayer_of[m.name], sp);

@@ -35,4 +35,19 @@ PY
 # the demo runs and says where its results are
 "$segheap" demo --photo-only --out "$work/demo" | grep -q "Results in"
 [[ -s $work/demo/result.json ]]
+# the demo's first part: the shipped study heaps analysed (nothing simulated), the CoV table
+# and the findings printed, every heap with its flanks and both species in every part
+"$segheap" demo --study-only --out "$work/demo-study" >"$work/demo-study.log" 2>&1 || { cat "$work/demo-study.log"; exit 1; }
+grep -q "ROLLING / CLUMPED front-layer CoV, TAED" "$work/demo-study.log" && grep -q "front layer" "$work/demo-study.log" ||
+  { echo "FAIL demo --study-only: no findings"; cat "$work/demo-study.log"; exit 1; }
+python3 - "$work/demo-study/study/study.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [m["name"] for m in d["models"]] == ["CLUMPED", "ROLLING"], d["models"]
+for m in d["models"]:
+    assert m["replicas"] == 2 and m["angle_of_repose"]["mean"] > 10, m
+    for part in ("front_view", "front_layer", "middle_layer"):
+        assert len(m[part]["species"]) == 2 and all(s["cov"] > 0 and s["cov_sd"] is not None for s in m[part]["species"]), part
+assert any(f["beyond_scatter"] is not None for f in d["findings"])
+PY
 echo "examples ok"

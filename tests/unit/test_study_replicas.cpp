@@ -49,3 +49,11 @@ TEST(StudyReplicas, DifferenceBeyondScatterNeedsTwoStandardErrors) {
   EXPECT_TRUE(study::beyond_scatter(aggregate_of({0.10}), aggregate_of({0.20, 0.21}), "TAED").is_null());
   EXPECT_TRUE(study::beyond_scatter(aggregate_of({0.10, 0.11}), aggregate_of({0.20, 0.21}), "oats").is_null());
 }
+
+TEST(StudyReplicas, CovAgainstItsRandomBaselineBeyondScatter) {
+  // TAED CoVs 0.20 and 0.21 against a random 0.14: 12 standard errors above
+  EXPECT_EQ(study::beyond_scatter_of_baseline(aggregate_of({0.20, 0.21}), "TAED"), json(true));
+  // 0.10 and 0.20 (mean 0.15, se 0.05) against 0.14: within
+  EXPECT_EQ(study::beyond_scatter_of_baseline(aggregate_of({0.10, 0.20}), "TAED"), json(false));
+  EXPECT_TRUE(study::beyond_scatter_of_baseline(aggregate_of({0.20}), "TAED").is_null());
+}

@@ -77,7 +77,13 @@ Action add_demo(CLI::App& app) {
                    "alone. A CoV above its random value is segregation.\n";
       step("The study of the shipped heaps (how they were made: " + core::asset("heaps/README.md").string() + ")",
            {"study", core::asset("studies/demo.toml").string(), "--out", (o / "study").string(), "--quiet"});
-      std::cout << "\nMaps of both models side by side: " << std::filesystem::absolute(o / "study/maps.png").string() << "\n";
+      std::cout << "\nReading it: a ratio between two models means something only where their CoVs stand above\n"
+                   "their random values and apart by more than the seeds' scatter. These heaps are 15 particle\n"
+                   "diameters high and give 14-15 bins: at this size the clumped heap's front sits at its random\n"
+                   "value and the sphere heap's below it, so the paper's front-wall segregation does not show yet\n"
+                   "(bench/RESULTS.md: what was measured, and the paper's figures beside it).\n"
+                   "Maps of both models side by side: "
+                << std::filesystem::absolute(o / "study/maps.png").string() << "\n";
       if (*study_only) {
         std::cout << "Results in " << std::filesystem::absolute(o / "study").string() << "/\n";
         return 0;

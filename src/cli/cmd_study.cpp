@@ -7,6 +7,7 @@
 #include "cli/commands.hpp"
 #include "cli/heap_commands.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "study/study.hpp"
 
 namespace cli {
@@ -59,10 +60,19 @@ Action add_study(CLI::App& app) {
     const auto lock = lock_when_writing(o.runs, study::study_output_folder(o));
     study::StudyResult r;
     if (interrupted([&] { r = study::run_study(o); })) return 1;
-    std::printf("segheap study  %s (scale %g, %d replica%s)\n", a->file.c_str(), r.study["scale"].get<double>(),
-                r.study["replicas"].get<int>(), r.study["replicas"].get<int>() > 1 ? "s" : "");
+    // scale and replicas belong to the heaps the study runs; heaps given by snapshots are as they are
+    std::string heaps;
+    bool runs = false;
+    for (const auto& m : r.study["models"]) {
+      heaps += (heaps.empty() ? "" : ", ") + core::one_line(m["name"]) + " " + std::to_string(m["replicas"].get<int>()) +
+               (m.contains("snapshots") ? " from snapshots" : "");
+      runs = runs || m.contains("runs");
+    }
+    std::printf("segheap study  %s (%sheaps: %s)\n", a->file.c_str(),
+                runs ? ("scale " + std::to_string(r.study["scale"].get<double>()).substr(0, 4) + ", ").c_str() : "", heaps.c_str());
     std::printf("%s", r.findings_table.c_str());
-    std::printf("  results      %s/ (study.json, maps.png, comparison/, runs/)\n", r.out.string().c_str());
+    std::printf("  results      %s/ (study.json, maps.png, comparison/, a folder per heap%s)\n", r.out.string().c_str(),
+                runs ? ", runs/" : "");
     return 0;
   };
 }

@@ -35,19 +35,28 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
   const std::size_t cells = std::size_t(nx) * ny * nz;
   auto clampi = [](int v, int hi) { return std::clamp(v, 0, hi - 1); };
   if (nl.tri_grid_cell != cell || nl.tri_cell_start.size() != cells + 1) {
-    // bin every triangle into the cells its bounding box overlaps
+    // bin every triangle into the cells whose centre lies within half a cell diagonal plus a
+    // cell of it: a sphere reaches at most r + skin <= 2 rmax + skin = cell, so every triangle
+    // a sphere in a cell can touch is in that cell's own list (no neighbouring cells to
+    // search, no duplicates), and the long slanted facets of a funnel are listed only where
+    // they pass, not across their whole bounding box
     nl.tri_grid_cell = cell;
     nl.tri_cell_start.assign(cells + 1, 0);
-    std::vector<std::pair<std::int32_t, std::int32_t>> items;  // (cell, triangle)
+    const double margin = cell * (std::sqrt(3.0) / 2 + 1);
+    std::vector<std::pair<std::int32_t, std::int32_t>> items;  // (cell, triangle), triangles ascending
     for (std::size_t t = 0; t < model.mesh_triangles.size(); ++t) {
       const auto& tr = model.mesh_triangles[t];
-      const Vec3 lo = tr.a.cwiseMin(tr.b).cwiseMin(tr.c), hi = tr.a.cwiseMax(tr.b).cwiseMax(tr.c);
+      const Vec3 lo = tr.a.cwiseMin(tr.b).cwiseMin(tr.c).array() - margin, hi = tr.a.cwiseMax(tr.b).cwiseMax(tr.c).array() + margin;
       const int i0 = clampi(int((lo.x() - origin.x()) / cell), nx), i1 = clampi(int((hi.x() - origin.x()) / cell), nx);
       const int j0 = clampi(int((lo.y() - origin.y()) / cell), ny), j1 = clampi(int((hi.y() - origin.y()) / cell), ny);
       const int k0 = clampi(int((lo.z() - origin.z()) / cell), nz), k1 = clampi(int((hi.z() - origin.z()) / cell), nz);
       for (int k = k0; k <= k1; ++k)
         for (int j = j0; j <= j1; ++j)
-          for (int i = i0; i <= i1; ++i) items.push_back({(k * ny + j) * nx + i, std::int32_t(t)});
+          for (int i = i0; i <= i1; ++i) {
+            const Vec3 centre = origin + cell * Vec3(i + 0.5, j + 0.5, k + 0.5);
+            if ((geometry::closest_on_triangle(centre, tr.a, tr.b, tr.c).point - centre).squaredNorm() <= margin * margin)
+              items.push_back({(k * ny + j) * nx + i, std::int32_t(t)});
+          }
     }
     for (const auto& it : items) ++nl.tri_cell_start[it.first + 1];
     for (std::size_t c = 0; c < cells; ++c) nl.tri_cell_start[c + 1] += nl.tri_cell_start[c];
@@ -55,27 +64,18 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
     std::vector<std::int32_t> fill(nl.tri_cell_start.begin(), nl.tri_cell_start.end() - 1);
     for (const auto& it : items) nl.tri_cell_item[fill[it.first]++] = it.second;
   }
-  thread_local std::vector<std::int32_t> found;  // keeps its capacity between rebuilds
+  // a sphere's candidates: the triangles of its own cell within its reach, in triangle order
   for (std::int32_t i = 0; i < n; ++i) {
     if (s.alive[s.sphere_body[i]]) {
       const Vec3& p = s.sphere_position[i];
       const double reach = s.sphere_radius[i] + model.skin;
-      const int ci = clampi(int((p.x() - origin.x()) / cell), nx), cj = clampi(int((p.y() - origin.y()) / cell), ny),
-                ck = clampi(int((p.z() - origin.z()) / cell), nz);
-      found.clear();
-      for (int k = std::max(0, ck - 1); k <= std::min(nz - 1, ck + 1); ++k)
-        for (int j = std::max(0, cj - 1); j <= std::min(ny - 1, cj + 1); ++j)
-          for (int ii = std::max(0, ci - 1); ii <= std::min(nx - 1, ci + 1); ++ii) {
-            const int c = (k * ny + j) * nx + ii;
-            for (std::int32_t q = nl.tri_cell_start[c]; q < nl.tri_cell_start[c + 1]; ++q) {
-              const auto& tr = model.mesh_triangles[nl.tri_cell_item[q]];
-              if ((geometry::closest_on_triangle(p, tr.a, tr.b, tr.c).point - p).squaredNorm() <= reach * reach)
-                found.push_back(nl.tri_cell_item[q]);
-            }
-          }
-      std::sort(found.begin(), found.end());
-      found.erase(std::unique(found.begin(), found.end()), found.end());
-      nl.mesh_candidate.insert(nl.mesh_candidate.end(), found.begin(), found.end());
+      const int c = (clampi(int((p.z() - origin.z()) / cell), nz) * ny + clampi(int((p.y() - origin.y()) / cell), ny)) * nx +
+                    clampi(int((p.x() - origin.x()) / cell), nx);
+      for (std::int32_t q = nl.tri_cell_start[c]; q < nl.tri_cell_start[c + 1]; ++q) {
+        const auto& tr = model.mesh_triangles[nl.tri_cell_item[q]];
+        if ((geometry::closest_on_triangle(p, tr.a, tr.b, tr.c).point - p).squaredNorm() <= reach * reach)
+          nl.mesh_candidate.push_back(nl.tri_cell_item[q]);
+      }
     }
     nl.mesh_start[i + 1] = static_cast<std::int32_t>(nl.mesh_candidate.size());
   }

@@ -89,6 +89,14 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
                        std::int64_t& worst_sphere, int& contacts) {
   auto& nl = s.neighbours;
   if (nl.mesh_start.size() != s.n_spheres() + 1) return;
+  if (nl.mesh_start[i] == nl.mesh_start[i + 1]) {
+    // no triangle within reach (most spheres, every step): free its slots, touching their
+    // memory only when one is held
+    std::int32_t* keys = nl.mesh_slot_key.data() + std::size_t(i) * kMeshSlots;
+    for (int k = 0; k < kMeshSlots; ++k)
+      if (keys[k] >= 0) keys[k] = -1;
+    return;
+  }
   const Vec3& x = s.sphere_position[i];
   const double r = s.sphere_radius[i];
   Candidate cand[kMaxCandidates];

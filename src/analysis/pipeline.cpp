@@ -10,6 +10,7 @@
 #include "analysis/lighting.hpp"
 #include "core/assets.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace analysis {
 namespace {
@@ -112,7 +113,7 @@ BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage
   b.grid.bin_px = bin_mm / r.calibration.mm_per_px;
   b.grid.origin_px = r.calibration.origin_px;
   if (b.grid.bin_px < 2)
-    throw core::InputError("--bin-mm", "a " + std::to_string(bin_mm) + " mm bin is under 2 pixels at this scale");
+    throw core::InputError("--bin-mm", "a " + core::number_text(bin_mm) + " mm bin is under 2 pixels at this scale");
   std::vector<std::string> names;
   for (const auto& s : r.profile.species) names.push_back(s.name);
   b.counts = count_bins(r.labels, r.heap, b.grid, names.size());
@@ -177,7 +178,19 @@ AnalysisResult analyse(AnalyseOptions o) {
   for (const auto& s : r.profile.species)
     if (s.diameter_mm > 0) d_mm += s.diameter_mm, ++known;
   const double particle_mm = known ? d_mm / known : 1.0;  // closing radius only; 1 mm if unknown
-  r.heap = heap_mask(r.labels, r.roi, particle_mm / r.calibration.mm_per_px);
+  // an image, a scale or a particle size that leaves nothing to bin is said so, by name
+  const std::string scale_from = o.calibration.corners ? "--box-mm" : o.calibration.mm_per_px ? "--mm-per-px" : o.image.string();
+  const int side = std::min(r.labels.cols, r.labels.rows);
+  const std::string size = std::to_string(r.labels.cols) + " x " + std::to_string(r.labels.rows) + " px";
+  if (side < 8) throw core::InputError(o.image.string(), "the analysed image is " + size + ": too small (at least 8 px a side)");
+  const double particle_px = particle_mm / r.calibration.mm_per_px;
+  if (!(particle_px <= side / 2.0))
+    throw core::InputError(o.diameter_mm ? "--diameter-mm" : scale_from,
+                           "a particle " + core::number_text(particle_mm) + " mm across is " + core::number_text(particle_px) +
+                               " px at this scale, more than half the analysed image (" + size + ")");
+  for (double b : o.bin_sweep_mm)
+    if (!(b > 0)) throw core::InputError("--bin-sweep", "every bin size must be > 0");
+  r.heap = heap_mask(r.labels, r.roi, particle_px);
   r.heap_px = cv::countNonZero(r.heap);
   if (r.heap_px == 0)
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
@@ -185,7 +198,15 @@ AnalysisResult analyse(AnalyseOptions o) {
   r.main = bin_at(r, o.bin_mm, o.min_coverage, o.baseline);
   if (!r.main.baseline)
     r.baseline_note = "no random-mixture baseline: the profile gives no particle diameter (set diameter_mm or --diameter-mm)";
-  for (double b : o.bin_sweep_mm) r.sweep.push_back(bin_at(r, b, o.min_coverage, o.baseline));
+  for (double b : o.bin_sweep_mm) {
+    try {
+      r.sweep.push_back(bin_at(r, b, o.min_coverage, o.baseline));
+    } catch (const core::InputError& e) {
+      // the sweep's own sizes are at fault, not --bin-mm
+      if (e.where() != "--bin-mm") throw;
+      throw core::InputError("--bin-sweep", std::string(e.what()).substr(e.where().size() + 2));
+    }
+  }
   surface_and_repose(r);
   return r;
 }

@@ -24,5 +24,7 @@ std::string read_text_file(const std::string& path, const std::string& where, st
 // Text from an input written into a line-oriented file (a deck comment, an STL solid name):
 // control characters (a newline would start a new line, hence a new command) become spaces.
 std::string one_line(std::string text);
+// A number for a message, as printf's %g writes it (1e+06, 0.1, 23.5).
+std::string number_text(double v);
 
 }  // namespace core

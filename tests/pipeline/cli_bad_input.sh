@@ -27,6 +27,13 @@ idat = b"".join(z.compress(row) for _ in range(h)) + z.flush()
 with open(work + "/bomb.png", "wb") as f:
     f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + chunk(b"IDAT", idat) + chunk(b"IEND", b""))
 EOF
+python3 - "$work/one.png" <<'EOF'
+import struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0))
+                              + chunk(b"IDAT", zlib.compress(b"\0\x80\x80\x80")) + chunk(b"IEND", b""))
+EOF
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
 python3 - "$work/small.jpg" "$work/bomb.jpg" <<'EOF'
 import sys
@@ -47,6 +54,13 @@ expect() {  # expect NAME PATTERN ARGS...: `segheap analyse ARGS` must refuse
 
 expect missing     "no such file"          "$work/nope.jpg" --mm-per-px 0.1
 expect empty       "is empty"              "$work/empty.jpg" --mm-per-px 0.1
+# scales and sizes that leave nothing to bin: named, exit 2 (were OpenCV assertions, exit 1)
+expect one-pixel   "one.png: the analysed image is 1 x 1 px: too small" "$work/one.png" --mm-per-px 0.1
+expect huge-diam   "--diameter-mm: a particle 1e+06 mm across"           "$work/good.png" --mm-per-px 0.33 --diameter-mm 1e6
+expect tiny-box    "--box-mm: a particle"                                 "$work/good.png" --corners "0,10;10,10;10,0;0,0" --box-mm 0.001,0.001
+expect tiny-scale  "--mm-per-px: a particle"                              "$work/good.png" --mm-per-px 1e-9
+expect sweep-zero  "--bin-sweep: every bin size must be > 0"              "$work/good.png" --mm-per-px 0.33 --bin-sweep 2,0
+expect sweep-small "--bin-sweep: a 0.1 mm bin is under 2 pixels"          "$work/good.png" --mm-per-px 0.33 --bin-sweep 5,0.1
 expect png-bomb    "bomb.png: declares 30000 x 30000 px, more than" "$work/bomb.png" --mm-per-px 0.1
 expect jpeg-bomb   "bomb.jpg: declares 60000 x 60000 px, more than" "$work/bomb.jpg" --mm-per-px 0.1
 expect device      "/dev/zero: is not a regular file"  /dev/zero --mm-per-px 0.1

@@ -1,5 +1,9 @@
 #include "core/atomic_file.hpp"
 
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <system_error>
@@ -42,7 +46,31 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
   }
 }
 
-StagedOutput::StagedOutput(fs::path out_dir) : out_dir_(std::move(out_dir)) {
+namespace {
+// .staging-PID-N folders whose process is gone (killed before its destructor ran)
+void remove_abandoned_staging(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(".staging-", 0) != 0 || !it->is_directory(ec)) continue;
+    const long pid = std::strtol(name.c_str() + 9, nullptr, 10);
+    if (pid > 0 && pid != ::getpid() && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) {
+      std::error_code rm;
+      fs::remove_all(it->path(), rm);
+    }
+  }
+}
+
+std::vector<std::string> read_manifest(const fs::path& file) {
+  std::vector<std::string> names;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty() && line.find('/') == std::string::npos && line != "." && line != "..") names.push_back(line);
+  return names;
+}
+}  // namespace
+
+StagedOutput::StagedOutput(fs::path out_dir, std::string set) : out_dir_(std::move(out_dir)), set_(std::move(set)) {
   std::error_code ec;
   if (!fs::exists(out_dir_)) {
     fs::create_directories(out_dir_, ec);
@@ -51,6 +79,7 @@ StagedOutput::StagedOutput(fs::path out_dir) : out_dir_(std::move(out_dir)) {
   } else if (!fs::is_directory(out_dir_)) {
     throw InputError(out_dir_.string(), "output path exists and is not a folder");
   }
+  remove_abandoned_staging(out_dir_);
   staging_ = out_dir_ / (".staging-" + unique_suffix());
   fs::create_directory(staging_, ec);
   if (ec) throw InputError(out_dir_.string(), "cannot write in output folder: " + ec.message());
@@ -89,6 +118,17 @@ std::vector<fs::path> StagedOutput::commit() {
     fs::rename(staging_ / name, out_dir_ / name, ec);
     if (ec) throw RunError((out_dir_ / name).string() + ": cannot move into place: " + ec.message());
     done.push_back(out_dir_ / name);
+  }
+  if (!set_.empty()) {
+    const fs::path manifest = out_dir_ / (".segheap-" + set_ + ".outputs");
+    std::string placed;
+    for (const auto& p : done) placed += p.filename().string() + "\n";
+    for (const auto& old : read_manifest(manifest)) {
+      std::error_code ec;
+      if (std::find(names_.begin(), names_.end(), old) == names_.end() && fs::is_regular_file(out_dir_ / old, ec))
+        fs::remove(out_dir_ / old, ec);
+    }
+    write_file_atomic(manifest, placed);
   }
   committed_ = true;
   return done;

@@ -13,10 +13,14 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& con
 // Collects an output set in a hidden staging folder inside `out_dir`; commit() moves every
 // file into place (each move a rename), so readers see either the old set or the new one
 // file by file, never a truncated file. An uncommitted staging folder is removed on
-// destruction, so an error mid-way leaves nothing behind.
+// destruction, so an error mid-way leaves nothing behind; staging folders left by a process
+// that was killed are removed by the next one in that folder.
+// With a `set` name (e.g. "analyse"), commit() also records the files it placed in
+// OUT/.segheap-SET.outputs and removes those the previous commit of that set placed and this
+// one did not (a re-run with other species leaves no stale map of the old ones).
 class StagedOutput {
  public:
-  explicit StagedOutput(std::filesystem::path out_dir);
+  explicit StagedOutput(std::filesystem::path out_dir, std::string set = "");
   ~StagedOutput();
   StagedOutput(const StagedOutput&) = delete;
   StagedOutput& operator=(const StagedOutput&) = delete;
@@ -31,6 +35,7 @@ class StagedOutput {
   std::filesystem::path out_dir_;
   std::filesystem::path staging_;
   std::vector<std::string> names_;
+  std::string set_;
   bool created_out_dir_ = false;
   bool committed_ = false;
 };

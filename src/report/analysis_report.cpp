@@ -166,7 +166,7 @@ std::string summary_text(const analysis::AnalysisResult& r) {
 }
 
 std::vector<std::filesystem::path> write_analysis(const analysis::AnalysisResult& r, const std::filesystem::path& out_dir) {
-  core::StagedOutput out(out_dir);
+  core::StagedOutput out(out_dir, "analyse");
   out.write("result.json", result_json(r));
   out.write("bins.csv", bins_csv(r));
   if (!r.sweep.empty()) out.write("sweep.csv", sweep_csv(r));

@@ -182,7 +182,7 @@ std::string comparison_json(const Comparison& c) {
 }
 
 std::vector<std::filesystem::path> write_comparison(const Comparison& c, const std::filesystem::path& out_dir) {
-  core::StagedOutput out(out_dir);
+  core::StagedOutput out(out_dir, "compare");
   out.write("comparison.csv", comparison_csv(c));
   out.write("comparison.json", comparison_json(c));
   out.write("comparison.txt", comparison_text(c));

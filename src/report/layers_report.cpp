@@ -84,7 +84,7 @@ std::string layers_summary_text(const std::vector<analysis::LayerResult>& layers
 std::vector<std::filesystem::path> write_layers(const std::vector<analysis::LayerResult>& layers,
                                                 const std::filesystem::path& out_dir, const std::string& source,
                                                 double box_width_mm) {
-  core::StagedOutput out(out_dir);
+  core::StagedOutput out(out_dir, "layers");
   json all;
   all["tool"] = "segheap layers";
   all["version"] = SEGHEAP_VERSION;

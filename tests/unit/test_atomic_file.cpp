@@ -65,3 +65,41 @@ TEST(AtomicFile, AFolderInPlaceOfAFileIsNamedAsTheReason) {
   for (auto& e : std::filesystem::directory_iterator(dir)) (void)e, ++files;
   EXPECT_EQ(files, 1);  // the temporary is gone
 }
+
+TEST(AtomicFile, ASetRemovesWhatItsPreviousCommitPlacedAndThisOneDidNot) {
+  const auto out = testing_support::scratch("staged-set") / "out";
+  {
+    core::StagedOutput staged(out, "analyse");
+    staged.write("result.json", "1");
+    staged.write("map_oats.png", "o");
+    staged.commit();
+  }
+  std::ofstream(out / "notes.txt") << "the user's own file";
+  {
+    core::StagedOutput other(out, "layers");  // another set in the same folder keeps its files
+    other.write("result_front.json", "f");
+    other.commit();
+  }
+  {
+    core::StagedOutput staged(out, "analyse");  // re-run with other species: no map_oats.png
+    staged.write("result.json", "2");
+    staged.write("map_raisins.png", "r");
+    staged.commit();
+  }
+  EXPECT_FALSE(std::filesystem::exists(out / "map_oats.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "map_raisins.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "notes.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "result_front.json"));
+}
+
+TEST(AtomicFile, StagingLeftByAKilledProcessIsRemovedByTheNextOne) {
+  const auto out = testing_support::scratch("staged-killed") / "out";
+  // a pid no process has (above the kernel's pid_max of 2^22)
+  std::filesystem::create_directories(out / ".staging-99999999-1234" / "half");
+  std::filesystem::create_directories(out / ".staging-not-a-pid");
+  core::StagedOutput staged(out);
+  staged.write("a.txt", "a");
+  staged.commit();
+  EXPECT_FALSE(std::filesystem::exists(out / ".staging-99999999-1234"));
+  EXPECT_TRUE(std::filesystem::exists(out / ".staging-not-a-pid"));  // not ours to judge
+}

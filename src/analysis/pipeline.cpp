@@ -149,6 +149,12 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (o.species_masks.empty()) {
     if (o.flat_field == FlatField::Reference) {
       cv::Mat3b flat = load_colour_image(o.flat_field_image);
+      // a flat field is a photo of the empty backing taken like the image: stretching another
+      // size onto it would shade the wrong pixels
+      if (flat.size() != input.size())
+        throw core::InputError(o.flat_field_image.string(), "is " + std::to_string(flat.cols) + " x " + std::to_string(flat.rows) +
+                                                               " px, the image " + std::to_string(input.cols) + " x " +
+                                                               std::to_string(input.rows) + ": a flat field must be the same size");
       if (c.calibration.homography) {
         cv::Mat3b warped;
         cv::warpPerspective(flat, warped, cv::Mat(*c.calibration.homography), c.image.size());

@@ -61,6 +61,7 @@ expect tiny-box    "--box-mm: a particle"                                 "$work
 expect tiny-scale  "--mm-per-px: a particle"                              "$work/good.png" --mm-per-px 1e-9
 expect sweep-zero  "--bin-sweep: every bin size must be > 0"              "$work/good.png" --mm-per-px 0.33 --bin-sweep 2,0
 expect sweep-small "--bin-sweep: a 0.1 mm bin is under 2 pixels"          "$work/good.png" --mm-per-px 0.33 --bin-sweep 5,0.1
+expect flat-size   "small.jpg: is .* a flat field must be the same size"  "$work/good.png" --mm-per-px 0.33 --flat-field "$work/small.jpg"
 expect png-bomb    "bomb.png: declares 30000 x 30000 px, more than" "$work/bomb.png" --mm-per-px 0.1
 expect jpeg-bomb   "bomb.jpg: declares 60000 x 60000 px, more than" "$work/bomb.jpg" --mm-per-px 0.1
 expect device      "/dev/zero: is not a regular file"  /dev/zero --mm-per-px 0.1

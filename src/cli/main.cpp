@@ -1,5 +1,6 @@
 // segheap's command line: parse, call the libraries, map errors to exit codes (DESIGN.md):
 // 0 success, 2 bad input, 3 the run failed, 1 anything else.
+#include <csignal>
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <map>
@@ -8,6 +9,9 @@
 #include "core/error.hpp"
 
 int main(int argc, char** argv) {
+  // past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
+  // disk, instead of the process being killed half-way through its outputs
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"segheap " SEGHEAP_VERSION
                " — shape-driven segregation in binary powder heaps.\n"
                "Analyse heap photos (CoV of each species' concentration over square bins, with a\n"

@@ -34,7 +34,7 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
     if (!out) {
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw RunError(path.string() + ": write failed (disk full?)");
+      throw RunError(path.string() + ": write failed (disk full, or over the file-size limit?)");
     }
   }
   std::error_code ec;
@@ -101,7 +101,7 @@ fs::path StagedOutput::path(const std::string& name) {
 void StagedOutput::write(const std::string& name, const std::string& content) {
   std::ofstream out(path(name), std::ios::binary);
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  if (!out) throw RunError((out_dir_ / name).string() + ": write failed (disk full?)");
+  if (!out) throw RunError((out_dir_ / name).string() + ": write failed (disk full, or over the file-size limit?)");
 }
 
 std::vector<fs::path> StagedOutput::commit() {

@@ -79,4 +79,11 @@ expect no-bins     "--min-coverage"        "$work/good.png" --corners "$corners"
 expect no-cal      "no calibration"        "$work/good.png"
 expect bad-number  "--box-mm"              "$work/good.png" --corners "0,10;10,10;10,0;0,0" --box-mm 10,abc
 expect bad-option  "--bin-mm"              "$work/good.png" --mm-per-px 0.33 --bin-mm x
+# a file-size limit (as a full disk) mid-way through the outputs: exit 3, one line, nothing left
+(ulimit -f 20; "$segheap" analyse "$work/good.png" --mm-per-px 0.33 --out "$work/out-fsize" >/dev/null 2>"$work/fsize.err"; echo $? >"$work/fsize.rc")
+if [[ $(cat "$work/fsize.rc") -eq 3 && $(wc -l <"$work/fsize.err") -eq 1 && ! -e $work/out-fsize ]] && grep -q "write failed (disk full, or over the file-size limit?)" "$work/fsize.err"; then
+  echo "ok   file-size limit: $(cat "$work/fsize.err")"
+else
+  echo "FAIL file-size limit: exit $(cat "$work/fsize.rc")"; cat "$work/fsize.err"; ls -a "$work/out-fsize" 2>/dev/null; fail=1
+fi
 exit $fail

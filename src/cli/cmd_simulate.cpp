@@ -102,6 +102,14 @@ Action add_simulate(CLI::App& app) {
       if (a->checkpoint_every < 0) throw core::InputError("--checkpoint-every", "must be >= 0");
       model.checkpoint_every = a->checkpoint_every;
     }
+    // an output name taken by something of the other kind would stop the run at its end,
+    // with part of its outputs written: refused before anything runs
+    for (const char* file : {"final.csv", "final.snap", "summary.json", "checkpoint.bin"})
+      if (std::filesystem::is_directory(out / file))
+        throw core::InputError((out / file).string(), "is a folder: simulate writes a file of that name");
+    for (const char* dir : {"snapshots", "vtk"})
+      if (std::filesystem::exists(out / dir) && !std::filesystem::is_directory(out / dir))
+        throw core::InputError((out / dir).string(), "is not a folder: simulate writes a folder of that name");
     const core::FolderLock lock(out);  // one run at a time in a folder
     for (const auto& w : model.warnings) std::cerr << "segheap: warning: " << w << "\n";
     std::error_code ec;

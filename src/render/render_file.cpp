@@ -55,6 +55,12 @@ void save_render(RenderedFile& r, const RenderRequest& req, const std::filesyste
   const std::string bytes = encode_image(r.pixels, out, req.jpeg_quality);
   r.encode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
+  // every name first: a folder in place of one of them would leave the others written
+  std::vector<std::filesystem::path> names{out};
+  if (req.draw.style == Style::Analysis) names.push_back(std::filesystem::path(out).replace_extension(".json"));
+  for (const auto& e : extra) names.push_back(out.parent_path() / e.first);
+  for (const auto& n : names)
+    if (std::filesystem::is_directory(n)) throw core::InputError(n.string(), "is a folder: render writes a file of that name");
   if (req.draw.style == Style::Analysis) {
     r.sidecar = std::filesystem::path(out).replace_extension(".json");
     core::write_file_atomic(r.sidecar, sidecar_json(r.frame, "analysis", req.source));

@@ -67,4 +67,16 @@ rc=$?
 wait $first || fail "the first of two runs into one folder exited $?"
 [[ $rc -eq 2 ]] && grep -q "another segheap command is writing in this folder" "$work/err" || fail "second run into a busy folder: exit $rc, $(cat "$work/err")"
 [[ -s $work/busy/final.csv ]] || fail "the first run's results are missing"
+
+# an output name taken by a folder: refused before the run (exit 2, one line), nothing written
+mkdir -p "$work/taken/final.csv"
+"$segheap" simulate "$root/assets/scenarios/validation/drop.toml" --duration 0.02 --out "$work/taken" --quiet 2>"$work/taken.err"
+rc=$?
+[[ $rc -eq 2 && $(wc -l <"$work/taken.err") -eq 1 ]] && grep -q "final.csv: is a folder" "$work/taken.err" || fail "folder as final.csv: exit $rc, $(cat "$work/taken.err")"
+[[ $(ls -A "$work/taken") == final.csv ]] || fail "folder as final.csv: left $(ls -A "$work/taken")"
+mkdir -p "$work/taken-render/front.json"
+"$segheap" render "$work/run/final.snap" --out "$work/taken-render/front.png" --quiet 2>"$work/render.err"
+rc=$?
+[[ $rc -eq 2 ]] && grep -q "front.json: is a folder" "$work/render.err" && [[ ! -e $work/taken-render/front.png ]] ||
+  fail "folder as the render's sidecar: exit $rc, $(cat "$work/render.err")"
 echo "simulate ok"

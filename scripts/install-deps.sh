@@ -5,6 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make pkg-config
   libopencv-dev          # segmentation, morphology, image I/O (core/imgproc/imgcodecs used)
+  libjpeg-dev            # JPEG decoding with damaged files refused (OpenCV's reader only warns)
   libgsl-dev             # random-mixture baseline draws
   libeigen3-dev          # DEM vectors, quaternions, clump inertia
   libtomlplusplus-dev    # colour profiles, scenario files

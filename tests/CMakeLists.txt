@@ -19,6 +19,7 @@ segheap_test(unit_analysis unit
   unit/test_layer_bins.cpp
   unit/test_repose.cpp
   unit/test_lighting.cpp
+  unit/test_jpeg_decode.cpp
   unit/test_atomic_file.cpp
   unit/test_process.cpp
   unit/test_gnuplot.cpp)

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "analysis/jpeg_decode.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -88,6 +89,10 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
 
 cv::Mat decode(const std::filesystem::path& file, int flags) {
   const auto bytes = read_checked(file);
+  if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+    cv::Mat jpeg = decode_jpeg(bytes, flags == cv::IMREAD_GRAYSCALE, file.string());
+    if (!jpeg.empty()) return jpeg;
+  }
   cv::Mat img;
   try {
     img = cv::imdecode(bytes, flags);

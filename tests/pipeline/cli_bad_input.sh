@@ -35,6 +35,12 @@ open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(
                               + chunk(b"IDAT", zlib.compress(b"\0\x80\x80\x80")) + chunk(b"IEND", b""))
 EOF
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
+# a JPEG cut short with its end marker put back: libjpeg warns, OpenCV would fill in grey
+python3 - "$work/small.jpg" "$work/cut.jpg" <<'EOF'
+import sys
+b = open(sys.argv[1], "rb").read()
+open(sys.argv[2], "wb").write(b[: len(b) // 2] + b"\xff\xd9")
+EOF
 python3 - "$work/small.jpg" "$work/bomb.jpg" <<'EOF'
 import sys
 b = bytearray(open(sys.argv[1], "rb").read())
@@ -62,6 +68,7 @@ expect tiny-scale  "--mm-per-px: a particle"                              "$work
 expect sweep-zero  "--bin-sweep: every bin size must be > 0"              "$work/good.png" --mm-per-px 0.33 --bin-sweep 2,0
 expect sweep-small "--bin-sweep: a 0.1 mm bin is under 2 pixels"          "$work/good.png" --mm-per-px 0.33 --bin-sweep 5,0.1
 expect flat-size   "small.jpg: is .* a flat field must be the same size"  "$work/good.png" --mm-per-px 0.33 --flat-field "$work/small.jpg"
+expect jpeg-cut    "cut.jpg: damaged JPEG (Corrupt JPEG data: premature end of data segment)" "$work/cut.jpg" --mm-per-px 1
 expect png-bomb    "bomb.png: declares 30000 x 30000 px, more than" "$work/bomb.png" --mm-per-px 0.1
 expect jpeg-bomb   "bomb.jpg: declares 60000 x 60000 px, more than" "$work/bomb.jpg" --mm-per-px 0.1
 expect device      "/dev/zero: is not a regular file"  /dev/zero --mm-per-px 0.1

@@ -1,0 +1,114 @@
+#include "analysis/jpeg_decode.hpp"
+
+#include <algorithm>
+#include <csetjmp>
+#include <cstdio>
+// jpeglib.h needs FILE and size_t declared first
+#include <jpeglib.h>
+
+#include <opencv2/core.hpp>
+
+#include "core/error.hpp"
+
+namespace analysis {
+namespace {
+
+struct ErrorManager {
+  jpeg_error_mgr base;  // first: libjpeg's callbacks get a pointer to it
+  std::jmp_buf jump;
+  char message[JMSG_LENGTH_MAX] = {};
+  bool failed = false;
+};
+
+// errors and warnings alike end the decode (longjmp back out of libjpeg's C frames; no C++
+// object lives between the setjmp and here)
+void stop(j_common_ptr info) {
+  auto* e = reinterpret_cast<ErrorManager*>(info->err);
+  (*info->err->format_message)(info, e->message);
+  e->failed = true;
+  std::longjmp(e->jump, 1);
+}
+void on_message(j_common_ptr info, int level) {
+  if (level < 0) stop(info);  // a warning: corrupt data libjpeg would paper over
+}
+void no_output(j_common_ptr) {}
+
+// EXIF orientation (tag 0x0112 of IFD0 in the APP1 "Exif" segment), 1 when absent
+int exif_orientation(const std::vector<unsigned char>& b) {
+  std::size_t i = 2;
+  while (i + 4 <= b.size() && b[i] == 0xFF) {
+    const unsigned marker = b[i + 1];
+    if (marker == 0xDA || marker == 0xD9) break;  // image data: no EXIF before it
+    const std::size_t len = std::size_t(b[i + 2]) << 8 | b[i + 3];
+    const std::size_t seg = i + 4, end = std::min(b.size(), i + 2 + len);
+    if (marker == 0xE1 && end >= seg + 14 && std::equal(b.begin() + long(seg), b.begin() + long(seg) + 6, "Exif\0\0")) {
+      const std::size_t t = seg + 6;  // TIFF header
+      const bool le = b[t] == 'I';
+      const auto u16 = [&](std::size_t p) -> unsigned { return p + 2 > end ? 0 : le ? b[p] | b[p + 1] << 8 : b[p] << 8 | b[p + 1]; };
+      const auto u32 = [&](std::size_t p) -> std::size_t { return std::size_t(u16(p + (le ? 2 : 0))) << 16 | u16(p + (le ? 0 : 2)); };
+      const std::size_t ifd = t + u32(t + 4);
+      const unsigned n = u16(ifd);
+      for (unsigned k = 0; k < n; ++k) {
+        const std::size_t e = ifd + 2 + 12 * std::size_t(k);
+        if (e + 12 > end) break;
+        if (u16(e) == 0x0112) {
+          const unsigned v = u16(e + 8);
+          return v >= 1 && v <= 8 ? int(v) : 1;
+        }
+      }
+      return 1;
+    }
+    i += 2 + len;
+  }
+  return 1;
+}
+
+// turns the decoded pixels upright as OpenCV's reader does for each EXIF orientation
+void apply_orientation(cv::Mat& m, int orientation) {
+  switch (orientation) {
+    case 2: cv::flip(m, m, 1); break;
+    case 3: cv::flip(m, m, -1); break;
+    case 4: cv::flip(m, m, 0); break;
+    case 5: cv::transpose(m, m); break;
+    case 6: cv::transpose(m, m), cv::flip(m, m, 1); break;
+    case 7: cv::transpose(m, m), cv::flip(m, m, -1); break;
+    case 8: cv::transpose(m, m), cv::flip(m, m, 0); break;
+    default: break;
+  }
+}
+
+}  // namespace
+
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where) {
+  jpeg_decompress_struct info{};
+  ErrorManager err;
+  info.err = jpeg_std_error(&err.base);
+  err.base.error_exit = stop;
+  err.base.emit_message = on_message;
+  err.base.output_message = no_output;
+  cv::Mat image;
+  unsigned char* row = nullptr;
+  if (setjmp(err.jump) == 0) {
+    jpeg_create_decompress(&info);
+    jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
+    jpeg_read_header(&info, TRUE);
+    if (info.jpeg_color_space == JCS_CMYK || info.jpeg_color_space == JCS_YCCK) {
+      jpeg_destroy_decompress(&info);
+      return {};  // printing-press JPEGs: left to OpenCV, which converts CMYK
+    }
+    info.out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
+    jpeg_start_decompress(&info);
+    image.create(int(info.output_height), int(info.output_width), grey ? CV_8UC1 : CV_8UC3);
+    while (info.output_scanline < info.output_height) {
+      row = image.ptr<unsigned char>(int(info.output_scanline));
+      jpeg_read_scanlines(&info, &row, 1);
+    }
+    jpeg_finish_decompress(&info);
+  }
+  jpeg_destroy_decompress(&info);
+  if (err.failed) throw core::InputError(where, std::string("damaged JPEG (") + err.message + ")");
+  apply_orientation(image, exif_orientation(bytes));
+  return image;
+}
+
+}  // namespace analysis

@@ -1,0 +1,17 @@
+// JPEG decoding with libjpeg(-turbo) directly, so that a damaged file is an error: OpenCV's
+// reader prints libjpeg's warnings ("Premature end of JPEG file") to stderr and returns
+// the picture with grey where the data ran out, which would be analysed as particles.
+#pragma once
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+namespace analysis {
+
+// Decodes a whole JPEG into 8-bit BGR (grey = false) or one channel (grey = true), turned
+// upright by its EXIF orientation as OpenCV's reader does. Any libjpeg warning or error throws
+// core::InputError(where, libjpeg's message); libjpeg prints nothing. A CMYK or YCCK JPEG
+// returns an empty matrix (the caller leaves it to OpenCV).
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where);
+
+}  // namespace analysis

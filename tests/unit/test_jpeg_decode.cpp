@@ -1,0 +1,81 @@
+// segheap's own JPEG reader against OpenCV's: the same pixels on every shipped and shared
+// JPEG (EXIF orientation included), and a damaged file refused where OpenCV fills in grey.
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "analysis/image_io.hpp"
+#include "analysis/jpeg_decode.hpp"
+#include "core/error.hpp"
+#include "support/paths.hpp"
+
+namespace {
+std::vector<unsigned char> bytes_of(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+std::vector<std::filesystem::path> jpegs() {
+  std::vector<std::filesystem::path> out;
+  std::vector<std::filesystem::path> dirs{std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images"};
+  if (testing_support::have_shared()) dirs.push_back(testing_support::shared_dir() / "data");
+  for (const auto& d : dirs)
+    for (const auto& e : std::filesystem::recursive_directory_iterator(d)) {
+      auto ext = e.path().extension().string();
+      for (auto& c : ext) c = char(std::tolower(c));
+      if (ext == ".jpg" || ext == ".jpeg") out.push_back(e.path());
+    }
+  return out;
+}
+}  // namespace
+
+TEST(JpegDecode, SamePixelsAsOpenCVOnEveryJpegAtHand) {
+  const auto files = jpegs();
+  ASSERT_GE(files.size(), 6u);
+  for (const auto& f : files) {
+    const auto b = bytes_of(f);
+    for (const bool grey : {false, true}) {
+      const cv::Mat ours = analysis::decode_jpeg(b, grey, f.string());
+      const cv::Mat theirs = cv::imdecode(b, grey ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR);
+      ASSERT_EQ(ours.size(), theirs.size()) << f;
+      ASSERT_EQ(ours.type(), theirs.type()) << f;
+      EXPECT_EQ(cv::norm(ours, theirs, cv::NORM_INF), 0) << f << (grey ? " grey" : " colour");
+    }
+  }
+}
+
+TEST(JpegDecode, AJpegCutShortWithItsEndMarkerRestoredIsRefused) {
+  // OpenCV decodes this with a libjpeg warning on stderr and grey where the data stopped
+  auto b = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
+  b.resize(b.size() / 2);
+  b.push_back(0xFF), b.push_back(0xD9);
+  const auto file = testing_support::scratch("jpeg-cut") / "cut.jpg";
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  ASSERT_FALSE(cv::imdecode(b, cv::IMREAD_COLOR).empty());  // what OpenCV would have analysed
+  try {
+    analysis::load_colour_image(file);
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.jpg: damaged JPEG ("), std::string::npos) << e.what();
+  }
+}
+
+TEST(JpegDecode, EveryExifOrientationTurnsThePixelsAsOpenCVDoes) {
+  const auto plain = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
+  for (unsigned char orientation = 1; orientation <= 8; ++orientation) {
+    // an APP1 Exif segment right after SOI: little-endian TIFF, IFD0 with one SHORT tag 0x0112
+    const std::vector<unsigned char> tiff{'I', 'I', 42, 0, 8, 0, 0, 0, 1, 0, 0x12, 0x01, 3, 0, 1, 0, 0, 0, orientation, 0, 0, 0, 0, 0, 0, 0};
+    std::vector<unsigned char> app1{0xFF, 0xE1, 0, 0, 'E', 'x', 'i', 'f', 0, 0};
+    app1.insert(app1.end(), tiff.begin(), tiff.end());
+    app1[2] = static_cast<unsigned char>((app1.size() - 2) >> 8), app1[3] = static_cast<unsigned char>((app1.size() - 2) & 0xFF);
+    std::vector<unsigned char> b(plain.begin(), plain.begin() + 2);
+    b.insert(b.end(), app1.begin(), app1.end());
+    b.insert(b.end(), plain.begin() + 2, plain.end());
+    const cv::Mat ours = analysis::decode_jpeg(b, false, "exif.jpg"), theirs = cv::imdecode(b, cv::IMREAD_COLOR);
+    ASSERT_EQ(ours.size(), theirs.size()) << int(orientation);
+    EXPECT_EQ(cv::norm(ours, theirs, cv::NORM_INF), 0) << int(orientation);
+    if (orientation >= 5) EXPECT_EQ(ours.cols, cv::imdecode(plain, cv::IMREAD_COLOR).rows);  // turned a quarter
+  }
+}

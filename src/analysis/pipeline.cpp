@@ -202,6 +202,9 @@ AnalysisResult analyse(AnalyseOptions o) {
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
 
   r.main = bin_at(r, o.bin_mm, o.min_coverage, o.baseline);
+  for (const auto& sp : r.main.stats.species)
+    if (!(sp.mean > 0))
+      r.warnings.push_back("species " + sp.name + " is in no bin: its CoV (written as 0) is undefined, not a perfect mix");
   if (!r.main.baseline)
     r.baseline_note = "no random-mixture baseline: the profile gives no particle diameter (set diameter_mm or --diameter-mm)";
   for (double b : o.bin_sweep_mm) {

@@ -56,6 +56,8 @@ struct AnalysisResult {
   LabelCounts label_counts;            // inside the ROI
   std::int64_t heap_px = 0;
   std::string baseline_note;           // why there is no baseline, when there is none
+  // what the numbers cannot say (a species absent from every bin has no CoV to speak of)
+  std::vector<std::string> warnings;
   BinSizeResult main;                  // at bin_mm
   std::vector<BinSizeResult> sweep;    // at each bin_sweep_mm size
   Repose repose;

@@ -77,6 +77,7 @@ std::string result_json(const analysis::AnalysisResult& r) {
   j["species"] = species_json(r.main);
   j["baseline"] = baseline_json(r.main);
   if (!r.baseline_note.empty()) j["baseline_note"] = r.baseline_note;
+  if (!r.warnings.empty()) j["warnings"] = r.warnings;
   j["angle_of_repose"] = {{"left", flank_json(r.repose.left)},
                           {"right", flank_json(r.repose.right)},
                           {"peak_x_mm", r.repose.peak_x_mm},
@@ -155,6 +156,7 @@ std::string summary_text(const analysis::AnalysisResult& r) {
     o << line;
   }
   if (!r.baseline_note.empty()) o << "  " << r.baseline_note << "\n";
+  for (const auto& w : r.warnings) o << "  warning      " << w << "\n";
   auto angle = [](const std::optional<analysis::FlankFit>& f) {
     char b[32];
     if (!f) return std::string("-");

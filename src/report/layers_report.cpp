@@ -12,6 +12,15 @@ namespace report {
 
 namespace {
 using nlohmann::json;
+// what a layer's numbers cannot say: a species in none of its bins has no CoV to speak of
+std::vector<std::string> layer_warnings(const analysis::LayerResult& r) {
+  std::vector<std::string> out;
+  for (const auto& s : r.species)
+    if (!(s.mean > 0))
+      out.push_back("species " + s.name + " is in no bin of layer " + r.layer.name + ": its CoV (written as 0) is undefined, not a perfect mix");
+  return out;
+}
+
 json layer_json(const analysis::LayerResult& r) {
   json j;
   j["label"] = r.layer.name;
@@ -31,6 +40,7 @@ json layer_json(const analysis::LayerResult& r) {
                    {"draw", analysis::to_string(r.baseline.draw)}, {"generator", r.baseline.generator},
                    {"mean_particles_per_bin", n / double(r.particles.size())}};
   for (const auto& s : r.baseline.species) j["baseline"]["species"].push_back({{"name", s.name}, {"cov", s.cov}, {"cov_sd", s.cov_sd}});
+  for (const auto& w : layer_warnings(r)) j["warnings"].push_back(w);
   return j;
 }
 }  // namespace
@@ -77,6 +87,7 @@ std::string layers_summary_text(const std::vector<analysis::LayerResult>& layers
                     r.species[i].fraction, r.species[i].cov, r.baseline.species[i].cov, r.baseline.species[i].cov_sd);
       o << line;
     }
+    for (const auto& w : layer_warnings(r)) o << "  warning    " << core::one_line(w) << "\n";
   }
   return o.str();
 }

@@ -6,6 +6,7 @@
 #include "analysis/layer_bins.hpp"
 #include "analysis/random_mixture.hpp"
 #include "core/error.hpp"
+#include "report/layers_report.hpp"
 
 using namespace analysis;
 
@@ -123,4 +124,13 @@ TEST(FreeSurface, BodiesInFlightMakeNoSpike) {
   // a lone body on the floor is held up by the floor
   const CountedBody lone{0.05, 0.008, 0.0005, 0.5e-3, 0};
   EXPECT_NEAR(free_surface({&lone}, 0, 0.1).top[50], 0.001, 1e-12);
+}
+
+TEST(LayerBins, ASpeciesInNoBinIsWarnedOfNotReportedAsPerfectlyMixed) {
+  const auto bodies = bed([](double, double, double) { return 0u; });  // A only
+  const auto r = layer_bins(bodies, kNames, {"front", 0, 2}, options());
+  EXPECT_EQ(r.species[1].mean, 0.0);
+  const std::string text = report::layers_summary_text({r});
+  EXPECT_NE(text.find("warning    species B is in no bin of layer front: its CoV (written as 0) is undefined"), std::string::npos) << text;
+  EXPECT_EQ(text.find("species A is in no bin"), std::string::npos);
 }

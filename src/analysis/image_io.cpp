@@ -105,8 +105,23 @@ cv::Mat decode(const std::filesystem::path& file, int flags) {
 
 }  // namespace
 
-cv::Mat3b load_colour_image(const std::filesystem::path& file) {
+cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share) {
+  if (transparent_share) *transparent_share = 0;
   cv::Mat img = decode(file, cv::IMREAD_COLOR);
+  // a PNG with an alpha channel (colour type 4 or 6): its colour is read as any PNG's, and the
+  // share of fully transparent pixels said (all of them: nothing to analyse)
+  const auto bytes = read_checked(file);
+  if (bytes.size() > 25 && bytes[0] == 0x89 && bytes[1] == 'P' && (bytes[25] == 4 || bytes[25] == 6)) {
+    cv::Mat all = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+    if (!all.empty() && (all.channels() == 4 || all.channels() == 2)) {
+      std::vector<cv::Mat> planes;
+      cv::split(all, planes);
+      const double transparent = double(planes.back().total()) - double(cv::countNonZero(planes.back()));
+      const double share = transparent / double(planes.back().total());
+      if (share >= 1) throw core::InputError(file.string(), "is fully transparent: no pixel to analyse");
+      if (transparent_share) *transparent_share = share;
+    }
+  }
   return img;
 }
 

@@ -134,7 +134,11 @@ AnalysisResult analyse(AnalyseOptions o) {
   cv::Mat3b input;
   cv::Mat1b mask_labels;
   if (o.species_masks.empty()) {
-    input = load_colour_image(o.image);
+    double transparent = 0;
+    input = load_colour_image(o.image, &transparent);
+    if (transparent > 0)
+      r.warnings.push_back(core::number_text(100 * transparent) +
+                           " % of the image's pixels are fully transparent and were analysed by their colour (exclude them with --roi)");
     if (o.use_sidecar) sidecar = find_sidecar(o.image);
   } else {
     mask_labels = labels_from_masks(o, r.profile);

@@ -34,6 +34,18 @@ def chunk(kind, data):
 open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0))
                               + chunk(b"IDAT", zlib.compress(b"\0\x80\x80\x80")) + chunk(b"IEND", b""))
 EOF
+# RGBA PNGs: all transparent is refused; half transparent is analysed with a warning
+python3 - "$work/transparent.png" "$work/half.png" <<'EOF'
+import struct, sys, zlib
+def chunk(kind, data):
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
+def write(path, w, h, opaque_rows):
+    rows = b"".join(b"\0" + bytes([40, 90, 190, 255 if y < opaque_rows else 0]) * w for y in range(h))
+    open(path, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))
+                           + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
+write(sys.argv[1], 300, 300, 0)
+write(sys.argv[2], 300, 300, 150)
+EOF
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
 # a JPEG cut short with its end marker put back: libjpeg warns, OpenCV would fill in grey
 python3 - "$work/small.jpg" "$work/cut.jpg" <<'EOF'
@@ -69,6 +81,13 @@ expect sweep-zero  "--bin-sweep: every bin size must be > 0"              "$work
 expect sweep-small "--bin-sweep: a 0.1 mm bin is under 2 pixels"          "$work/good.png" --mm-per-px 0.33 --bin-sweep 5,0.1
 expect flat-size   "small.jpg: is .* a flat field must be the same size"  "$work/good.png" --mm-per-px 0.33 --flat-field "$work/small.jpg"
 expect jpeg-cut    "cut.jpg: damaged JPEG (Corrupt JPEG data: premature end of data segment)" "$work/cut.jpg" --mm-per-px 1
+expect transparent "transparent.png: is fully transparent: no pixel to analyse" "$work/transparent.png" --mm-per-px 0.2
+if "$segheap" analyse "$work/half.png" --mm-per-px 0.2 --out "$work/out-half" 2>/dev/null | grep -q "warning      50 % of the image's pixels are fully transparent" &&
+   grep -q "fully transparent" "$work/out-half/result.json"; then
+  echo "ok   half-transparent: warned on the terminal and in result.json"
+else
+  echo "FAIL half-transparent: no warning"; fail=1
+fi
 expect png-bomb    "bomb.png: declares 30000 x 30000 px, more than" "$work/bomb.png" --mm-per-px 0.1
 expect jpeg-bomb   "bomb.jpg: declares 60000 x 60000 px, more than" "$work/bomb.jpg" --mm-per-px 0.1
 expect device      "/dev/zero: is not a regular file"  /dev/zero --mm-per-px 0.1

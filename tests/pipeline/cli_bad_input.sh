@@ -13,39 +13,14 @@ head -c 5000 "$work/good.png" >"$work/truncated.png"
 echo "this is not an image" >"$work/text.png"
 printf '\xff\xd8\xff\xe0garbage' >"$work/truncated.jpg"
 printf '[[species]]\nname = "A"\ncolour = [1, 2, 3]\nhue = 4\n' >"$work/badkey.toml"
-# decompression bombs: a valid 1 MB PNG of 30000 x 30000 grey pixels (0.9 GB decoded), and a
-# JPEG whose frame header claims 60000 x 60000
-python3 - "$work" <<'EOF'
-import struct, sys, zlib
-work = sys.argv[1]
-def chunk(kind, data):
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
-w = h = 30000
-z = zlib.compressobj(9)
-row = b"\0" * (w + 1)
-idat = b"".join(z.compress(row) for _ in range(h)) + z.flush()
-with open(work + "/bomb.png", "wb") as f:
-    f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 0, 0, 0, 0)) + chunk(b"IDAT", idat) + chunk(b"IEND", b""))
-EOF
-python3 - "$work/one.png" <<'EOF'
-import struct, sys, zlib
-def chunk(kind, data):
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
-open(sys.argv[1], "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 2, 0, 0, 0))
-                              + chunk(b"IDAT", zlib.compress(b"\0\x80\x80\x80")) + chunk(b"IEND", b""))
-EOF
+# PNGs written byte by byte: a decompression bomb (a valid 1 MB PNG of 30000 x 30000 grey
+# pixels, 0.9 GB decoded) and a 1 x 1 image
+png="$(dirname "$0")/make_png.py"
+python3 "$png" bomb "$work/bomb.png"
+python3 "$png" tiny "$work/one.png"
 # RGBA PNGs: all transparent is refused; half transparent is analysed with a warning
-python3 - "$work/transparent.png" "$work/half.png" <<'EOF'
-import struct, sys, zlib
-def chunk(kind, data):
-    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xffffffff)
-def write(path, w, h, opaque_rows):
-    rows = b"".join(b"\0" + bytes([40, 90, 190, 255 if y < opaque_rows else 0]) * w for y in range(h))
-    open(path, "wb").write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 6, 0, 0, 0))
-                           + chunk(b"IDAT", zlib.compress(rows)) + chunk(b"IEND", b""))
-write(sys.argv[1], 300, 300, 0)
-write(sys.argv[2], 300, 300, 150)
-EOF
+python3 "$png" rgba "$work/transparent.png" 300 300 0
+python3 "$png" rgba "$work/half.png" 300 300 150
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
 # a JPEG cut short with its end marker put back: libjpeg warns, OpenCV would fill in grey
 python3 - "$work/small.jpg" "$work/cut.jpg" <<'EOF'
@@ -53,6 +28,7 @@ import sys
 b = open(sys.argv[1], "rb").read()
 open(sys.argv[2], "wb").write(b[: len(b) // 2] + b"\xff\xd9")
 EOF
+# a JPEG whose frame header claims 60000 x 60000
 python3 - "$work/small.jpg" "$work/bomb.jpg" <<'EOF'
 import sys
 b = bytearray(open(sys.argv[1], "rb").read())

@@ -15,14 +15,17 @@ namespace {
 
 constexpr std::uintmax_t kMaxFileBytes = std::uintmax_t(2) << 30;  // 2 GiB
 
+bool is_jpeg(const std::vector<unsigned char>& b) { return b.size() >= 3 && b[0] == 0xFF && b[1] == 0xD8 && b[2] == 0xFF; }
+bool is_png(const std::vector<unsigned char>& b) { return b.size() >= 8 && b[0] == 0x89 && b[1] == 'P' && b[2] == 'N' && b[3] == 'G'; }
+
 // The width and height a PNG (IHDR) or JPEG (its first SOF segment) declares, read from the
 // header before anything is decoded; nullopt for other formats or when none is found.
 std::optional<std::pair<std::uint64_t, std::uint64_t>> declared_size(const std::vector<unsigned char>& b) {
   const auto be16 = [&](std::size_t i) { return std::uint64_t(b[i]) << 8 | b[i + 1]; };
   const auto be32 = [&](std::size_t i) { return be16(i) << 16 | be16(i + 2); };
-  if (b.size() >= 24 && b[0] == 0x89 && b[1] == 'P' && b[12] == 'I' && b[13] == 'H' && b[14] == 'D' && b[15] == 'R')
+  if (is_png(b) && b.size() >= 24 && b[12] == 'I' && b[13] == 'H' && b[14] == 'D' && b[15] == 'R')
     return std::pair{be32(16), be32(20)};
-  if (b.size() < 4 || b[0] != 0xFF || b[1] != 0xD8) return std::nullopt;
+  if (!is_jpeg(b)) return std::nullopt;
   std::size_t i = 2;
   while (i + 3 < b.size()) {
     if (b[i] != 0xFF) return std::nullopt;
@@ -66,13 +69,13 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.empty()) throw core::InputError(name, "is empty");
   const auto n = bytes.size();
-  if (n >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+  if (is_jpeg(bytes)) {
     // a JPEG ends with the EOI marker FF D9 (some writers pad a few zero bytes after it)
     std::size_t end = n;
     while (end > 2 && bytes[end - 1] == 0x00 && n - end < 64) --end;
     if (end < 2 || bytes[end - 2] != 0xFF || bytes[end - 1] != 0xD9)
       throw core::InputError(name, "truncated JPEG (no end-of-image marker)");
-  } else if (n >= 8 && bytes[0] == 0x89 && bytes[1] == 'P' && bytes[2] == 'N' && bytes[3] == 'G') {
+  } else if (is_png(bytes)) {
     static const unsigned char iend[] = {'I', 'E', 'N', 'D'};
     if (n < 12 || !std::equal(iend, iend + 4, bytes.end() - 8)) throw core::InputError(name, "truncated PNG (no IEND chunk)");
   }
@@ -87,9 +90,8 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   return bytes;
 }
 
-cv::Mat decode(const std::filesystem::path& file, int flags) {
-  const auto bytes = read_checked(file);
-  if (bytes.size() >= 3 && bytes[0] == 0xFF && bytes[1] == 0xD8 && bytes[2] == 0xFF) {
+cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, int flags) {
+  if (is_jpeg(bytes)) {
     cv::Mat jpeg = decode_jpeg(bytes, flags == cv::IMREAD_GRAYSCALE, file.string());
     if (!jpeg.empty()) return jpeg;
   }
@@ -107,11 +109,11 @@ cv::Mat decode(const std::filesystem::path& file, int flags) {
 
 cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share) {
   if (transparent_share) *transparent_share = 0;
-  cv::Mat img = decode(file, cv::IMREAD_COLOR);
+  const auto bytes = read_checked(file);
+  cv::Mat img = decode(bytes, file, cv::IMREAD_COLOR);
   // a PNG with an alpha channel (colour type 4 or 6): its colour is read as any PNG's, and the
   // share of fully transparent pixels said (all of them: nothing to analyse)
-  const auto bytes = read_checked(file);
-  if (bytes.size() > 25 && bytes[0] == 0x89 && bytes[1] == 'P' && (bytes[25] == 4 || bytes[25] == 6)) {
+  if (is_png(bytes) && bytes.size() > 25 && (bytes[25] == 4 || bytes[25] == 6)) {
     cv::Mat all = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
     if (!all.empty() && (all.channels() == 4 || all.channels() == 2)) {
       std::vector<cv::Mat> planes;
@@ -126,7 +128,7 @@ cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transpare
 }
 
 cv::Mat1b load_grey_image(const std::filesystem::path& file) {
-  cv::Mat img = decode(file, cv::IMREAD_GRAYSCALE);
+  cv::Mat img = decode(read_checked(file), file, cv::IMREAD_GRAYSCALE);
   return img;
 }
 

@@ -39,15 +39,19 @@ json aggregate(const std::vector<json>& results) {
   return out;
 }
 
+namespace {
+// one species' CoV in each replica, as aggregate() keeps them
+std::vector<double> replica_values(const json& agg, const std::string& species) {
+  std::vector<double> v;
+  for (const auto& s : agg["species"])
+    if (s["name"] == species)
+      for (const auto& x : s["replicas"]) v.push_back(x);
+  return v;
+}
+}  // namespace
+
 json beyond_scatter(const json& a, const json& b, const std::string& species) {
-  const auto values = [&](const json& agg) {
-    std::vector<double> v;
-    for (const auto& s : agg["species"])
-      if (s["name"] == species)
-        for (const auto& x : s["replicas"]) v.push_back(x);
-    return v;
-  };
-  const auto va = values(a), vb = values(b);
+  const auto va = replica_values(a, species), vb = replica_values(b, species);
   if (va.size() < 2 || vb.size() < 2) return nullptr;
   const Stat sa = stat(va), sb = stat(vb);
   const double se = std::sqrt(sa.sd * sa.sd / double(va.size()) + sb.sd * sb.sd / double(vb.size()));
@@ -55,10 +59,7 @@ json beyond_scatter(const json& a, const json& b, const std::string& species) {
 }
 
 json beyond_scatter_of_baseline(const json& agg, const std::string& species) {
-  std::vector<double> v;
-  for (const auto& s : agg["species"])
-    if (s["name"] == species)
-      for (const auto& x : s["replicas"]) v.push_back(x);
+  const auto v = replica_values(agg, species);
   const double base = cov_of(agg, species, "baseline");
   if (v.size() < 2 || !std::isfinite(base)) return nullptr;
   const Stat st = stat(v);

@@ -271,11 +271,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     }
     if (shape.name.empty()) throw core::InputError(r.where("name"), "missing (a string)");
     if (material.empty()) throw core::InputError(r.where("material"), "missing (the shape's material)");
-    std::size_t apart = 0;
-    if (const std::size_t pieces = geometry::connected_pieces(spheres, &apart); pieces > 1)
-      throw core::InputError(r.where(r.has("file") ? "file" : "spheres"),
-                             "shape '" + shape.name + "': its spheres form " + std::to_string(pieces) + " separate bodies (sphere " +
-                                 std::to_string(apart + 1) + " overlaps nothing joined to sphere 1); a clump's spheres must overlap into one");
+    if (!r.has("file")) require_one_body(spheres, r.where("spheres"), "shape '" + shape.name + "': its spheres");  // a file checks its own
     shape.material = material_index(materials, material, r.where("material"));
     r.reject_unknown();
     if (shapes.count(shape.name)) throw core::InputError(r.where("name"), "shape '" + shape.name + "' defined twice");

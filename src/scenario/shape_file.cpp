@@ -24,11 +24,15 @@ ShapeFile load_shape_file(const std::filesystem::path& path) {
   s.spheres = r.spheres("spheres");
   r.node("description");  // free text, allowed
   r.reject_unknown();
-  std::size_t apart = 0;
-  if (const std::size_t pieces = geometry::connected_pieces(s.spheres, &apart); pieces > 1)
-    throw core::InputError(r.where("spheres"), "its spheres form " + std::to_string(pieces) + " separate bodies (sphere " +
-                                                   std::to_string(apart + 1) + " overlaps nothing joined to sphere 1); a clump's spheres must overlap into one");
+  require_one_body(s.spheres, r.where("spheres"), "its spheres");
   return s;
+}
+
+void require_one_body(const std::vector<geometry::Sphere>& spheres, const std::string& where, const std::string& what) {
+  std::size_t apart = 0;
+  if (const std::size_t pieces = geometry::connected_pieces(spheres, &apart); pieces > 1)
+    throw core::InputError(where, what + " form " + std::to_string(pieces) + " separate bodies (sphere " + std::to_string(apart + 1) +
+                                      " overlaps nothing joined to sphere 1); a clump's spheres must overlap into one");
 }
 
 std::string shape_report(const ShapeFile& shape, double density) {

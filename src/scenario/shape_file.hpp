@@ -14,8 +14,13 @@ struct ShapeFile {
   std::vector<geometry::Sphere> spheres; // as written (any frame)
 };
 
-// Reads `name`, optional `material`, and `spheres = [[x, y, z, r], ...]` (metres).
+// Reads `name`, optional `material`, and `spheres = [[x, y, z, r], ...]` (metres); the
+// spheres must form one body (require_one_body).
 ShapeFile load_shape_file(const std::filesystem::path& file);
+
+// A clump's spheres must overlap into one body; otherwise InputError(where, what + which
+// sphere stands apart).
+void require_one_body(const std::vector<geometry::Sphere>& spheres, const std::string& where, const std::string& what);
 
 // A human-readable report of a shape's union mass properties and shape descriptors
 // (volume, centre of mass, principal inertia, Zingg ratios, Wadell sphericity).

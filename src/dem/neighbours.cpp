@@ -176,18 +176,27 @@ void rebuild_neighbours(const Model& model, State& s) {
   sort_bodies_by_cell(s, g, walls, meshes);
   const std::size_t cells = std::size_t(g.nx) * g.ny * g.nz;
 
-  // counting sort of the live spheres into cells
-  nl.cell_start.assign(cells + 1, 0);
+  // the live spheres by cell, in sphere order within a cell; only occupied cells are touched
+  if (nl.cell_range.size() != cells || nl.cell_stamp == std::numeric_limits<std::uint32_t>::max()) {
+    nl.cell_range.assign(cells, {});
+    nl.cell_stamp = 0;
+  }
+  const std::uint32_t stamp = ++nl.cell_stamp;
+  NeighbourList::CellRange* const range = nl.cell_range.data();
+  nl.occupied_cells.clear();
   nl.sphere_cell.resize(n);
   for (std::int32_t i = 0; i < n; ++i) {
-    nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? g.index(s.sphere_position[i]) : -1;
-    if (nl.sphere_cell[i] >= 0) ++nl.cell_start[nl.sphere_cell[i] + 1];
+    const int c = s.alive[s.sphere_body[i]] ? g.index(s.sphere_position[i]) : -1;
+    nl.sphere_cell[i] = c;
+    if (c < 0) continue;
+    if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.occupied_cells.push_back(c);
+    ++range[c].count;
   }
-  for (std::size_t c = 0; c < cells; ++c) nl.cell_start[c + 1] += nl.cell_start[c];
-  nl.cell_sphere.resize(nl.cell_start[cells]);
-  nl.fill.assign(nl.cell_start.begin(), nl.cell_start.end() - 1);
+  std::int32_t placed = 0;
+  for (const std::int32_t c : nl.occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
+  nl.cell_sphere.resize(std::size_t(placed));
   for (std::int32_t i = 0; i < n; ++i)
-    if (nl.sphere_cell[i] >= 0) nl.cell_sphere[nl.fill[nl.sphere_cell[i]]++] = i;
+    if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
 
   // candidate partners j > i within r_i + r_j + skin, other bodies only; two passes
   // (count, fill) so each sphere writes its own slice and the list is the same for any
@@ -203,9 +212,13 @@ void rebuild_neighbours(const Model& model, State& s) {
           const int x = ci + di, y = cj + dj, z = ck + dk;
           if (x < 0 || y < 0 || z < 0 || x >= g.nx || y >= g.ny || z >= g.nz) continue;
           const int cc = (z * g.ny + y) * g.nx + x;
-          for (std::int32_t q = nl.cell_start[cc]; q < nl.cell_start[cc + 1]; ++q) {
+          const NeighbourList::CellRange& r = range[cc];
+          if (r.stamp != stamp) continue;  // empty
+          // a cell's spheres are in ascending order: from its last down to the first j <= i
+          for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
             const std::int32_t j = nl.cell_sphere[q];
-            if (j <= i || s.sphere_body[j] == s.sphere_body[i]) continue;
+            if (j <= i) break;
+            if (s.sphere_body[j] == s.sphere_body[i]) continue;
             const double reach = s.sphere_radius[i] + s.sphere_radius[j] + model.skin;
             if ((s.sphere_position[j] - p).squaredNorm() < reach * reach) emit(j);
           }

@@ -79,7 +79,18 @@ struct NeighbourList {
   std::int64_t builds = 0;
   // cell-grid work arrays and the next list under construction: kept between builds so a
   // rebuild reuses their capacity instead of allocating
-  std::vector<std::int32_t> cell_start, cell_sphere, sphere_cell, fill;
+  std::vector<std::int32_t> cell_sphere, sphere_cell, fill;
+  // the grid's cells that hold spheres: cell_range[c] holds cell c's run of cell_sphere only
+  // while its stamp is the current build's, so an empty cell is never written or read back
+  // and a build costs what the spheres do, not what the domain's volume does (a heap's domain
+  // is mostly empty: a stream above a bed)
+  struct CellRange {
+    std::uint32_t stamp = 0;
+    std::int32_t first = 0, count = 0;
+  };
+  std::vector<CellRange> cell_range;
+  std::uint32_t cell_stamp = 0;
+  std::vector<std::int32_t> occupied_cells;
   std::vector<std::int32_t> old_sphere;  // after a reorder: new sphere index -> old (else empty)
   std::vector<std::int32_t> next_start, next_partner;
   HistoryColumns next_history;

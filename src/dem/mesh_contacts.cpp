@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "dem/contact_law.hpp"
+#include "dem/neighbours.hpp"
+#include "dem/row_blocks.hpp"
 #include "geometry/mesh.hpp"
 
 namespace dem {
@@ -65,20 +67,24 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
     for (const auto& it : items) nl.tri_cell_item[fill[it.first]++] = it.second;
   }
   // a sphere's candidates: the triangles of its own cell within its reach, in triangle order
-  for (std::int32_t i = 0; i < n; ++i) {
-    if (s.alive[s.sphere_body[i]]) {
-      const Vec3& p = s.sphere_position[i];
-      const double reach = s.sphere_radius[i] + model.skin;
-      const int c = (clampi(int((p.z() - origin.z()) / cell), nz) * ny + clampi(int((p.y() - origin.y()) / cell), ny)) * nx +
-                    clampi(int((p.x() - origin.x()) / cell), nx);
-      for (std::int32_t q = nl.tri_cell_start[c]; q < nl.tri_cell_start[c + 1]; ++q) {
-        const auto& tr = model.mesh_triangles[nl.tri_cell_item[q]];
-        if ((geometry::closest_on_triangle(p, tr.a, tr.b, tr.c).point - p).squaredNorm() <= reach * reach)
-          nl.mesh_candidate.push_back(nl.tri_cell_item[q]);
-      }
+  find_rows(threads_for(std::size_t(n)), n, nl.row_blocks, nl.mesh_start, [&](std::int64_t i, auto&& push) {
+    if (!s.alive[s.sphere_body[i]]) return;
+    const Vec3& p = s.sphere_position[i];
+    const double reach = s.sphere_radius[i] + model.skin;
+    const int c = (clampi(int((p.z() - origin.z()) / cell), nz) * ny + clampi(int((p.y() - origin.y()) / cell), ny)) * nx +
+                  clampi(int((p.x() - origin.x()) / cell), nx);
+    for (std::int32_t q = nl.tri_cell_start[c]; q < nl.tri_cell_start[c + 1]; ++q) {
+      const auto& tr = model.mesh_triangles[nl.tri_cell_item[q]];
+      if ((geometry::closest_on_triangle(p, tr.a, tr.b, tr.c).point - p).squaredNorm() <= reach * reach) push(nl.tri_cell_item[q]);
     }
-    nl.mesh_start[i + 1] = static_cast<std::int32_t>(nl.mesh_candidate.size());
-  }
+  });
+  nl.mesh_candidate.resize(std::size_t(nl.mesh_start[n]));
+  // a sphere with no candidate holds no facet's memory until the next build: freed here once,
+  // so that the steps can pass it by (add_mesh_contacts)
+  const bool slots = nl.mesh_slot_key.size() == std::size_t(n) * kMeshSlots;
+  place_rows(threads_for(std::size_t(n)), n, nl.row_blocks, nl.mesh_start, nl.mesh_candidate, [&](std::int64_t i) {
+    if (slots && nl.mesh_start[i] == nl.mesh_start[i + 1]) std::fill_n(nl.mesh_slot_key.data() + i * kMeshSlots, kMeshSlots, -1);
+  });
   if (nl.mesh_slot_key.size() != std::size_t(n) * kMeshSlots) {
     nl.mesh_slot_key.resize(std::size_t(n) * kMeshSlots, -1);
     nl.mesh_slot_history.resize(std::size_t(n) * kMeshSlots);
@@ -89,14 +95,8 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
                        std::int64_t& worst_sphere, int& contacts) {
   auto& nl = s.neighbours;
   if (nl.mesh_start.size() != s.n_spheres() + 1) return;
-  if (nl.mesh_start[i] == nl.mesh_start[i + 1]) {
-    // no triangle within reach (most spheres, every step): free its slots, touching their
-    // memory only when one is held
-    std::int32_t* keys = nl.mesh_slot_key.data() + std::size_t(i) * kMeshSlots;
-    for (int k = 0; k < kMeshSlots; ++k)
-      if (keys[k] >= 0) keys[k] = -1;
-    return;
-  }
+  // no triangle within reach (most spheres, every step): its slots were freed at the build
+  if (nl.mesh_start[i] == nl.mesh_start[i + 1]) return;
   const Vec3& x = s.sphere_position[i];
   const double r = s.sphere_radius[i];
   Candidate cand[kMaxCandidates];

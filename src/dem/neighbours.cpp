@@ -1,6 +1,7 @@
 #include "dem/neighbours.hpp"
 
 #include "dem/mesh_contacts.hpp"
+#include "dem/row_blocks.hpp"
 #include "dem/team.hpp"
 
 #include <algorithm>
@@ -225,23 +226,16 @@ void rebuild_neighbours(const Model& model, State& s) {
         }
   };
   std::vector<std::int32_t>& count = nl.next_start;
-  count.assign(n + 1, 0);
-  team_for(std::size_t(n), [&](std::int64_t i) {
-    std::int32_t k = 0;
-    for_each_partner(std::int32_t(i), [&](std::int32_t) { ++k; });
-    count[i + 1] = k;
+  find_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, [&](std::int64_t i, auto&& push) {
+    for_each_partner(std::int32_t(i), push);
   });
-  for (std::int32_t i = 0; i < n; ++i) count[i + 1] += count[i];
   std::vector<std::int32_t>& partner = nl.next_partner;
   HistoryColumns& history = nl.next_history;
   std::vector<char>& touching = nl.next_touching;
   partner.resize(count[n]);
   history.assign(count[n], rolling);
   touching.assign(count[n], 0);
-  team_for(std::size_t(n), [&](std::int64_t i64) {
-    const auto i = std::int32_t(i64);
-    std::int32_t k = count[i];
-    for_each_partner(i, [&](std::int32_t j) { partner[k++] = j; });
+  auto place = [&](std::int32_t i) {
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
     // carry over the history of pairs that were already listed; after a reorder, look the
     // pair up by its old indices (stored at the smaller one, so a swap flips the sign of
@@ -262,7 +256,8 @@ void rebuild_neighbours(const Model& model, State& s) {
       if (rolling) history.rolling[p] = sign * nl.history.rolling[o];
       touching[p] = nl.touching[o];
     }
-  });
+  };
+  place_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, partner, [&](std::int64_t i) { place(std::int32_t(i)); });
   nl.start.swap(count);
   nl.partner.swap(partner);
   nl.history.swap(history);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dem/contact_batch.hpp"
+#include "dem/row_blocks.hpp"
 #include "dem/model.hpp"
 
 namespace dem {
@@ -91,6 +92,7 @@ struct NeighbourList {
   std::vector<CellRange> cell_range;
   std::uint32_t cell_stamp = 0;
   std::vector<std::int32_t> occupied_cells;
+  RowBlocks row_blocks;  // the list's rows as found, per block of spheres (row_blocks.hpp)
   std::vector<std::int32_t> old_sphere;  // after a reorder: new sphere index -> old (else empty)
   std::vector<std::int32_t> next_start, next_partner;
   HistoryColumns next_history;

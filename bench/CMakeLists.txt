@@ -7,3 +7,7 @@ add_executable(bench_memory bench_memory.cpp)
 target_link_libraries(bench_memory PRIVATE segheap_scenario segheap_dem)
 set_target_properties(bench_memory PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
+
+add_executable(bench_scaling bench_scaling.cpp)
+target_link_libraries(bench_scaling PRIVATE segheap_scenario segheap_dem segheap_snapshot)
+set_target_properties(bench_scaling PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -64,6 +64,7 @@ segheap_dem_test(unit_dem unit
   unit/test_contact_batch.cpp
   unit/test_rect_wall.cpp
   unit/test_team.cpp
+  unit/test_thread_governor.cpp
   unit/test_ball_rotation.cpp)
 # the thread team again with sleeping instead of spinning (read once per process)
 add_test(NAME unit_team_passive COMMAND unit_dem --gtest_filter=Team.*)

@@ -37,6 +37,16 @@ struct SimulateArgs {
   bool quiet = false;
 };
 
+// "2 threads", or "2 threads (1.4 on average: fewer while the cores were busy)"
+std::string threads_text(const dem::RunSummary& r) {
+  char b[96];
+  if (r.thread_changes == 0 || r.mean_threads > r.threads - 0.05)
+    std::snprintf(b, sizeof b, "%d thread%s", r.threads, r.threads == 1 ? "" : "s");
+  else
+    std::snprintf(b, sizeof b, "%d threads (%.1f on average: fewer while the cores were busy)", r.threads, r.mean_threads);
+  return b;
+}
+
 std::string read_text(const std::string& path) {
   if (!std::filesystem::exists(path)) throw core::InputError(path, "no such scenario file");
   return core::read_text_file(path, path);
@@ -186,6 +196,8 @@ Action add_simulate(CLI::App& app) {
                         {"resumed", resumed},
                         {"wall_seconds", summary.wall_s},
                         {"threads", summary.threads},
+                        {"mean_threads", summary.mean_threads},
+                        {"thread_changes", summary.thread_changes},
                         {"bodies", summary.bodies},
                         {"spheres", summary.spheres},
                         {"sphere_steps_per_second", summary.sphere_steps_per_s},
@@ -203,8 +215,8 @@ Action add_simulate(CLI::App& app) {
       std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres, stopped by %s\n",
                   record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
-      std::printf("  %.2f s wall on %d threads, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
-                  summary.threads, summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
+      std::printf("  %.2f s wall on %s, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
+                  threads_text(summary).c_str(), summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
       auto flank = [](const auto& f) {
         char b[32];
         if (!f) return std::string("none");

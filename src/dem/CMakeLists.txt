@@ -1,5 +1,5 @@
 # The DEM engine: no OpenCV, no OSMesa (DESIGN.md).
-add_library(segheap_dem model.cpp state.cpp neighbours.cpp mesh_contacts.cpp factory.cpp step.cpp simulation.cpp team.cpp
+add_library(segheap_dem model.cpp state.cpp neighbours.cpp mesh_contacts.cpp factory.cpp step.cpp simulation.cpp team.cpp thread_governor.cpp
   ball_rotation.cpp
   contact_batch.cpp)
 target_include_directories(segheap_dem PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -47,9 +47,19 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   }
   auto last_progress = t0, last_checkpoint = t0;
   double sphere_steps = 0;  // summed step by step: a pour's sphere count grows as it runs
+  ThreadGovernor governor(threads, o.adapt_threads);
+  double governed_work = 0, thread_steps = 0;
   while (s.steps < end_step) {
     step(model, s);
     sphere_steps += double(s.n_spheres());
+    governed_work += double(s.n_spheres());
+    thread_steps += governor.threads();
+    if ((s.steps & 15) == 0) {
+      const int before = governor.threads();
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (governor.update(governed_work, wall) != before) omp_set_num_threads(governor.threads());
+      governed_work = 0;
+    }
     const bool settled = model.settled.enabled && s.steps % kSettledCheckEvery == 0 && settled_now(model, s);
     const bool last = s.steps == end_step || settled;
     if (o.on_snapshot && (last || (snapshot_steps && s.steps % snapshot_steps == 0))) o.on_snapshot(s);
@@ -85,6 +95,8 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   r.neighbour_builds = s.neighbours.builds;
   r.kinetic_energy = kinetic_energy(model, s);
   r.threads = threads;
+  r.mean_threads = r.steps > 0 ? thread_steps / double(r.steps) : threads;
+  r.thread_changes = governor.changes();
   return r;
 }
 

@@ -6,12 +6,15 @@
 
 #include "dem/model.hpp"
 #include "dem/state.hpp"
+#include "dem/thread_governor.hpp"
 
 namespace dem {
 
 struct RunOptions {
   double duration = 0;        // s simulated from t = 0: the run ends at step round(duration / dt)
-  int threads = 0;            // 0: the model's, else all cores
+  int threads = 0;            // 0: the model's, else all cores; the most the run uses
+  // fewer threads while that is faster (a machine whose cores are busy): thread_governor.hpp
+  bool adapt_threads = adapt_threads_from_environment();
   bool resumed = false;       // the state comes from a checkpoint: its forces are already valid
   std::function<void(const State&)> on_snapshot;  // at every multiple of snapshot_every, and the end
   std::function<void(const State&, double wall_s)> on_progress;  // about once a second
@@ -27,7 +30,9 @@ struct RunSummary {
   double sphere_steps_per_s = 0;
   std::int64_t bodies_lost = 0, neighbour_builds = 0;
   double kinetic_energy = 0;
-  int threads = 0;
+  int threads = 0;            // the most used
+  double mean_threads = 0;    // over the steps, as the governor chose them
+  int thread_changes = 0;
   std::string stop_reason;    // "duration", "settled" or "interrupted"
 };
 

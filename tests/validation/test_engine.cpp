@@ -1,9 +1,11 @@
 // Engine behaviour: determinism, instability reports, bodies leaving the domain.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include "core/error.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/simulation.hpp"
+#include "dem/step.hpp"
 #include "snapshot/from_state.hpp"
 #include "support/dem_cases.hpp"
 
@@ -139,4 +141,22 @@ TEST(Engine, BodiesLeavingTheDomainAreRemovedAndCounted) {
   const auto r = dem::run(m, s, o);
   EXPECT_EQ(r.bodies_lost, 1);
   EXPECT_EQ(r.bodies, 1u);
+}
+
+// The thread count may change between any two steps (the governor does so on a busy
+// machine): a run whose count changes every few steps ends bit for bit where a fixed one does.
+TEST(Engine, ChangingTheThreadCountBetweenStepsChangesNoResult) {
+  const auto m = compile(pile());
+  auto run = [&](bool changing) {
+    dem::State s = dem::initial_state(m);
+    omp_set_num_threads(2);
+    dem::compute_forces(m, s);
+    for (int k = 0; k < 3000; ++k) {
+      if (changing) omp_set_num_threads(1 + (k / 7) % 3);
+      dem::step(m, s);
+    }
+    omp_set_num_threads(2);
+    return snapshot::final_csv(m, s);
+  };
+  EXPECT_EQ(run(false), run(true));
 }

@@ -51,6 +51,23 @@ BodyRepose snapshot_repose(const SnapshotBodies& sb) {
     out.h_mm.push_back(std::isfinite(h) ? (h - sb.floor_z) * 1000 : std::numeric_limits<double>::quiet_NaN());
   }
   out.repose = angle_of_repose(out.x_mm, out.h_mm, 0.0, (sb.x_max - sb.x_min) * 1000);
+  // bulk packing: bodies whose centre is a mean diameter or more below their column's top
+  double diameter = 0;
+  for (const auto& b : sb.bodies) diameter += 2 * b.radius;
+  diameter /= double(sb.bodies.size());
+  const double depth = sb.y_max - sb.y_min;
+  double region = 0, solid = 0;
+  for (std::size_t c = 0; c < surface.top.size(); ++c) {
+    // (the last column may reach past the wall: only its part inside counts)
+    const double width = std::clamp(sb.x_max - sb.x_min - double(c) * surface.column, 0.0, surface.column);
+    if (std::isfinite(surface.top[c])) region += width * depth * std::max(surface.top[c] - sb.floor_z - diameter, 0.0);
+  }
+  for (const auto& b : sb.bodies) {
+    const auto c = static_cast<std::ptrdiff_t>(std::floor((b.x - sb.x_min) / surface.column));
+    if (c < 0 || c >= std::ptrdiff_t(surface.top.size()) || !std::isfinite(surface.top[std::size_t(c)])) continue;
+    if (b.z <= surface.top[std::size_t(c)] - diameter) solid += 4.0 / 3.0 * M_PI * b.radius * b.radius * b.radius;
+  }
+  if (region > 0 && depth > 0) out.packing_fraction = solid / region;
   return out;
 }
 

@@ -1,6 +1,7 @@
 // A snapshot's bodies as the particle-counting analyses see them: centre of mass,
 // volume-equivalent radius and species, with the species names and the box.
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -28,10 +29,15 @@ namespace analysis {
 // - image: the top edge of the heap mask, column by column of pixels;
 // - bodies: free_surface (layer_bins.hpp) of all bodies over the whole depth. Walls are
 //   the container's, else the bodies' extent.
+// The bulk packing fraction beside it: the solid volume of the bodies whose centre lies at
+// least one mean body diameter below the free surface, over that region's volume (the
+// container's depth times ∫ max(h(x) − d, 0) dx); the rough top layer, which the surface
+// only bounds, is left out. NaN where no column reaches a diameter high.
 struct BodyRepose {
   Repose repose;
   std::vector<double> x_mm, h_mm;  // the surface used
   std::size_t bodies = 0;
+  double packing_fraction = std::numeric_limits<double>::quiet_NaN();
 };
 BodyRepose snapshot_repose(const SnapshotBodies& sb);
 

@@ -1,5 +1,6 @@
 // The angle of repose of a snapshot as JSON, for summary.json and `segheap repose --json`.
 #pragma once
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "analysis/snapshot_bodies.hpp"
@@ -15,7 +16,9 @@ inline nlohmann::json repose_json(const analysis::BodyRepose& r) {
           {"left", flank(r.repose.left)},
           {"right", flank(r.repose.right)},
           {"peak_x_mm", r.repose.peak_x_mm},
-          {"peak_height_mm", r.repose.peak_height_mm}};
+          {"peak_height_mm", r.repose.peak_height_mm},
+          {"bulk_packing_fraction", std::isfinite(r.packing_fraction) ? nlohmann::json(r.packing_fraction) : nlohmann::json(nullptr)},
+          {"packing_method", "solid volume of the bodies a mean diameter or more below the free surface, over that region"}};
 }
 
 }  // namespace cli

@@ -607,11 +607,19 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (std::uint64_t m = nl.wall_mask[i]; m; m &= m - 1) wall(std::size_t(__builtin_ctzll(m)));
       for (std::size_t w = 64; w < n_walls; ++w) wall(w);
     };
-    auto finish = [&](std::int64_t sphere_begin, std::int64_t sphere_end, std::int64_t body_begin, std::int64_t body_end) {
+    // bodies [body_begin, body_end): their spheres' gathers and walls, then their sums and
+    // kicks, a run of bodies at a time, so that the sums read what the flush just wrote while
+    // it is still in the cache (a share of a large heap is far larger than the cache; each
+    // sphere's lanes are added in the same order however the runs fall)
+    auto finish = [&](std::int64_t body_begin, std::int64_t body_end) {
+      constexpr std::int64_t kRun = 512;
       lanes_for(true);
-      for (std::int64_t i = sphere_begin; i < sphere_end; ++i) gather_and_walls(i);
-      flush();
-      finish_bodies(model, s, body_begin, body_end, kick);
+      for (std::int64_t b0 = body_begin; b0 < body_end; b0 += kRun) {
+        const std::int64_t b1 = std::min(body_end, b0 + kRun);
+        for (std::int64_t i = s.first_sphere[b0]; i < s.first_sphere[b1]; ++i) gather_and_walls(i);
+        flush();
+        finish_bodies(model, s, b0, b1, kick);
+      }
     };
     ShareClock clock(s, me, got, nt);
     for_my_shares(s, me, got, nt, [&](const WorkShare& w) {
@@ -622,7 +630,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       __atomic_store_n(&nl.share_crossed[std::size_t(w.index)], evaluation, __ATOMIC_RELEASE);
       for (std::int64_t i = w.cross_sphere - 1; i >= w.sphere_begin; --i) pairs_of(i);
       flush();
-      finish(w.inner_sphere, w.sphere_end, w.inner_body, w.body_end);
+      finish(w.inner_body, w.body_end);
     });
     // a boundary waits for the earlier shares' pairs with it (every thread has finished its
     // own pair loops before it waits, so the wait always ends)
@@ -632,7 +640,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       for (int t = 0, k = 0; t < w.index; ++t)
         while (__atomic_load_n(&nl.share_crossed[std::size_t(t)], __ATOMIC_ACQUIRE) != evaluation) Team::relax(k);
       clock.resume();
-      finish(w.sphere_begin, w.inner_sphere, w.body_begin, w.inner_body);
+      finish(w.body_begin, w.inner_body);
     });
     clock.pause();
     tallies[std::size_t(me)] = {my_worst, my_sphere, my_contacts};

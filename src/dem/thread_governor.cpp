@@ -33,7 +33,7 @@ int ThreadGovernor::update(double work, double now) {
     } else {
       current_ = before_probe_;
       ++changes_;
-      probe_wait_ = std::min(2 * probe_wait_, kLastProbe);
+      probe_wait_ = std::min(std::max(2 * probe_wait_, kLostProbe), kLastProbe);
     }
     next_probe_ = now + probe_wait_;
   } else if (now >= next_probe_) {

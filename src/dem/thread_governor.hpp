@@ -3,7 +3,7 @@
 // for a thread that is off its core: two such runs side by side took 9x as long as one alone,
 // where two 1-thread runs lose almost nothing. Results are the same for any thread count (to
 // the bit), so the count may change between any two steps: the governor measures the work
-// rate (sphere-steps per wall second) over short windows, now and then tries one thread more
+// rate (sphere-steps per wall second) over windows of a tenth of a second, now and then tries one thread more
 // or fewer for a window, and keeps whichever was faster. A probe that loses is tried again
 // later and later (up to once a minute), so a steady machine pays almost nothing for it.
 // The probes go one thread down, one up and to half as many, in turn.
@@ -13,8 +13,9 @@ namespace dem {
 
 class ThreadGovernor {
  public:
-  static constexpr double kWindow = 0.25;     // s of wall per measurement
-  static constexpr double kFirstProbe = 1.0;  // s between probes after a probe that won
+  static constexpr double kWindow = 0.1;      // s of wall per measurement (~1,000 steps)
+  static constexpr double kFirstProbe = 1.0;  // s to the next probe after one that won
+  static constexpr double kLostProbe = 4.0;   // s to the next probe after the first that lost
   static constexpr double kLastProbe = 64.0;  // the longest wait between probes
   static constexpr double kMargin = 1.05;     // a probe must be this much faster to be kept
 

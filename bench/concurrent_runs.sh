@@ -27,7 +27,7 @@ batch() {
 import json, sys
 work, k = sys.argv[1], int(sys.argv[2])
 s = [json.load(open(f"{work}/r{i}/summary.json")) for i in range(1, k + 1)]
-print(" ".join(f"{x['wall_s']:.2f}" for x in s), "|", " ".join(f"{x.get('mean_threads', x['threads']):.2f}" for x in s))
+print(" ".join(f"{x['wall_seconds']:.2f}" for x in s), "|", " ".join(f"{x.get('mean_threads', x['threads']):.2f}" for x in s))
 PY
 }
 

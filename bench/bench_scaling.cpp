@@ -2,15 +2,16 @@
 // ~700,000 spheres (single spheres, and five-sphere clumps), the bed's footprint growing with
 // the count (20 layers high, 16 mm deep, as a heap's box), its memory per sphere (contact
 // history included), and the cost of a checkpoint of the largest state.
-//   build/bench/bench_scaling [THREADS] [CSV]      (defaults: all cores, build/bench/scaling.csv)
+//   build/bench/bench_scaling [THREADS] [CSV] [KINDS] [SIZES]
+// (defaults: all cores, build/bench/scaling.csv, spheres,clumps, 2000,8000,32000,128000,700000)
 // bench/scaling.sh runs it and draws bench/scaling.png.
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,10 @@ struct Bed {
   std::string text;
 };
 
-// A lattice of bodies just touching (0.1 % overlap) in a box that fits it, each with a small
-// random velocity so that the bed shifts and its list is rebuilt now and then.
+// A lattice of bodies exactly touching in a box that fits it, at rest: gravity presses each
+// column onto the floor, so each body touches the ones above and below (and the same share
+// of the bed touches at every size; a compressed or shaken lattice relaxes from its free
+// ends, which in a short bed reach the middle within the run and in a long one do not).
 Bed make_bed(long spheres, bool clumps) {
   const double r = 5e-4;  // sphere radius (clump: centre sphere 4e-4, arms 3e-4)
   const double sx = clumps ? 1.4e-3 : 2 * r, sy = sx, sz = clumps ? 0.8e-3 : 2 * r;
@@ -54,16 +57,13 @@ Bed make_bed(long spheres, bool clumps) {
                 w, d, h);
   t += box;
   Bed bed{scenario::compile_scenario_text(t, "bed.toml"), t};
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> jiggle(-0.02, 0.02);
-  const double k = 0.999;  // spacing: just touching
+  const double k = 1.0;  // spacing: touching
   long made = 0;
   for (int iz = 0; iz < nz && made < bodies; ++iz)
     for (long ix = 0; ix < nx && made < bodies; ++ix)
       for (int iy = 0; iy < ny && made < bodies; ++iy, ++made) {
         dem::InitialBody b;
         b.position = dem::Vec3(5e-4 + sx / 2 + k * sx * ix, 5e-4 + sy / 2 + k * sy * iy, sz / 2 + k * sz * iz);
-        b.velocity = dem::Vec3(jiggle(rng), jiggle(rng), jiggle(rng));
         bed.model.bodies.push_back(b);
       }
   return bed;
@@ -74,34 +74,51 @@ Bed make_bed(long spheres, bool clumps) {
 int main(int argc, char** argv) {
   const int threads = argc > 1 ? std::atoi(argv[1]) : omp_get_num_procs();
   const std::string csv = argc > 2 ? argv[2] : "build/bench/scaling.csv";
+  const std::string kinds = argc > 3 ? argv[3] : "spheres,clumps";
+  std::vector<long> sizes;
+  for (std::string list = argc > 4 ? argv[4] : "2000,8000,32000,128000,700000"; !list.empty();) {
+    const auto comma = list.find(',');
+    sizes.push_back(std::stol(list.substr(0, comma)));
+    list = comma == std::string::npos ? "" : list.substr(comma + 1);
+  }
   omp_set_num_threads(threads);
   std::ofstream out(csv);
-  out << "kind,spheres,bodies,sphere_steps_per_s,bytes_per_sphere,pairs_per_sphere,builds\n";
-  std::printf("%d thread(s)\n%-8s %9s %9s %16s %14s %8s %7s\n", threads, "kind", "spheres", "bodies", "sphere-steps/s",
-              "bytes/sphere", "pairs/sph", "builds");
+  out << "kind,spheres,bodies,sphere_steps_per_s,bytes_per_sphere,pairs_per_sphere,contacts_per_sphere,builds\n";
+  std::printf("%d thread(s), 300 steps per size\n%-8s %9s %9s %16s %14s %8s %8s %7s\n", threads, "kind", "spheres", "bodies",
+              "sphere-steps/s", "bytes/sphere", "pairs/sph", "cont/sph", "builds");
   for (const bool clumps : {false, true})
-    for (const long n : {2000L, 8000L, 32000L, 128000L, 700000L}) {
+    for (const long n : sizes) {
+      if (kinds.find(clumps ? "clumps" : "spheres") == std::string::npos) continue;
       Bed bed = make_bed(n, clumps);
-      dem::State s = dem::initial_state(bed.model);
-      dem::compute_forces(bed.model, s);
-      for (int k = 0; k < 20; ++k) dem::step(bed.model, s);  // warm: shares balanced, caches filled
-      const auto builds0 = s.neighbours.builds;
-      // at least 200 steps and 3 s
-      const auto t0 = Clock::now();
-      long steps = 0;
-      while (steps < 200 || seconds_since(t0) < 3.0) {
-        dem::step(bed.model, s);
-        ++steps;
+      // every size the same 300 steps from the same start (so the same contacts: a bed run
+      // longer relaxes and opens some), repeated on a fresh state for the small ones; the
+      // median rate
+      const int reps = int(std::clamp(4e6 / double(n), 1.0, 15.0));
+      std::vector<double> rates;
+      dem::State s;
+      std::int64_t builds = 0, contacts = 0;
+      for (int r = 0; r < reps; ++r) {
+        s = dem::initial_state(bed.model);
+        dem::compute_forces(bed.model, s);
+        for (int k = 0; k < 20; ++k) dem::step(bed.model, s);  // warm: shares balanced, caches filled
+        const auto builds0 = s.neighbours.builds;
+        const auto t0 = Clock::now();
+        dem::StepDiagnostics diag;
+        for (int k = 0; k < 300; ++k) diag = dem::step(bed.model, s);
+        rates.push_back(double(s.n_spheres()) * 300 / seconds_since(t0));
+        builds = s.neighbours.builds - builds0, contacts = diag.contacts;
       }
-      const double rate = double(s.n_spheres()) * double(steps) / seconds_since(t0);
+      std::sort(rates.begin(), rates.end());
+      const double rate = rates[rates.size() / 2];
       const double bytes = double(dem::state_bytes(s)) / double(s.n_spheres());
       const double pairs = double(s.neighbours.partner.size()) / double(s.n_spheres());
-      std::printf("%-8s %9zu %9zu %16.4g %14.0f %8.2f %7lld\n", clumps ? "clumps" : "spheres", s.n_spheres(), s.n_bodies(), rate,
-                  bytes, pairs, static_cast<long long>(s.neighbours.builds - builds0));
+      const double touching = double(contacts) / double(s.n_spheres());
+      std::printf("%-8s %9zu %9zu %16.4g %14.0f %8.2f %8.2f %7lld\n", clumps ? "clumps" : "spheres", s.n_spheres(), s.n_bodies(), rate,
+                  bytes, pairs, touching, static_cast<long long>(builds));
       out << (clumps ? "clumps" : "spheres") << ',' << s.n_spheres() << ',' << s.n_bodies() << ',' << rate << ',' << bytes << ','
-          << pairs << ',' << (s.neighbours.builds - builds0) << '\n';
+          << pairs << ',' << touching << ',' << builds << '\n';
       std::fflush(stdout);
-      if (clumps && n == 700000L) {
+      if (clumps && n == sizes.back()) {
         // the checkpoint of the largest state: write, size, read back
         const auto file = std::filesystem::temp_directory_path() / "segheap-bench-scaling.checkpoint";
         snapshot::RunRecord rec;

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace analysis {
 
@@ -70,6 +71,23 @@ ColourProfile auto_profile(const cv::Mat3b& bgr, const cv::Mat1b& roi, const Aut
   }
   std::nth_element(dist.begin(), dist.begin() + dist.size() * 98 / 100, dist.end());
   const double reject = std::max(10.0, static_cast<double>(dist[dist.size() * 98 / 100]));
+
+  // k-means always returns k clusters: a region with fewer colours (all particles, or one
+  // species) has one colour split in two, their centres within the clusters' own spread
+  auto centre = [&](int c) { return cv::Vec3f(centres.at<float>(c, 0), centres.at<float>(c, 1), centres.at<float>(c, 2)); };
+  for (int a = 0; a < k; ++a)
+    for (int b = a + 1; b < k; ++b) {
+      const cv::Vec3f d = centre(a) - centre(b);
+      const double apart = std::sqrt(d.dot(d));
+      if (apart < reject)
+        throw core::InputError("--profile auto",
+                               "the region has fewer distinct colours than " + std::to_string(opt.species) +
+                                   " species and a background: two clusters (" + colour_name(centre(a)) + " and " +
+                                   colour_name(centre(b)) + ") are " + core::number_text(std::round(apart * 10) / 10) +
+                                   " apart in CIELAB, within their spread (" + core::number_text(std::round(reject * 10) / 10) +
+                                   "); is the region all particles, or one species? Give a region with background above the "
+                                   "heap (--roi) or a colour profile (--profile FILE)");
+    }
 
   auto to_rgb = [&](int c) {
     cv::Mat3f px(1, 1, cv::Vec3f(centres.at<float>(c, 0), centres.at<float>(c, 1), centres.at<float>(c, 2)));

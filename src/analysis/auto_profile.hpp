@@ -17,7 +17,8 @@ struct AutoProfileOptions {
 // the cluster that dominates the top tenth of the ROI (the empty space above a heap), or
 // the darkest cluster if none does. Species are named after their colour ("blue",
 // "white", ...), ordered by name. The rejection distance is set so 98 % of the sampled
-// pixels fall within it of their cluster centre.
+// pixels fall within it of their cluster centre. Two clusters closer than that are one
+// colour split in two (a region of fewer colours than asked for): refused, InputError.
 ColourProfile auto_profile(const cv::Mat3b& bgr, const cv::Mat1b& roi, const AutoProfileOptions& options);
 
 // A plain colour name for a CIELAB colour ("white", "beige", "blue", "green", ...).

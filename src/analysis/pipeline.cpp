@@ -1,5 +1,6 @@
 #include "analysis/pipeline.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
@@ -104,6 +105,21 @@ void surface_and_repose(AnalysisResult& r) {
   if (!xs.empty()) r.repose = angle_of_repose(xs, hs, left, right);
 }
 
+// A greyscale image (every pixel's channels equal) has no hue to tell species apart by: with
+// a profile whose species differ in colour every pixel would go to the greyest species.
+void refuse_grey_image_for_colours(const cv::Mat3b& image, const std::filesystem::path& file, const ColourProfile& profile,
+                                   const std::string& profile_source) {
+  for (int y = 0; y < image.rows; ++y)
+    for (const cv::Vec3b* p = image.ptr<cv::Vec3b>(y), *e = p + image.cols; p < e; ++p)
+      if ((*p)[0] != (*p)[1] || (*p)[1] != (*p)[2]) return;  // colour
+  for (const auto& s : profile.species)
+    for (const Rgb& c : s.colours)
+      if (std::max({c[0], c[1], c[2]}) - std::min({c[0], c[1], c[2]}) > 24)
+        throw core::InputError(file.string(), "is a greyscale image (no colour), but the profile (" + profile_source +
+                                                  ") tells its species apart by colour (" + s.name +
+                                                  "): give a colour image, or a profile of grey levels");
+}
+
 }  // namespace
 
 BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& bo) {
@@ -170,6 +186,7 @@ AnalysisResult analyse(AnalyseOptions o) {
     }
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
+    refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
     r.labels = ColourClassifier(r.profile).classify(c.image, c.roi);
   } else {
     r.profile_source = "--species-masks";
@@ -208,7 +225,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   r.main = bin_at(r, o.bin_mm, o.min_coverage, o.baseline);
   for (const auto& sp : r.main.stats.species)
     if (!(sp.mean > 0))
-      r.warnings.push_back("species " + sp.name + " is in no bin: its CoV (written as 0) is undefined, not a perfect mix");
+      r.warnings.push_back("species " + sp.name + " is in no bin: its CoV is undefined (written as null)");
   if (!r.main.baseline)
     r.baseline_note = "no random-mixture baseline: the profile gives no particle diameter (set diameter_mm or --diameter-mm)";
   for (double b : o.bin_sweep_mm) {

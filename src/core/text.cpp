@@ -89,4 +89,11 @@ std::string number_text(double v) {
   return b;
 }
 
+std::string cov_text(double v, int digits) {
+  if (std::isnan(v)) return "undefined";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
 }  // namespace core

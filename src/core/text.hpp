@@ -26,5 +26,7 @@ std::string read_text_file(const std::string& path, const std::string& where, st
 std::string one_line(std::string text);
 // A number for a message, as printf's %g writes it (1e+06, 0.1, 23.5).
 std::string number_text(double v);
+// A CoV for a table: `digits` decimals, or "undefined" for NaN (a species in no bin).
+std::string cov_text(double v, int digits = 3);
 
 }  // namespace core

@@ -148,11 +148,12 @@ std::string summary_text(const analysis::AnalysisResult& r) {
     std::string base = "-";
     if (m.baseline) {
       char b[64];
-      std::snprintf(b, sizeof b, "%.3f ± %.3f", m.baseline->species[i].cov, m.baseline->species[i].cov_sd);
+      std::snprintf(b, sizeof b, "%s ± %s", core::cov_text(m.baseline->species[i].cov).c_str(),
+                    core::cov_text(m.baseline->species[i].cov_sd).c_str());
       base = b;
     }
-    std::snprintf(line, sizeof line, "  %-12s %7.3f  %7.3f  %7.3f   %s\n", s.name.c_str(), s.fraction, s.mean, s.cov,
-                  base.c_str());
+    std::snprintf(line, sizeof line, "  %-12s %7.3f  %7.3f  %7s   %s\n", s.name.c_str(), s.fraction, s.mean,
+                  core::cov_text(s.cov).c_str(), base.c_str());
     o << line;
   }
   if (!r.baseline_note.empty()) o << "  " << r.baseline_note << "\n";

@@ -16,6 +16,9 @@ namespace report {
 namespace {
 using nlohmann::json;
 
+// a CoV field: null (a species in no bin) is NaN
+double number_or_nan(const json& v) { return v.is_null() ? std::nan("") : v.get<double>(); }
+
 CompareEntry entry_of(const json& j, const std::string& tool, const std::string& input, const std::string& where) {
   CompareEntry e;
   e.tool = tool;
@@ -26,15 +29,15 @@ CompareEntry entry_of(const json& j, const std::string& tool, const std::string&
     CompareSpecies cs;
     cs.name = s.at("name").get<std::string>();
     cs.fraction = s.at("fraction").get<double>();
-    cs.cov = s.at("cov").get<double>();
+    cs.cov = number_or_nan(s.at("cov"));
     e.species.push_back(cs);
   }
   if (j.contains("baseline") && j["baseline"].is_object() && j["baseline"].contains("species"))
     for (const auto& b : j["baseline"]["species"])
       for (auto& cs : e.species)
         if (cs.name == b.at("name").get<std::string>()) {
-          cs.baseline_cov = b.at("cov").get<double>();
-          cs.baseline_sd = b.at("cov_sd").get<double>();
+          cs.baseline_cov = number_or_nan(b.at("cov"));
+          cs.baseline_sd = number_or_nan(b.at("cov_sd"));
         }
   if (e.species.empty()) throw core::InputError(where, "result has no species");
   return e;

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "analysis/labels.hpp"
+#include "core/text.hpp"
 
 namespace report {
 namespace {
@@ -80,7 +81,7 @@ cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t speci
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   const auto& s = m.stats.species[species];
   cv::putText(out, r.profile.species[species].name + " fraction per " + fmt("%g", m.bin_mm) + " mm bin   CoV " +
-                       fmt("%.3f", s.cov) + "  (" + std::to_string(m.stats.used.size()) + " bins)",
+                       core::cov_text(s.cov) + "  (" + std::to_string(m.stats.used.size()) + " bins)",
               {10, 26}, font, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   // axes: bin edges in mm from the box's bottom-left corner
   const int tick_every = std::max(1, ncols / 8);

@@ -130,8 +130,8 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
     for (std::size_t i = 0; i < ns; ++i) {
       const double base = j < c.baseline.size() && i < c.baseline[j].size() ? c.baseline[j][i] : NAN;
       const double sd = j < c.baseline_sd.size() && i < c.baseline_sd[j].size() ? c.baseline_sd[j][i] : NAN;
-      s << i * (nb + 1) + j << " " << c.cov[j][i] << " " << (std::isnan(base) ? std::string("NaN") : std::to_string(base))
-        << " " << (std::isnan(sd) ? std::string("NaN") : std::to_string(sd)) << "\n";
+      auto number = [](double v) { return std::isnan(v) ? std::string("NaN") : std::to_string(v); };  // (an absent species' CoV)
+      s << i * (nb + 1) + j << " " << number(c.cov[j][i]) << " " << number(base) << " " << number(sd) << "\n";
     }
     s << "EOD\n";
   }

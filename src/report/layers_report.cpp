@@ -17,7 +17,7 @@ std::vector<std::string> layer_warnings(const analysis::LayerResult& r) {
   std::vector<std::string> out;
   for (const auto& s : r.species)
     if (!(s.mean > 0))
-      out.push_back("species " + s.name + " is in no bin of layer " + r.layer.name + ": its CoV (written as 0) is undefined, not a perfect mix");
+      out.push_back("species " + s.name + " is in no bin of layer " + r.layer.name + ": its CoV is undefined (written as null), not a perfect mix");
   return out;
 }
 
@@ -83,8 +83,9 @@ std::string layers_summary_text(const std::vector<analysis::LayerResult>& layers
                   r.options.bin_mm);
     o << line;
     for (std::size_t i = 0; i < r.species.size(); ++i) {
-      std::snprintf(line, sizeof line, "  %-10s fraction %.3f  CoV %.4f   random mixture %.4f ± %.4f\n", r.species[i].name.c_str(),
-                    r.species[i].fraction, r.species[i].cov, r.baseline.species[i].cov, r.baseline.species[i].cov_sd);
+      std::snprintf(line, sizeof line, "  %-10s fraction %.3f  CoV %s   random mixture %s ± %s\n", r.species[i].name.c_str(),
+                    r.species[i].fraction, core::cov_text(r.species[i].cov, 4).c_str(), core::cov_text(r.baseline.species[i].cov, 4).c_str(),
+                    core::cov_text(r.baseline.species[i].cov_sd, 4).c_str());
       o << line;
     }
     for (const auto& w : layer_warnings(r)) o << "  warning    " << core::one_line(w) << "\n";

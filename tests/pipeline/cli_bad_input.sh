@@ -21,6 +21,9 @@ python3 "$png" tiny "$work/one.png"
 # RGBA PNGs: all transparent is refused; half transparent is analysed with a warning
 python3 "$png" rgba "$work/transparent.png" 300 300 0
 python3 "$png" rgba "$work/half.png" 300 300 150
+# no hue to tell the species by, or one colour where auto looks for two and a background
+python3 "$png" grey "$work/grey.png" 300 300
+python3 "$png" rgba "$work/blue.png" 300 300 300
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
 # a JPEG cut short with its end marker put back: libjpeg warns, OpenCV would fill in grey
 python3 - "$work/small.jpg" "$work/cut.jpg" <<'EOF'
@@ -50,6 +53,8 @@ expect missing     "no such file"          "$work/nope.jpg" --mm-per-px 0.1
 expect empty       "is empty"              "$work/empty.jpg" --mm-per-px 0.1
 # scales and sizes that leave nothing to bin: named, exit 2 (were OpenCV assertions, exit 1)
 expect one-pixel   "one.png: the analysed image is 1 x 1 px: too small" "$work/one.png" --mm-per-px 0.1
+expect greyscale   "grey.png: is a greyscale image (no colour), but the profile" "$work/grey.png" --mm-per-px 0.2
+expect one-colour  "--profile auto: the region has fewer distinct colours than 2 species and a background" "$work/blue.png" --mm-per-px 0.2 --profile auto
 expect huge-diam   "--diameter-mm: a particle 1e+06 mm across"           "$work/good.png" --mm-per-px 0.33 --diameter-mm 1e6
 expect tiny-box    "--box-mm: a particle"                                 "$work/good.png" --corners "0,10;10,10;10,0;0,0" --box-mm 0.001,0.001
 expect tiny-scale  "--mm-per-px: a particle"                              "$work/good.png" --mm-per-px 1e-9

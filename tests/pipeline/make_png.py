@@ -3,6 +3,7 @@
   make_png.py bomb FILE                  a valid 30000 x 30000 grey PNG of ~1 MB (0.9 GB decoded)
   make_png.py tiny FILE                  a 1 x 1 RGB PNG
   make_png.py rgba FILE W H OPAQUE_ROWS  an RGBA PNG, opaque in its first OPAQUE_ROWS rows only
+  make_png.py grey FILE W H              a greyscale PNG: dark top third, checks of two greys below
 """
 import struct
 import sys
@@ -25,10 +26,14 @@ if kind == "bomb":
     row = b"\0" * 30001
     png(path, 30000, 30000, 0, b"".join(z.compress(row) for _ in range(30000)) + z.flush())
 elif kind == "tiny":
-    png(path, 1, 1, 2, zlib.compress(b"\0\x80\x80\x80"))
+    png(path, 1, 1, 2, zlib.compress(b"\0\x80\x40\x20"))
 elif kind == "rgba":
     w, h, opaque = (int(v) for v in sys.argv[3:6])
     rows = b"".join(b"\0" + bytes([40, 90, 190, 255 if y < opaque else 0]) * w for y in range(h))
     png(path, w, h, 6, zlib.compress(rows))
+elif kind == "grey":
+    w, h = (int(v) for v in sys.argv[3:5])
+    level = lambda x, y: 20 if y < h // 3 else (200 if (x // 8 + y // 8) % 2 else 120)
+    png(path, w, h, 0, zlib.compress(b"".join(b"\0" + bytes(level(x, y) for x in range(w)) for y in range(h))))
 else:
     sys.exit("unknown kind " + kind)

@@ -82,9 +82,10 @@ TEST(ExactImages, OneSpeciesOnlyHasZeroCov) {
   EXPECT_EQ(r.main.stats.species[0].cov, 0.0);
   EXPECT_EQ(r.main.stats.species[0].mean, 1.0);
   EXPECT_EQ(r.main.stats.species[1].fraction, 0.0);
+  EXPECT_TRUE(std::isnan(r.main.stats.species[1].cov));  // undefined, not 0 (result.json: null)
   // B's CoV of 0 is not an answer: said in result.json and on the terminal
   ASSERT_EQ(r.warnings.size(), 1u);
-  EXPECT_NE(r.warnings[0].find("species B is in no bin: its CoV (written as 0) is undefined"), std::string::npos) << r.warnings[0];
+  EXPECT_NE(r.warnings[0].find("species B is in no bin: its CoV is undefined (written as null)"), std::string::npos) << r.warnings[0];
 }
 
 TEST(ExactImages, PerspectiveWarpedImageRectifiesToTheSameBins) {

@@ -130,7 +130,8 @@ TEST(LayerBins, ASpeciesInNoBinIsWarnedOfNotReportedAsPerfectlyMixed) {
   const auto bodies = bed([](double, double, double) { return 0u; });  // A only
   const auto r = layer_bins(bodies, kNames, {"front", 0, 2}, options());
   EXPECT_EQ(r.species[1].mean, 0.0);
+  EXPECT_TRUE(std::isnan(r.species[1].cov));
   const std::string text = report::layers_summary_text({r});
-  EXPECT_NE(text.find("warning    species B is in no bin of layer front: its CoV (written as 0) is undefined"), std::string::npos) << text;
+  EXPECT_NE(text.find("warning    species B is in no bin of layer front: its CoV is undefined (written as null)"), std::string::npos) << text;
   EXPECT_EQ(text.find("species A is in no bin"), std::string::npos);
 }

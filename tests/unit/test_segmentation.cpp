@@ -3,6 +3,7 @@
 #include "analysis/auto_profile.hpp"
 #include "analysis/labels.hpp"
 #include "analysis/segmentation.hpp"
+#include "core/error.hpp"
 
 using namespace analysis;
 
@@ -65,4 +66,29 @@ TEST(Segmentation, AutoProfileFindsTwoSpeciesAndBackground) {
   EXPECT_EQ(c.classify(15, 15, 15), kBackground);
   EXPECT_EQ(c.classify(200, 100, 40), 0);
   EXPECT_EQ(c.classify(215, 225, 235), 1);
+}
+
+// k-means returns as many clusters as asked for whatever the image holds: a region of one
+// colour, or all particles with no background, is refused instead of split in two.
+TEST(Segmentation, AutoProfileRefusesARegionWithFewerColoursThanAskedFor) {
+  cv::Mat noise(200, 200, CV_8SC3);
+  cv::randn(noise, 0, 4);
+  cv::Mat3b blue(200, 200, cv::Vec3b(200, 100, 40));
+  cv::add(blue, noise, blue, cv::noArray(), CV_8UC3);
+  const cv::Mat1b all(blue.size(), 255);
+  try {
+    auto_profile(blue, all, AutoProfileOptions{});
+    FAIL() << "one colour accepted as two species and a background";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fewer distinct colours"), std::string::npos) << e.what();
+  }
+  // two species filling the region, no background
+  cv::Mat3b two(200, 200);
+  for (int y = 0; y < 200; ++y)
+    for (int x = 0; x < 200; ++x) two(y, x) = ((x / 10 + y / 10) % 2) ? cv::Vec3b(200, 100, 40) : cv::Vec3b(215, 225, 235);
+  cv::add(two, noise, two, cv::noArray(), CV_8UC3);
+  EXPECT_THROW(auto_profile(two, all, AutoProfileOptions{}), core::InputError);
+  AutoProfileOptions one_species;  // asked for what is there, it is found
+  one_species.species = 1;
+  EXPECT_NO_THROW(auto_profile(two, all, one_species));
 }

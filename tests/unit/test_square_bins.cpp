@@ -16,7 +16,7 @@ TEST(ConcentrationStats, PaperEquationsOneToFour) {
   EXPECT_NEAR(s.std, std::sqrt(0.08 / 3), 1e-15);
   EXPECT_NEAR(s.cov, std::sqrt(0.08 / 3) / 0.4, 1e-14);
   EXPECT_EQ(concentration_stats({0.3, 0.3}).cov, 0.0);
-  EXPECT_EQ(concentration_stats({0.0, 0.0}).cov, 0.0);
+  EXPECT_TRUE(std::isnan(concentration_stats({0.0, 0.0}).cov));  // absent: undefined, not a perfect mix
 }
 
 TEST(BinGrid, PixelCentresAreAssignedFromTheBottomLeftCorner) {

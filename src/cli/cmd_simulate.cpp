@@ -82,6 +82,13 @@ Action add_simulate(CLI::App& app) {
       record = std::move(rec);
       state = std::move(st);
       resumed = true;
+      // a resumed run goes on with the scenario text it started from: an edit since would be
+      // silently ignored, so it is refused
+      std::error_code ec;
+      if (std::filesystem::is_regular_file(record.scenario_path, ec) && read_text(record.scenario_path) != record.scenario_text)
+        throw core::InputError(record.scenario_path, "changed since the checkpoint in " + out.string() +
+                                                         " was written (a resumed run goes on with the scenario it started "
+                                                         "from): restore it, or start a new run without --resume");
     } else {
       record.scenario_path = a->scenario;
       record.scenario_text = read_text(a->scenario);

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
 # run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
-# run; --duration on a resume moves the end; a corrupt checkpoint is refused.
+# run; --duration on a resume moves the end; a corrupt checkpoint, or a scenario edited since
+# the checkpoint, is refused.
 set -u
 segheap=$1
 root=$2
@@ -61,4 +62,19 @@ head -c 100 "$work/whole/final.csv" >"$work/foreign.bin"
 mkdir -p "$work/foreign" && cp "$work/foreign.bin" "$work/foreign/checkpoint.bin"
 "$segheap" simulate --resume "$work/foreign" 2>"$work/err"
 [[ $? -eq 2 ]] && grep -q "not a segheap checkpoint" "$work/err" || fail "foreign checkpoint: $(cat "$work/err")"
+# the scenario edited after the checkpoint: refused with the reason, resumed once restored
+cp "$scenario" "$work/edited.toml"
+"$segheap" simulate "$work/edited.toml" --out "$work/edit" --quiet --threads 2 2>/dev/null &
+pid=$!
+sleep 1.0
+kill -INT "$pid"
+wait "$pid"
+[[ -s $work/edit/checkpoint.bin ]] || fail "no checkpoint to resume after SIGINT"
+cp "$work/edited.toml" "$work/original.toml"
+echo "# edited" >>"$work/edited.toml"
+"$segheap" simulate --resume "$work/edit" --quiet 2>"$work/err"
+[[ $? -eq 2 ]] && grep -q "edited.toml: changed since the checkpoint" "$work/err" || fail "edited scenario: $(cat "$work/err")"
+cp "$work/original.toml" "$work/edited.toml"
+"$segheap" simulate --resume "$work/edit" --quiet --threads 2 || fail "resume with the scenario restored exited $?"
+cmp -s "$work/whole/final.csv" "$work/edit/final.csv" || fail "final.csv after the restored resume differs"
 echo "resume ok"

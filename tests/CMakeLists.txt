@@ -20,9 +20,12 @@ segheap_test(unit_analysis unit
   unit/test_repose.cpp
   unit/test_lighting.cpp
   unit/test_jpeg_decode.cpp
+  unit/test_png_decode.cpp
   unit/test_atomic_file.cpp
   unit/test_process.cpp
   unit/test_gnuplot.cpp)
+
+target_link_libraries(unit_analysis PRIVATE ZLIB::ZLIB)  # (the PNG test writes PNGs byte by byte)
 
 segheap_test(unit_study unit
   unit/test_study_fit.cpp

@@ -5,6 +5,7 @@ add_library(segheap_analysis
   lighting.cpp
   image_io.cpp
   jpeg_decode.cpp
+  png_decode.cpp
   calibration.cpp
   heap_mask.cpp
   concentration_stats.cpp
@@ -17,4 +18,4 @@ add_library(segheap_analysis
 target_include_directories(segheap_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_analysis
   PUBLIC segheap_core segheap_snapshot opencv_core opencv_imgproc
-  PRIVATE opencv_imgcodecs JPEG::JPEG GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE opencv_imgcodecs JPEG::JPEG PNG::PNG GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "analysis/jpeg_decode.hpp"
+#include "analysis/png_decode.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -95,6 +96,7 @@ cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::p
     cv::Mat jpeg = decode_jpeg(bytes, flags == cv::IMREAD_GRAYSCALE, file.string());
     if (!jpeg.empty()) return jpeg;
   }
+  if (is_png(bytes)) return decode_png(bytes, flags == cv::IMREAD_GRAYSCALE, file.string()).image;
   cv::Mat img;
   try {
     img = cv::imdecode(bytes, flags);
@@ -107,24 +109,18 @@ cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::p
 
 }  // namespace
 
-cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share) {
+cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share, std::vector<std::string>* warnings) {
   if (transparent_share) *transparent_share = 0;
   const auto bytes = read_checked(file);
-  cv::Mat img = decode(bytes, file, cv::IMREAD_COLOR);
-  // a PNG with an alpha channel (colour type 4 or 6): its colour is read as any PNG's, and the
-  // share of fully transparent pixels said (all of them: nothing to analyse)
-  if (is_png(bytes) && bytes.size() > 25 && (bytes[25] == 4 || bytes[25] == 6)) {
-    cv::Mat all = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
-    if (!all.empty() && (all.channels() == 4 || all.channels() == 2)) {
-      std::vector<cv::Mat> planes;
-      cv::split(all, planes);
-      const double transparent = double(planes.back().total()) - double(cv::countNonZero(planes.back()));
-      const double share = transparent / double(planes.back().total());
-      if (share >= 1) throw core::InputError(file.string(), "is fully transparent: no pixel to analyse");
-      if (transparent_share) *transparent_share = share;
-    }
-  }
-  return img;
+  if (!is_png(bytes)) return decode(bytes, file, cv::IMREAD_COLOR);
+  // a PNG: its colour as OpenCV reads it, the share of fully transparent pixels said (all of
+  // them: nothing to analyse), and libpng's warnings passed on instead of printed
+  DecodedPng png = decode_png(bytes, false, file.string());
+  if (png.transparent_share >= 1) throw core::InputError(file.string(), "is fully transparent: no pixel to analyse");
+  if (transparent_share) *transparent_share = png.transparent_share;
+  if (warnings)
+    for (auto& w : png.warnings) warnings->push_back(file.filename().string() + ": " + w);
+  return png.image;
 }
 
 cv::Mat1b load_grey_image(const std::filesystem::path& file) {

@@ -151,7 +151,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   cv::Mat1b mask_labels;
   if (o.species_masks.empty()) {
     double transparent = 0;
-    input = load_colour_image(o.image, &transparent);
+    input = load_colour_image(o.image, &transparent, &r.warnings);
     if (transparent > 0)
       r.warnings.push_back(core::number_text(100 * transparent) +
                            " % of the image's pixels are fully transparent and were analysed by their colour (exclude them with --roi)");

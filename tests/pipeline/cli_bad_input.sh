@@ -24,6 +24,7 @@ python3 "$png" rgba "$work/half.png" 300 300 150
 # no hue to tell the species by, or one colour where auto looks for two and a background
 python3 "$png" grey "$work/grey.png" 300 300
 python3 "$png" rgba "$work/blue.png" 300 300 300
+python3 "$png" badtext "$work/badtext.png" 300 300
 "$segheap" sample heap --preset clean --px-per-mm 1 --out "$work/small.jpg" >/dev/null 2>&1 || true
 # a JPEG cut short with its end marker put back: libjpeg warns, OpenCV would fill in grey
 python3 - "$work/small.jpg" "$work/cut.jpg" <<'EOF'
@@ -63,6 +64,14 @@ expect sweep-small "--bin-sweep: a 0.1 mm bin is under 2 pixels"          "$work
 expect flat-size   "small.jpg: is .* a flat field must be the same size"  "$work/good.png" --mm-per-px 0.33 --flat-field "$work/small.jpg"
 expect jpeg-cut    "cut.jpg: damaged JPEG (Corrupt JPEG data: premature end of data segment)" "$work/cut.jpg" --mm-per-px 1
 expect transparent "transparent.png: is fully transparent: no pixel to analyse" "$work/transparent.png" --mm-per-px 0.2
+# a damaged ancillary chunk: analysed, libpng's warning in segheap's words, nothing on stderr
+if "$segheap" analyse "$work/badtext.png" --mm-per-px 0.2 --out "$work/out-badtext" >"$work/badtext.out" 2>"$work/badtext.err" &&
+   [[ ! -s $work/badtext.err ]] && grep -q "warning      badtext.png: PNG: tEXt: CRC error" "$work/badtext.out" &&
+   grep -q "tEXt: CRC error" "$work/out-badtext/result.json"; then
+  echo "ok   badtext: warned in segheap's words, nothing from libpng"
+else
+  echo "FAIL badtext: $(cat "$work/badtext.err")"; fail=1
+fi
 if "$segheap" analyse "$work/half.png" --mm-per-px 0.2 --out "$work/out-half" 2>/dev/null | grep -q "warning      50 % of the image's pixels are fully transparent" &&
    grep -q "fully transparent" "$work/out-half/result.json"; then
   echo "ok   half-transparent: warned on the terminal and in result.json"

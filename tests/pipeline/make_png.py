@@ -4,6 +4,7 @@
   make_png.py tiny FILE                  a 1 x 1 RGB PNG
   make_png.py rgba FILE W H OPAQUE_ROWS  an RGBA PNG, opaque in its first OPAQUE_ROWS rows only
   make_png.py grey FILE W H              a greyscale PNG: dark top third, checks of two greys below
+  make_png.py badtext FILE W H           an RGB heap-like PNG whose tEXt chunk has a wrong CRC
 """
 import struct
 import sys
@@ -35,5 +36,13 @@ elif kind == "grey":
     w, h = (int(v) for v in sys.argv[3:5])
     level = lambda x, y: 20 if y < h // 3 else (200 if (x // 8 + y // 8) % 2 else 120)
     png(path, w, h, 0, zlib.compress(b"".join(b"\0" + bytes(level(x, y) for x in range(w)) for y in range(h))))
+elif kind == "badtext":
+    w, h = (int(v) for v in sys.argv[3:5])
+    px = lambda x, y: bytes([20, 20, 20]) if y < h // 3 else (bytes([40, 90, 190]) if (x // 8 + y // 8) % 2 else bytes([220, 215, 200]))
+    text = chunk(b"tEXt", b"Comment\0damaged")
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)) + text[:-1] + bytes([text[-1] ^ 0x55])
+                + chunk(b"IDAT", zlib.compress(b"".join(b"\0" + b"".join(px(x, y) for x in range(w)) for y in range(h))))
+                + chunk(b"IEND", b""))
 else:
     sys.exit("unknown kind " + kind)

@@ -314,8 +314,12 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
   const long n_max = steps_for(m.duration, dt);
   d << "\nfix integrate all " << (multisphere ? "multisphere" : "nve/sphere") << "\n"
     << "fix timestep_check all check/timestep/gran " << steps_for(0.01, dt) << " 0.2 0.2\n"
-    << "compute ke_atom all ke/atom\ncompute ke all reduce sum c_ke_atom\n"
-    << "thermo_style custom step atoms c_ke cpu\nthermo " << steps_for(0.01, dt) << "\n"
+    // kinetic energy as segheap counts it, translational and rotational; the atoms of
+    // multisphere bodies carry none of their body's (ke/atom of them reads 0), so bodies are
+    // measured by the multisphere computes
+    << (multisphere ? "compute ke_t all ke/multisphere\ncompute ke_r all erotate/multisphere\n"
+                    : "compute ke_atom all ke/atom\ncompute ke_t all reduce sum c_ke_atom\ncompute ke_r all erotate/sphere\n")
+    << "thermo_style custom step atoms c_ke_t c_ke_r cpu\nthermo " << steps_for(0.01, dt) << "\n"
     << "thermo_modify lost ignore norm no\n"
     << "shell mkdir post\n";
   if (m.snapshot_every > 0)
@@ -327,10 +331,10 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
     // it is checked at the end of each window of `hold` (at least 5 ms) after insertion.
     const long window = std::max(steps_for(m.settled.hold, dt), steps_for(0.005, dt));
     const long first = m.settled.after_insertion ? std::min(n_max, steps_for(insertion_ends, dt)) : window;
-    d << "\n# stop: duration " << num(m.duration) << " s, or settled (kinetic energy per body, summed over its spheres, below "
+    d << "\n# stop: duration " << num(m.duration) << " s, or settled (kinetic energy per body, translational and rotational, below "
       << num(m.settled.kinetic_energy_per_body) << " J at the end of a " << num(window * dt) << " s window"
       << (m.settled.after_insertion ? " after insertion" : "") << ")\n"
-      << "variable ke_per_body equal c_ke/" << total_bodies << "\nvariable now equal step\n"
+      << "variable ke_per_body equal (c_ke_t+c_ke_r)/" << total_bodies << "\nvariable now equal step\n"
       << "run " << first << "\n"
       << "label settle\n"
       << "if \"${now} >= " << n_max << "\" then \"jump SELF settled\"\n"

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # LIGGGHTS round trip: export a small two-species pour (tests/scenarios/liggghts-pour.toml),
 # run the deck with `mpirun -np 2 liggghts`, import its dumps and render and analyse the
-# result as any segheap run. Skipped (exit 77) when liggghts or mpirun is not installed;
-# scripts/install-deps.sh installs both.
+# result as any segheap run; and a clump deck's settled stop against segheap's. Skipped
+# (exit 77) when liggghts or mpirun is not installed; scripts/install-deps.sh installs both.
 set -u
 segheap=$1 src=$2
 if ! command -v liggghts >/dev/null || ! command -v mpirun >/dev/null; then
@@ -72,6 +72,28 @@ layers = r["layers"] if "layers" in r else [r]
 n = sum(l["bodies_in_layer"] for l in layers)
 ok = n == 240
 print(("ok  " if ok else "FAIL") + f" layers on the imported snapshot: {n} bodies in the two layers (240 expected)")
+sys.exit(0 if ok else 1)
+PY
+
+# a clump deck that stops by `settled` stops when the bodies have come to rest, as segheap's own
+# run of the same scenario does (the deck once measured its bodies with ke/atom, which reads 0
+# for multisphere atoms, and stopped with clumps still falling)
+sed -e "s|\"materials/|\"$src/assets/materials/|g" -e "s|file = \"clumps/|file = \"$src/assets/clumps/|" \
+    -e 's/^duration = .*/duration = 0.3/' "$src/tests/scenarios/liggghts-pour.toml" >"$work/settle.toml"
+printf '\n[stop]\nsettled = { kinetic_energy_per_body = 1e-9, after_insertion = true }\n' >>"$work/settle.toml"
+"$segheap" simulate "$work/settle.toml" --out "$work/settle-seg" --quiet --threads 1 &&
+  "$segheap" export liggghts "$work/settle.toml" --out "$work/settle-deck" >/dev/null &&
+  (cd "$work/settle-deck" && mpirun --allow-run-as-root --oversubscribe -np 2 liggghts -in in.segheap -log log.txt >screen.txt 2>&1) ||
+  { echo "FAIL settled runs"; fail=1; }
+python3 - "$work/settle-seg/summary.json" "$work/settle-deck/log.txt" <<'PY' || fail=1
+import json, re, sys
+s = json.load(open(sys.argv[1]))
+dt = s["time_step"]
+rows = [l.split() for l in open(sys.argv[2]) if re.match(r"^\s+\d+\s+\d+\s+[-0-9.e+]+\s+[-0-9.e+]+\s+[-0-9.e+]+\s*$", l)]
+step, ke = int(rows[-1][0]), (float(rows[-1][2]) + float(rows[-1][3])) / 240
+t_lig, t_seg = step * dt, s["simulated_s"]
+ok = s["stop_reason"] == "settled" and ke < 1e-9 and 0.6 < t_lig / t_seg < 1.4
+print(("ok  " if ok else "FAIL") + f" settled stop: LIGGGHTS at {t_lig:.3f} s ({ke:.2g} J per body), segheap at {t_seg:.3f} s")
 sys.exit(0 if ok else 1)
 PY
 

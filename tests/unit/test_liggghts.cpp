@@ -90,6 +90,10 @@ TEST(LiggghtsExport, DeckCarriesTheScenario) {
   EXPECT_NE(d.find("pair_style gran model hertz tangential history rolling_friction cdt"), std::string::npos);
   // union mass properties, not LIGGGHTS's Monte Carlo estimate
   EXPECT_EQ(count(d, "particletemplate/multisphere"), 2);
+  // bodies' kinetic energy from the multisphere computes: ke/atom reads 0 for their atoms
+  // (measured: 0 against 1.1e-5 J for 240 falling clumps), so a settled stop never waited
+  EXPECT_NE(d.find("compute ke_t all ke/multisphere\ncompute ke_r all erotate/multisphere"), std::string::npos);
+  EXPECT_EQ(d.find("ke/atom"), std::string::npos);
   std::smatch mass;
   ASSERT_TRUE(std::regex_search(d, mass, std::regex("type 1 mass ([0-9.e+-]+) inertia_tensor ([0-9.e+-]+) 0 0")));
   EXPECT_EQ(std::stod(mass[1]), m.shapes[0].mass);  // exactly: shortest round-trip text
@@ -131,7 +135,8 @@ TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
   // "once": the whole count at the first insertion step
   EXPECT_EQ(numbers_after(d, "nparticles 50 particlerate ").at(0), 50 / 2e-6);
   EXPECT_NE(d.find(" insert_every 1 overlapcheck"), std::string::npos);
-  EXPECT_NE(d.find("variable ke_per_body equal c_ke/50"), std::string::npos);
+  EXPECT_NE(d.find("variable ke_per_body equal (c_ke_t+c_ke_r)/50"), std::string::npos);
+  EXPECT_NE(d.find("compute ke_t all reduce sum c_ke_atom\ncompute ke_r all erotate/sphere"), std::string::npos);
   EXPECT_NE(d.find("if \"${ke_per_body} < 1e-09\" then \"jump SELF settled\""), std::string::npos);
   EXPECT_NE(d.find("if \"${now} >= 500000\" then \"jump SELF settled\""), std::string::npos);
   EXPECT_FALSE(snapshot::decode_map(deck_text(deck, snapshot::kMapFile), "map").multisphere);

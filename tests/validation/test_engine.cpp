@@ -147,12 +147,17 @@ TEST(Engine, BodiesLeavingTheDomainAreRemovedAndCounted) {
 // machine): a run whose count changes every few steps ends bit for bit where a fixed one does.
 TEST(Engine, ChangingTheThreadCountBetweenStepsChangesNoResult) {
   const auto m = compile(pile());
+  // from a packed bed (the lattice has fallen: every sphere in contact), so that the shares'
+  // boundaries carry touching pairs
+  dem::State packed = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = 0.05;
+  o.threads = 1;
+  dem::run(m, packed, o);
   auto run = [&](bool changing) {
-    dem::State s = dem::initial_state(m);
-    omp_set_num_threads(2);
-    dem::compute_forces(m, s);
-    for (int k = 0; k < 3000; ++k) {
-      if (changing) omp_set_num_threads(1 + (k / 7) % 3);
+    dem::State s = packed;
+    for (int k = 0; k < 700; ++k) {  // 100 changes of count
+      omp_set_num_threads(changing ? 1 + (k / 7) % 3 : 2);
       dem::step(m, s);
     }
     omp_set_num_threads(2);

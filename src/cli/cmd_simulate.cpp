@@ -20,6 +20,7 @@
 #include "dem/simulation.hpp"
 #include "dem/state.hpp"
 #include "scenario/scenario.hpp"
+#include "scenario/variant.hpp"
 #include "snapshot/checkpoint.hpp"
 #include "snapshot/from_state.hpp"
 #include "snapshot/vtk.hpp"
@@ -82,16 +83,27 @@ Action add_simulate(CLI::App& app) {
       record = std::move(rec);
       state = std::move(st);
       resumed = true;
-      // a resumed run goes on with the scenario text it started from: an edit since would be
-      // silently ignored, so it is refused
+      // a resumed run goes on with the scenario it started from (the checkpoint holds it as one
+      // file, includes and all): an edit since, to the file or an include, would be silently
+      // ignored, so it is refused. (Checkpoints from before hold the file's own text only.)
       std::error_code ec;
-      if (std::filesystem::is_regular_file(record.scenario_path, ec) && read_text(record.scenario_path) != record.scenario_text)
-        throw core::InputError(record.scenario_path, "changed since the checkpoint in " + out.string() +
-                                                         " was written (a resumed run goes on with the scenario it started "
-                                                         "from): restore it, or start a new run without --resume");
+      if (std::filesystem::is_regular_file(record.scenario_path, ec) && read_text(record.scenario_path) != record.scenario_text) {
+        std::string now;
+        try {
+          now = scenario::self_contained_scenario(record.scenario_path);
+        } catch (const core::InputError&) {
+          now.clear();  // it no longer loads: changed
+        }
+        if (now != record.scenario_text)
+          throw core::InputError(record.scenario_path, "changed since the checkpoint in " + out.string() +
+                                                           " was written, or one of its includes did (a resumed run goes on "
+                                                           "with the scenario it started from): restore it, or start a new "
+                                                           "run without --resume");
+      }
     } else {
       record.scenario_path = a->scenario;
-      record.scenario_text = read_text(a->scenario);
+      read_text(a->scenario);  // (a missing or unreadable file named as such)
+      record.scenario_text = scenario::self_contained_scenario(a->scenario);
     }
     dem::Model model = scenario::compile_scenario_text(record.scenario_text, record.scenario_path,
                                                        std::filesystem::path(record.scenario_path).parent_path());

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
 # run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
-# run; --duration on a resume moves the end; a corrupt checkpoint, or a scenario edited since
-# the checkpoint, is refused.
+# run; --duration on a resume moves the end; a corrupt checkpoint, or a scenario or one of its
+# includes edited since the checkpoint, is refused.
 set -u
 segheap=$1
 root=$2
@@ -71,10 +71,32 @@ kill -INT "$pid"
 wait "$pid"
 [[ -s $work/edit/checkpoint.bin ]] || fail "no checkpoint to resume after SIGINT"
 cp "$work/edited.toml" "$work/original.toml"
-echo "# edited" >>"$work/edited.toml"
+sed -i "s/^density = 1000.0/density = 1001.0/" "$work/edited.toml"  # (a comment alone changes nothing: accepted)
 "$segheap" simulate --resume "$work/edit" --quiet 2>"$work/err"
 [[ $? -eq 2 ]] && grep -q "edited.toml: changed since the checkpoint" "$work/err" || fail "edited scenario: $(cat "$work/err")"
 cp "$work/original.toml" "$work/edited.toml"
 "$segheap" simulate --resume "$work/edit" --quiet --threads 2 || fail "resume with the scenario restored exited $?"
 cmp -s "$work/whole/final.csv" "$work/edit/final.csv" || fail "final.csv after the restored resume differs"
+# an include edited after the checkpoint is refused too (the checkpoint holds the scenario as
+# one file, includes and all)
+python3 - "$scenario" "$work/split.toml" "$work/walls.toml" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+block = re.search(r"\[\[material\]\]\nname = \"Perspex\"\n(?:[a-z_]+ = .*\n)+", text).group(0)
+open(sys.argv[3], "w").write(block)
+open(sys.argv[2], "w").write('include = ["walls.toml"]\n' + text.replace(block, ""))
+PY
+"$segheap" simulate "$work/split.toml" --out "$work/split" --quiet --threads 2 2>/dev/null &
+pid=$!
+sleep 1.0
+kill -INT "$pid"
+wait "$pid"
+[[ -s $work/split/checkpoint.bin ]] || fail "no checkpoint of the split scenario after SIGINT"
+cp "$work/walls.toml" "$work/walls.orig"
+sed -i 's/^density = 1190.0/density = 1200.0/' "$work/walls.toml"
+"$segheap" simulate --resume "$work/split" --quiet 2>"$work/err"
+[[ $? -eq 2 ]] && grep -q "split.toml: changed since the checkpoint .* or one of its includes did" "$work/err" ||
+  fail "edited include: $(cat "$work/err")"
+cp "$work/walls.orig" "$work/walls.toml"
+"$segheap" simulate --resume "$work/split" --quiet --threads 2 || fail "resume with the include restored exited $?"
 echo "resume ok"

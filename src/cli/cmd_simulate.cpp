@@ -140,6 +140,9 @@ Action add_simulate(CLI::App& app) {
       if (std::filesystem::exists(out / dir) && !std::filesystem::is_directory(out / dir))
         throw core::InputError((out / dir).string(), "is not a folder: simulate writes a folder of that name");
     const core::FolderLock lock(out);  // one run at a time in a folder
+    // what a run killed mid-write left (its checkpoint or a snapshot half written beside the
+    // whole previous one)
+    for (const auto& dir : {out, out / "snapshots", out / "vtk"}) core::remove_stale_temporaries(dir);
     for (const auto& w : model.warnings) std::cerr << "segheap: warning: " << w << "\n";
     std::error_code ec;
     std::filesystem::create_directories(out / "snapshots", ec);

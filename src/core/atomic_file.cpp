@@ -23,6 +23,24 @@ std::string unique_suffix() {
 
 }  // namespace
 
+std::size_t remove_stale_temporaries(const fs::path& dir) {
+  std::error_code ec;
+  std::size_t removed = 0;
+  const std::string mine = ".tmp-" + std::to_string(::getpid()) + "-";
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    const auto at = name.rfind(".tmp-");
+    if (at == std::string::npos || at == 0 || name.compare(at, mine.size(), mine) == 0) continue;
+    // NAME.tmp-DIGITS-DIGITS only
+    const std::string tail = name.substr(at + 5);
+    const auto dash = tail.find('-');
+    auto digits = [](const std::string& s) { return !s.empty() && std::all_of(s.begin(), s.end(), ::isdigit); };
+    if (dash == std::string::npos || !digits(tail.substr(0, dash)) || !digits(tail.substr(dash + 1))) continue;
+    if (e.is_regular_file(ec) && fs::remove(e.path(), ec)) ++removed;
+  }
+  return removed;
+}
+
 void write_file_atomic(const fs::path& path, const std::string& content) {
   fs::path tmp = path;
   tmp += ".tmp-" + unique_suffix();

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
 # run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
-# run; --duration on a resume moves the end; a corrupt checkpoint, or a scenario or one of its
-# includes edited since the checkpoint, is refused.
+# run, and one killed again and again while it writes checkpoints; --duration on a resume moves
+# the end; a corrupt checkpoint, or a scenario or one of its includes edited since, is refused.
 set -u
 segheap=$1
 root=$2
@@ -62,6 +62,26 @@ head -c 100 "$work/whole/final.csv" >"$work/foreign.bin"
 mkdir -p "$work/foreign" && cp "$work/foreign.bin" "$work/foreign/checkpoint.bin"
 "$segheap" simulate --resume "$work/foreign" 2>"$work/err"
 [[ $? -eq 2 ]] && grep -q "not a segheap checkpoint" "$work/err" || fail "foreign checkpoint: $(cat "$work/err")"
+# kills while checkpoints are written all the time (every ms): the previous checkpoint survives
+# each, the next run clears the half-written temporary, and the end is the uninterrupted one's
+"$segheap" simulate "$scenario" --out "$work/busy" --quiet --threads 2 --checkpoint-every 0.001 2>/dev/null &
+pid=$!
+sleep 1.0
+kill -9 "$pid"
+wait "$pid" 2>/dev/null
+for k in 1 2 3; do
+  "$segheap" simulate --resume "$work/busy" --quiet --threads 2 --checkpoint-every 0.001 2>/dev/null &
+  pid=$!
+  sleep "0.$((3 + 2 * k))"
+  kill -9 "$pid"
+  wait "$pid" 2>/dev/null
+done
+# (a kill lands mid-write only now and then: a temporary as one leaves it, to be cleared)
+head -c 5000 "$work/busy/checkpoint.bin" >"$work/busy/checkpoint.bin.tmp-4194301-12"
+"$segheap" simulate --resume "$work/busy" --quiet --threads 2 || fail "resume after kills mid-checkpoint exited $?"
+! ls -a "$work/busy" "$work/busy/snapshots" "$work/busy/vtk" | grep -q "\.tmp-" || fail "temporaries left: $(ls -a "$work/busy")"
+cmp -s "$work/whole/final.csv" "$work/busy/final.csv" || fail "final.csv after kills mid-checkpoint differs"
+
 # the scenario edited after the checkpoint: refused with the reason, resumed once restored
 cp "$scenario" "$work/edited.toml"
 "$segheap" simulate "$work/edited.toml" --out "$work/edit" --quiet --threads 2 2>/dev/null &

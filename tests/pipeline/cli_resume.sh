@@ -83,13 +83,17 @@ head -c 5000 "$work/busy/checkpoint.bin" >"$work/busy/checkpoint.bin.tmp-4194301
 cmp -s "$work/whole/final.csv" "$work/busy/final.csv" || fail "final.csv after kills mid-checkpoint differs"
 
 # the scenario edited after the checkpoint: refused with the reason, resumed once restored
+# interrupted SCENARIO OUT: a run stopped by SIGINT after a second, its checkpoint written
+interrupted() {
+  "$segheap" simulate "$1" --out "$2" --quiet --threads 2 2>/dev/null &
+  local pid=$!
+  sleep 1.0
+  kill -INT "$pid"
+  wait "$pid"
+  [[ -s $2/checkpoint.bin ]] || fail "no checkpoint of $1 after SIGINT"
+}
 cp "$scenario" "$work/edited.toml"
-"$segheap" simulate "$work/edited.toml" --out "$work/edit" --quiet --threads 2 2>/dev/null &
-pid=$!
-sleep 1.0
-kill -INT "$pid"
-wait "$pid"
-[[ -s $work/edit/checkpoint.bin ]] || fail "no checkpoint to resume after SIGINT"
+interrupted "$work/edited.toml" "$work/edit"
 cp "$work/edited.toml" "$work/original.toml"
 sed -i "s/^density = 1000.0/density = 1001.0/" "$work/edited.toml"  # (a comment alone changes nothing: accepted)
 "$segheap" simulate --resume "$work/edit" --quiet 2>"$work/err"
@@ -106,12 +110,7 @@ block = re.search(r"\[\[material\]\]\nname = \"Perspex\"\n(?:[a-z_]+ = .*\n)+", 
 open(sys.argv[3], "w").write(block)
 open(sys.argv[2], "w").write('include = ["walls.toml"]\n' + text.replace(block, ""))
 PY
-"$segheap" simulate "$work/split.toml" --out "$work/split" --quiet --threads 2 2>/dev/null &
-pid=$!
-sleep 1.0
-kill -INT "$pid"
-wait "$pid"
-[[ -s $work/split/checkpoint.bin ]] || fail "no checkpoint of the split scenario after SIGINT"
+interrupted "$work/split.toml" "$work/split"
 cp "$work/walls.toml" "$work/walls.orig"
 sed -i 's/^density = 1190.0/density = 1200.0/' "$work/walls.toml"
 "$segheap" simulate --resume "$work/split" --quiet 2>"$work/err"

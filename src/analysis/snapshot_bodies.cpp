@@ -52,9 +52,7 @@ BodyRepose snapshot_repose(const SnapshotBodies& sb) {
   }
   out.repose = angle_of_repose(out.x_mm, out.h_mm, 0.0, (sb.x_max - sb.x_min) * 1000);
   // bulk packing: bodies whose centre is a mean diameter or more below their column's top
-  double diameter = 0;
-  for (const auto& b : sb.bodies) diameter += 2 * b.radius;
-  diameter /= double(sb.bodies.size());
+  const double diameter = surface.column;  // (free_surface's columns are one mean diameter wide)
   const double depth = sb.y_max - sb.y_min;
   double region = 0, solid = 0;
   for (std::size_t c = 0; c < surface.top.size(); ++c) {

@@ -21,22 +21,25 @@ std::string unique_suffix() {
   return std::to_string(::getpid()) + "-" + std::to_string(rd() % 1000000);
 }
 
+// whether the process whose id a temporary or staging folder carries in its name has ended
+// (killed before it could clean up)
+bool process_gone(long pid) { return pid > 0 && pid != ::getpid() && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH; }
+
 }  // namespace
 
 std::size_t remove_stale_temporaries(const fs::path& dir) {
   std::error_code ec;
   std::size_t removed = 0;
-  const std::string mine = ".tmp-" + std::to_string(::getpid()) + "-";
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string name = e.path().filename().string();
     const auto at = name.rfind(".tmp-");
-    if (at == std::string::npos || at == 0 || name.compare(at, mine.size(), mine) == 0) continue;
-    // NAME.tmp-DIGITS-DIGITS only
+    if (at == std::string::npos || at == 0) continue;
+    // NAME.tmp-PID-N only
     const std::string tail = name.substr(at + 5);
     const auto dash = tail.find('-');
     auto digits = [](const std::string& s) { return !s.empty() && std::all_of(s.begin(), s.end(), ::isdigit); };
     if (dash == std::string::npos || !digits(tail.substr(0, dash)) || !digits(tail.substr(dash + 1))) continue;
-    if (e.is_regular_file(ec) && fs::remove(e.path(), ec)) ++removed;
+    if (process_gone(std::strtol(tail.c_str(), nullptr, 10)) && e.is_regular_file(ec) && fs::remove(e.path(), ec)) ++removed;
   }
   return removed;
 }
@@ -71,8 +74,7 @@ void remove_abandoned_staging(const fs::path& dir) {
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (name.rfind(".staging-", 0) != 0 || !it->is_directory(ec)) continue;
-    const long pid = std::strtol(name.c_str() + 9, nullptr, 10);
-    if (pid > 0 && pid != ::getpid() && ::kill(pid_t(pid), 0) != 0 && errno == ESRCH) {
+    if (process_gone(std::strtol(name.c_str() + 9, nullptr, 10))) {
       std::error_code rm;
       fs::remove_all(it->path(), rm);
     }

@@ -9,10 +9,9 @@ namespace core {
 
 // Writes `content` to a temporary file beside `path`, then renames it over `path`.
 void write_file_atomic(const std::filesystem::path& path, const std::string& content);
-// Removes what write_file_atomic leaves when its process is killed mid-write (NAME.tmp-PID-N,
-// another process's) in `dir`, not below it: for a caller holding the folder's lock, so that no
-// other writer is at work there (a checkpoint's temporary is as large as the checkpoint).
-// Returns how many it removed.
+// Removes what write_file_atomic leaves when its process is killed mid-write (NAME.tmp-PID-N
+// whose process has ended) in `dir`, not below it: a checkpoint's temporary is as large as the
+// checkpoint. Returns how many it removed.
 std::size_t remove_stale_temporaries(const std::filesystem::path& dir);
 
 // Collects an output set in a hidden staging folder inside `out_dir`; commit() moves every

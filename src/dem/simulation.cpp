@@ -48,17 +48,16 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   auto last_progress = t0, last_checkpoint = t0;
   double sphere_steps = 0;  // summed step by step: a pour's sphere count grows as it runs
   ThreadGovernor governor(threads, o.adapt_threads);
-  double governed_work = 0, thread_steps = 0;
+  double governed_to = 0, thread_steps = 0;  // (sphere-steps the governor has been told of)
   while (s.steps < end_step) {
     step(model, s);
     sphere_steps += double(s.n_spheres());
-    governed_work += double(s.n_spheres());
     thread_steps += governor.threads();
     if ((s.steps & 15) == 0) {
       const int before = governor.threads();
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      if (governor.update(governed_work, wall) != before) omp_set_num_threads(governor.threads());
-      governed_work = 0;
+      if (governor.update(sphere_steps - governed_to, wall) != before) omp_set_num_threads(governor.threads());
+      governed_to = sphere_steps;
     }
     const bool settled = model.settled.enabled && s.steps % kSettledCheckEvery == 0 && settled_now(model, s);
     const bool last = s.steps == end_step || settled;

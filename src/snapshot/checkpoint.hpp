@@ -1,6 +1,7 @@
 // Checkpoints: the complete state of a run (bodies, spheres, neighbour list and contact
 // history, factories and their generators, output bookkeeping) and the scenario text it
-// was compiled from, so `segheap simulate --resume DIR` continues bit for bit.
+// was compiled from (written by `simulate` as one self-contained file, includes appended), so
+// `segheap simulate --resume DIR` continues bit for bit.
 //
 // Format (little-endian): "SEGHEAPC" | u32 version | u32 0x01020304 | str scenario path |
 // str scenario text | f64 duration | i32 snapshots written | u32 n, n x (f64 time, str file)

@@ -19,9 +19,10 @@ for t in 1 2; do
     awk -F, -v k="$kind" 'NR > 1 && $1 == k { print $2, $4 }' "$out/$t.csv" >"$out/$kind-$t.dat"
   done
 done
-gnuplot <<GP
+# (run in the output folder: no path is written into the gnuplot script)
+(cd "$out" && gnuplot) <<GP
 set terminal pngcairo size 900,560 font "DejaVu Sans,11"
-set output "$out/scaling.png"
+set output "scaling.png"
 set title "segheap: rate against the size of the state (bed at rest, 300 steps per size)"
 set logscale x
 set xlabel "spheres"
@@ -30,9 +31,9 @@ set format x "%.0s%c"
 set yrange [0:*]
 set key bottom left
 set grid
-plot "$out/spheres-1.dat" using 1:2 with linespoints lw 2 title "spheres, 1 thread", \
-     "$out/spheres-2.dat" using 1:2 with linespoints lw 2 title "spheres, 2 threads", \
-     "$out/clumps-1.dat" using 1:2 with linespoints lw 2 dt 2 title "5-sphere clumps, 1 thread", \
-     "$out/clumps-2.dat" using 1:2 with linespoints lw 2 dt 2 title "5-sphere clumps, 2 threads"
+plot "spheres-1.dat" using 1:2 with linespoints lw 2 title "spheres, 1 thread", \
+     "spheres-2.dat" using 1:2 with linespoints lw 2 title "spheres, 2 threads", \
+     "clumps-1.dat" using 1:2 with linespoints lw 2 dt 2 title "5-sphere clumps, 1 thread", \
+     "clumps-2.dat" using 1:2 with linespoints lw 2 dt 2 title "5-sphere clumps, 2 threads"
 GP
 echo "$out/scaling.png"

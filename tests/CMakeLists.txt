@@ -119,3 +119,7 @@ set_tests_properties(cli_calibrate PROPERTIES LABELS pipeline)
 # the shipped tiny study end to end: calibration, views, layers, compare, findings, resume, bad files
 add_test(NAME cli_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_study.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_study PROPERTIES LABELS pipeline)
+
+# a read-only output folder: refused by every writer, nothing in it changed
+add_test(NAME cli_readonly COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_readonly.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_readonly PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)

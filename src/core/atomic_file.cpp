@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <random>
@@ -48,8 +49,12 @@ void write_file_atomic(const fs::path& path, const std::string& content) {
   fs::path tmp = path;
   tmp += ".tmp-" + unique_suffix();
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw InputError(path.string(), "cannot open for writing");
+    if (!out) {
+      const int why = errno;  // ofstream keeps no reason; open(2) left it in errno
+      throw InputError(path.string(), std::string("cannot open for writing") + (why ? std::string(": ") + std::strerror(why) : ""));
+    }
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {

@@ -187,7 +187,7 @@ AnalysisResult analyse(AnalyseOptions o) {
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
-    r.labels = ColourClassifier(r.profile).classify(c.image, c.roi);
+    r.labels = ColourClassifier::for_profile(r.profile)->classify(c.image, c.roi);
   } else {
     r.profile_source = "--species-masks";
     r.labels = warp_like(mask_labels, r.calibration, c.image.size());

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
+#include <string>
 #include <opencv2/imgproc.hpp>
 
 #include "analysis/labels.hpp"
@@ -15,6 +17,39 @@ cv::Vec3f rgb_to_lab(const Rgb& c) {
   return lab(0, 0);
 }
 
+namespace {
+
+// CIELAB of every 7-bit cell centre, laid out in the LUT's own index order (r, g, b), converted
+// at once; the same for every profile, so computed once per process
+const cv::Mat3f& cell_centres_lab() {
+  static const cv::Mat3f lab = [] {
+    cv::Mat3f grid(1 << 14, 1 << 7);
+    for (int r = 0; r < 128; ++r)
+      for (int g = 0; g < 128; ++g)
+        for (int b = 0; b < 128; ++b)
+          grid((r << 7) | g, b) = cv::Vec3f(((b << 1) | 1) / 255.f, ((g << 1) | 1) / 255.f, ((r << 1) | 1) / 255.f);
+    cv::Mat3f out;
+    cv::cvtColor(grid, out, cv::COLOR_BGR2Lab);
+    return out;
+  }();
+  return lab;
+}
+
+}  // namespace
+
+std::shared_ptr<const ColourClassifier> ColourClassifier::for_profile(const ColourProfile& profile) {
+  static std::mutex mutex;
+  static std::string last_key;
+  static std::shared_ptr<const ColourClassifier> last;
+  const std::string key = profile.to_toml();
+  std::lock_guard lock(mutex);
+  if (!last || key != last_key) {
+    last = std::make_shared<const ColourClassifier>(profile);
+    last_key = key;
+  }
+  return last;
+}
+
 ColourClassifier::ColourClassifier(const ColourProfile& profile) : lut_(std::size_t{1} << 21) {
   struct Ref {
     cv::Vec3f lab;
@@ -25,15 +60,7 @@ ColourClassifier::ColourClassifier(const ColourProfile& profile) : lut_(std::siz
     for (const auto& c : profile.species[s].colours) refs.push_back({rgb_to_lab(c), static_cast<std::uint8_t>(s)});
   for (const auto& c : profile.background) refs.push_back({rgb_to_lab(c), kBackground});
 
-  // every 7-bit cell centre, laid out in the LUT's own index order (r, g, b), converted at once
-  cv::Mat3f grid(1 << 14, 1 << 7);
-  for (int r = 0; r < 128; ++r)
-    for (int g = 0; g < 128; ++g)
-      for (int b = 0; b < 128; ++b)
-        grid((r << 7) | g, b) = cv::Vec3f(((b << 1) | 1) / 255.f, ((g << 1) | 1) / 255.f, ((r << 1) | 1) / 255.f);
-  cv::Mat3f lab;
-  cv::cvtColor(grid, lab, cv::COLOR_BGR2Lab);
-
+  const cv::Mat3f& lab = cell_centres_lab();
   const float wl = static_cast<float>(profile.lightness_weight);
   const float reject2 = static_cast<float>(profile.rejection_distance * profile.rejection_distance);
   const auto* px = lab.ptr<cv::Vec3f>(0);

@@ -1,6 +1,7 @@
 // Colour segmentation: every pixel becomes a species, background or unclassified.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
 
@@ -15,6 +16,9 @@ namespace analysis {
 class ColourClassifier {
  public:
   explicit ColourClassifier(const ColourProfile& profile);
+  // The table for this profile, reused while the profile stays the same (a study or a test
+  // analyses many images with one profile; building the table costs ~2M distance sums).
+  static std::shared_ptr<const ColourClassifier> for_profile(const ColourProfile& profile);
   std::uint8_t classify(std::uint8_t b, std::uint8_t g, std::uint8_t r) const {
     return lut_[(static_cast<std::size_t>(r >> 1) << 14) | (static_cast<std::size_t>(g >> 1) << 7) | (b >> 1)];
   }

@@ -67,7 +67,7 @@ struct ByteReader {
   void vec(std::vector<T>& v) {
     const std::size_t n = count(get<std::uint64_t>(), sizeof(T));
     v.resize(n);
-    std::memcpy(static_cast<void*>(v.data()), in.data() + pos, n * sizeof(T));
+    if (n) std::memcpy(static_cast<void*>(v.data()), in.data() + pos, n * sizeof(T));  // (data() may be null when empty)
     pos += n * sizeof(T);
   }
 };

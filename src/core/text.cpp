@@ -37,6 +37,14 @@ double parse_double(const std::string& text, const std::string& where) {
   return v;
 }
 
+std::int64_t whole_number(double v, const std::string& where, const std::string& what, std::int64_t lo,
+                          std::int64_t hi) {
+  if (!(v >= double(lo) && v <= double(hi) && std::fabs(v) < 9.2e18 && v == std::floor(v)))
+    throw InputError(where, what + " must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                                ", not " + number_text(v));
+  return static_cast<std::int64_t>(v);
+}
+
 std::vector<double> parse_doubles(const std::string& text, const std::string& where,
                                   std::size_t expected) {
   std::vector<double> v;

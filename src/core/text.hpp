@@ -2,6 +2,7 @@
 // option, and names made safe for file names.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,10 @@ namespace core {
 std::vector<std::string> split(const std::string& s, char sep);
 // Parses a number; throws InputError(where, ...) naming the text that is not one.
 double parse_double(const std::string& text, const std::string& where);
+// A count, an id or an index read from a file: a whole number from lo to hi, or
+// InputError(where, ...) naming `what` (casting 1e300, -1 or NaN to an integer is undefined).
+std::int64_t whole_number(double v, const std::string& where, const std::string& what, std::int64_t lo,
+                          std::int64_t hi);
 // "a,b,c" -> {a, b, c}; `expected` > 0 requires that many values.
 std::vector<double> parse_doubles(const std::string& text, const std::string& where,
                                   std::size_t expected = 0);

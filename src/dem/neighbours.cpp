@@ -19,9 +19,14 @@ struct Grid {
   Vec3 origin;
   double cell = 0;
   int nx = 1, ny = 1, nz = 1;
+  // clamped before the cast: a sphere far outside the domain (about to be removed as lost)
+  // would overflow the int, and a NaN (a run blowing up, refused after the step) is cell 0
+  static int along(double offset, double cell, int n) {
+    const double c = offset / cell;
+    return c > 0 ? int(std::min(c, double(n - 1))) : 0;
+  }
   std::array<int, 3> coords(const Vec3& p) const {
-    return {std::clamp(int((p.x() - origin.x()) / cell), 0, nx - 1), std::clamp(int((p.y() - origin.y()) / cell), 0, ny - 1),
-            std::clamp(int((p.z() - origin.z()) / cell), 0, nz - 1)};
+    return {along(p.x() - origin.x(), cell, nx), along(p.y() - origin.y(), cell, ny), along(p.z() - origin.z(), cell, nz)};
   }
   int index(const Vec3& p) const {
     const auto c = coords(p);

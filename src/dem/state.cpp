@@ -2,6 +2,9 @@
 
 #include "dem/factory.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace dem {
 
 std::size_t State::n_alive() const {
@@ -125,6 +128,16 @@ std::string check_state(const Model& m, const State& s) {
                           s.sphere_force.size(), s.sphere_torque.size()})
     if (len != ns) return "sphere arrays of different lengths";
   if (!all_below(s.body_shape, m.shapes.size())) return "a body's shape is not one of the scenario's";
+  if (!(std::isfinite(s.time) && s.time >= 0 && s.steps >= 0)) return "its time or step count is not a valid number";
+  auto finite = [](const auto& vs) {
+    return std::all_of(vs.begin(), vs.end(), [](const auto& v) { return v.allFinite(); });
+  };
+  if (!finite(s.position) || !finite(s.velocity) || !finite(s.angular_momentum) || !finite(s.angular_velocity) ||
+      !finite(s.sphere_position) || !std::all_of(s.orientation.begin(), s.orientation.end(), [](const Quat& q) { return std::abs(q.norm() - 1) < 1e-6; }))
+    return "a body's or sphere's position, velocity or orientation is not a finite number (or not a unit quaternion)";
+  if (!std::all_of(s.sphere_radius.begin(), s.sphere_radius.end(), [](double r) { return std::isfinite(r) && r > 0; }) ||
+      !std::all_of(s.body_mass.begin(), s.body_mass.end(), [](double v) { return std::isfinite(v) && v > 0; }))
+    return "a sphere's radius or a body's mass is not a positive number";
   if (!csr_ok(s.first_sphere, nb, ns)) return "the bodies' first spheres are out of range";
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& shape = m.shapes[std::size_t(s.body_shape[b])];

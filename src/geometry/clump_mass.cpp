@@ -6,6 +6,13 @@
 
 namespace geometry {
 
+namespace {
+IntegrationLimits g_limits;
+}  // namespace
+
+void set_integration_limits(const IntegrationLimits& limits) { g_limits = limits; }
+
+
 UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres) {
   UnionMassProperties p;
   if (spheres.size() == 1) {
@@ -30,7 +37,9 @@ UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres) {
   // small, spread-out spheres)
   double sphere_boxes = 0;
   for (const auto& s : spheres) sphere_boxes += std::pow(2 * s.radius, 3);
-  const double cell = std::max({rmin / 24.0, std::cbrt(size.prod() / 64e6), std::cbrt(sphere_boxes / 1e9)});
+  const IntegrationLimits& lim = g_limits;
+  const double cell = std::max({rmin / lim.cells_per_radius, std::cbrt(size.prod() / lim.max_cells),
+                                std::cbrt(sphere_boxes / lim.max_visits)});
   const int nx = int(std::ceil(size.x() / cell)), ny = int(std::ceil(size.y() / cell)), nz = int(std::ceil(size.z() / cell));
   // moments of the occupied cell centres: count, first and second moments. Per z slab, each
   // sphere crossing it marks its cells (cost: the spheres' own cells, not cells x spheres),

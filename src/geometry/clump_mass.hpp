@@ -27,6 +27,15 @@ struct UnionMassProperties {
 // spheres, so a long chain of small spheres takes a second, not minutes.
 UnionMassProperties union_mass_properties(const std::vector<Sphere>& spheres);
 
+// The integration's resolution and cost bounds, process-wide. Only the fuzz targets lower
+// them (each input must take milliseconds); segheap itself always uses these defaults.
+struct IntegrationLimits {
+  double cells_per_radius = 24;  // cells across the smallest sphere's radius
+  double max_cells = 64e6;       // grid cells
+  double max_visits = 1e9;       // cells marked over all spheres
+};
+void set_integration_limits(const IntegrationLimits& limits);
+
 // How many separate bodies the spheres form, two spheres joining when they overlap (centres
 // closer than the sum of their radii). A clump must be one; `apart`, when given, receives a
 // sphere that is not joined to sphere 0.

@@ -13,6 +13,11 @@ namespace snapshot {
 
 namespace {
 
+// Ids, steps and counts are read as doubles (a dump may write 1e+06): whole numbers up to 2^53
+// are exact; atom types are small.
+constexpr std::int64_t kMaxId = std::int64_t(1) << 53;
+constexpr std::int64_t kMaxType = 1000000;
+
 // Columns segheap needs from a dump, by name; -1 where absent.
 struct Columns {
   int id = -1, type = -1, mol = -1, radius = -1;
@@ -68,11 +73,11 @@ std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file,
     if (line.rfind("ITEM: TIMESTEP", 0) != 0)
       throw core::InputError(where(), "expected \"ITEM: TIMESTEP\" (not a LIGGGHTS dump custom file?)");
     DumpFrame f;
-    f.step = std::int64_t(core::parse_double(next("the timestep"), where()));
+    f.step = core::whole_number(core::parse_double(next("the timestep"), where()), where(), "the timestep", 0, kMaxId);
     if (next("ITEM: NUMBER OF ATOMS").rfind("ITEM: NUMBER OF ATOMS", 0) != 0)
       throw core::InputError(where(), "expected \"ITEM: NUMBER OF ATOMS\"");
-    const double n_atoms = core::parse_double(next("the number of atoms"), where());
-    if (!(n_atoms >= 0) || n_atoms != std::floor(n_atoms)) throw core::InputError(where(), "bad number of atoms");
+    const double n_atoms = double(core::whole_number(core::parse_double(next("the number of atoms"), where()), where(),
+                                                     "the number of atoms", 0, kMaxId));
     if (next("ITEM: BOX BOUNDS").rfind("ITEM: BOX BOUNDS", 0) != 0) throw core::InputError(where(), "expected \"ITEM: BOX BOUNDS\"");
     for (int k = 0; k < 3; ++k) next("the box bounds");
     if (next("ITEM: ATOMS").rfind("ITEM: ATOMS", 0) != 0) throw core::InputError(where(), "expected \"ITEM: ATOMS ...\"");
@@ -101,9 +106,9 @@ std::vector<DumpFrame> read_text_dump(std::istream& in, const std::string& file,
         vals[k] = core::parse_double(tok, where());  // strtod: LIGGGHTS's denormals (6.5e-319) read
       }
       DumpAtom a;
-      a.id = std::int64_t(vals[c.id]);
-      a.type = int(vals[c.type]);
-      if (f.has_mol) a.mol = std::int64_t(vals[c.mol]);
+      a.id = core::whole_number(vals[c.id], where(), "id", 0, kMaxId);
+      a.type = int(core::whole_number(vals[c.type], where(), "type", 0, kMaxType));
+      if (f.has_mol) a.mol = core::whole_number(vals[c.mol], where(), "mol", 0, kMaxId);
       a.radius = vals[c.radius];
       for (int k = 0; k < 3; ++k) {
         a.x[k] = vals[c.x[k]];
@@ -132,7 +137,9 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
   };
   find("POINTS");
   need(3);
-  const std::size_t n = std::size_t(core::parse_double(tok[i + 1], file));
+  // (every point takes three tokens: a count beyond what the file holds is refused before allocating)
+  const auto n = std::size_t(core::whole_number(core::parse_double(tok[i + 1], file), file, "the POINTS count", 0,
+                                                std::int64_t(tok.size() / 3)));
   i += 3;
   need(3 * n);
   std::vector<double> points(3 * n);
@@ -152,12 +159,13 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
   while (i < tok.size()) {
     if (tok[i] == "FIELD") {
       need(3);
-      const int k_fields = int(core::parse_double(tok[i + 2], file));
+      const int k_fields = int(core::whole_number(core::parse_double(tok[i + 2], file), file, "the FIELD count", 0, 1000));
       i += 3;
       for (int f = 0; f < k_fields; ++f) {
         need(4);
         const std::string name = tok[i];
-        const std::size_t comps = std::size_t(core::parse_double(tok[i + 1], file)), tuples = std::size_t(core::parse_double(tok[i + 2], file));
+        const auto comps = std::size_t(core::whole_number(core::parse_double(tok[i + 1], file), file, "field " + name + "'s components", 1, 9));
+        const auto tuples = std::size_t(core::whole_number(core::parse_double(tok[i + 2], file), file, "field " + name + "'s tuples", 0, kMaxId));
         if (tuples != n) throw core::InputError(file, "field " + name + " has " + std::to_string(tuples) + " values for " + std::to_string(n) + " points");
         i += 4;
         read_values(name + (comps == 3 ? "#3" : ""), comps * tuples);
@@ -190,17 +198,17 @@ DumpFrame read_vtk_dump(std::istream& in, const std::string& file) {
   const std::string stem = std::filesystem::path(file).stem().string();
   std::smatch m;
   static const std::regex last_number(R"((\d+)\D*$)");
-  if (std::regex_search(stem, m, last_number)) f.step = std::stoll(m[1]);
+  if (std::regex_search(stem, m, last_number) && m[1].length() < 18) f.step = std::stoll(m[1]);
   f.has_mol = mol != nullptr;
   f.has_velocity = v != nullptr;
   f.has_omega = omega != nullptr;
   f.atoms.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     auto& a = f.atoms[k];
-    a.id = std::int64_t((*id)[k]);
-    a.type = int((*type)[k]);
+    a.id = core::whole_number((*id)[k], file, "id", 0, kMaxId);
+    a.type = int(core::whole_number((*type)[k], file, "type", 0, kMaxType));
     a.radius = (*radius)[k];
-    if (mol) a.mol = std::int64_t((*mol)[k]);
+    if (mol) a.mol = core::whole_number((*mol)[k], file, "mol", 0, kMaxId);
     for (int c = 0; c < 3; ++c) {
       a.x[c] = points[3 * k + c];
       if (v) a.v[c] = (*v)[3 * k + c];

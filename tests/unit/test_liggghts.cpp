@@ -347,7 +347,21 @@ TEST(LiggghtsImport, RefusesDumpsThatDoNotFit) {
   no_mol.replace(no_mol.find("id type mol"), 11, "id type nix");
   const auto nm = write_temp("nomol.liggghts", no_mol);
   EXPECT_NE(why({nm}).find("no mol column"), std::string::npos);
-  for (const auto& p : {good, bent, radii, junk, nm}) std::filesystem::remove(p);
+  // ids, types, steps and counts that are no whole number in range (casting them was undefined)
+  std::string huge_id = text_dump(map, bodies, 10);
+  huge_id.replace(huge_id.find("\n1 1 1 ") + 1, 1, "1e300");
+  const auto hi = write_temp("hugeid.liggghts", huge_id);
+  EXPECT_NE(why({hi}).find("id must be a whole number from 0 to"), std::string::npos) << why({hi});
+  std::string neg_type = text_dump(map, bodies, 10);
+  neg_type.replace(neg_type.find("\n1 1 1 ") + 3, 1, "-2");
+  const auto nt = write_temp("negtype.liggghts", neg_type);
+  EXPECT_NE(why({nt}).find("type must be a whole number"), std::string::npos) << why({nt});
+  const auto vtk = write_temp("fields_1.vtk", "# vtk DataFile Version 2.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 1 float\n0 0 0\n"
+                                              "POINT_DATA 1\nFIELD FieldData 1\nid 4e110 1 int\n1\n");
+  EXPECT_NE(why({vtk}).find("field id's components must be a whole number from 1 to 9"), std::string::npos) << why({vtk});
+  const auto points = write_temp("points_1.vtk", "# vtk DataFile Version 2.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 1e19 float\n0 0 0\n");
+  EXPECT_NE(why({points}).find("the POINTS count must be a whole number"), std::string::npos) << why({points});
+  for (const auto& p : {good, bent, radii, junk, nm, hi, nt, vtk, points}) std::filesystem::remove(p);
 }
 
 TEST(LiggghtsImport, ReadsDenormalsAsLiggghtsWritesThem) {

@@ -1,0 +1,26 @@
+// Image decode and analysis: the bytes as a photo (PNG or JPEG by their signature, anything
+// else as given), analysed as `segheap analyse IMAGE --mm-per-px 0.5` with the shipped profile.
+#include <cstdlib>
+#include "analysis/pipeline.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerInitialize(int*, char***) {
+  // the decoders refuse images over this many pixels; a small limit keeps each input fast
+  setenv("SEGHEAP_MAX_IMAGE_PIXELS", "4000000", 0);
+  return 0;
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const bool jpeg = size >= 2 && data[0] == 0xff && data[1] == 0xd8;
+  const auto file = fuzz::scratch_file(jpeg ? "photo.jpg" : "photo.png", data, size);
+  fuzz::expect_clean_errors([&] {
+    analysis::AnalyseOptions o;
+    o.image = file;
+    o.calibration.mm_per_px = 0.5;
+    o.use_sidecar = false;
+    o.bin_mm = 5;
+    o.baseline.realisations = 5;
+    analysis::analyse(o);
+  });
+  return 0;
+}

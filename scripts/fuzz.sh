@@ -10,7 +10,7 @@ seconds=${1:-1800}
 shift || true
 targets=("$@")
 [[ ${#targets[@]} -gt 0 ]] || targets=(image scenario profile stl snapshot checkpoint dump result_json)
-command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 not found (apt-get install clang-14 libclang-rt-14-dev)"; exit 2; }
+bash "$root/scripts/install-deps.sh" clang-14 libclang-rt-14-dev
 
 cmake -S "$root" -B "$root/build-fuzz" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
       -DSEGHEAP_FUZZ=ON -DBUILD_TESTING=OFF >/dev/null

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs segheap's build and test dependencies from Debian's packages. Idempotent:
-# packages already present are skipped, so it is cheap to run before every build.
+# packages already present are skipped, so it is cheap to run before every build. Further
+# packages may be named as arguments (scripts/fuzz.sh adds clang's).
 set -euo pipefail
 packages=(
   cmake g++ make pkg-config
@@ -17,6 +18,7 @@ packages=(
   libosmesa6-dev libgl-dev   # off-screen renderer (libOSMesa; GL headers)
   gnuplot-nox fonts-dejavu-core   # charts and concentration maps (pngcairo)
   liggghts mpi-default-bin   # LIGGGHTS interop test (export -> mpirun -np 2 liggghts -> import)
+  "$@"
 )
 missing=()
 for p in "${packages[@]}"; do

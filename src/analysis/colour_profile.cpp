@@ -1,5 +1,7 @@
 #include "analysis/colour_profile.hpp"
 
+#include <cmath>
+
 #include <set>
 #include <sstream>
 #include <toml++/toml.h>
@@ -27,8 +29,10 @@ Rgb parse_rgb(const std::string& file, const toml::node& node, const std::string
   if (!arr || arr->size() != 3) throw core::InputError(at(file, node, key), "expected [r, g, b] with 0..255 values");
   Rgb c{};
   for (std::size_t i = 0; i < 3; ++i) {
-    auto v = (*arr)[i].value<int64_t>();
-    if (!v || *v < 0 || *v > 255) throw core::InputError(at(file, node, key), "expected [r, g, b] with 0..255 values");
+    // read as a double: toml++'s own float -> integer conversion casts before it checks the range
+    auto v = (*arr)[i].value<double>();
+    if (!v || !(*v >= 0 && *v <= 255) || *v != std::floor(*v))
+      throw core::InputError(at(file, node, key), "expected [r, g, b] with 0..255 values");
     c[i] = static_cast<std::uint8_t>(*v);
   }
   return c;

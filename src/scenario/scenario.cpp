@@ -162,10 +162,10 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
   if (!(m.rayleigh_fraction > 0 && m.rayleigh_fraction <= 1)) throw core::InputError(s.where("rayleigh_fraction"), "must be in (0, 1]");
   m.gravity = vec3(s, "gravity", Vec3(0, 0, -9.81));
   const double seed = s.number("seed", 1);
-  if (seed < 0 || seed != std::floor(seed)) throw core::InputError(s.where("seed"), "must be a whole number >= 0");
+  if (seed < 0 || seed != std::floor(seed) || seed > 9e15) throw core::InputError(s.where("seed"), "must be a whole number from 0 to 9e15");
   m.seed = static_cast<unsigned long>(seed);
   const double threads = s.number("threads", 0);
-  if (threads < 0 || threads != std::floor(threads)) throw core::InputError(s.where("threads"), "must be a whole number >= 0");
+  if (threads < 0 || threads != std::floor(threads) || threads > 4096) throw core::InputError(s.where("threads"), "must be a whole number from 0 to 4096");
   m.threads = int(threads);
   const toml::node* dom = s.node("domain");
   if (!dom || !dom->is_table()) throw core::InputError(s.where("domain"), "missing { min = [x, y, z], max = [x, y, z] }");
@@ -372,7 +372,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       f.height = r.number("height");
       f.outlet_centre = vec3(r, "outlet_centre");
       f.pipe_length = r.number("pipe_length", 0.0);
-      f.segments = int(r.number("segments", 48));
+      f.segments = int(core::whole_number(r.number("segments", 48), r.where("segments"), "segments", 8, 1024));
       if (!(f.outlet_diameter > 0)) throw core::InputError(r.where("outlet_diameter"), "must be > 0");
       if (!(f.top_diameter > f.outlet_diameter)) throw core::InputError(r.where("top_diameter"), "must exceed outlet_diameter");
       if (!(f.height > 0)) throw core::InputError(r.where("height"), "must be > 0");
@@ -535,7 +535,7 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     f.random_orientation = orient == "random";
     f.start = r.number("start", 0.0);
     f.insert_every = r.number("insert_every", 1e-3);
-    f.max_attempts = int(r.number("max_attempts", 500));
+    f.max_attempts = int(core::whole_number(r.number("max_attempts", 500), r.where("max_attempts"), "max_attempts", 1, 1000000000));
     f.give_up_after = r.number("give_up_after", 1.0);
     if (f.start < 0) throw core::InputError(r.where("start"), "must be >= 0");
     if (!(f.insert_every > 0)) throw core::InputError(r.where("insert_every"), "must be > 0");

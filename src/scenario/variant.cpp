@@ -159,8 +159,10 @@ toml::table edited_table(const std::filesystem::path& file, const ScenarioEdits&
         if (auto* mix = t["mix"].as_array())
           for (auto& e : *mix) {
             auto& item = *e.as_table();
-            if (auto c = item["count"].value<std::int64_t>())
-              item.insert_or_assign("count", std::max<std::int64_t>(1, std::llround(double(*c) * area)));
+            // (a double: toml++ casts a float to an integer before checking its range; a count
+            // that is no sensible number is left for the loader to refuse)
+            if (auto c = item["count"].value<double>(); c && *c >= 0 && *c < 1e15 && *c == std::floor(*c))
+              item.insert_or_assign("count", std::max<std::int64_t>(1, std::llround(*c * area)));
           }
         if (auto c = t["total_count"].value<double>()) t.insert_or_assign("total_count", std::max(1.0, std::round(*c * area)));
         for (const char* k : {"total_mass", "total_volume"})

@@ -58,4 +58,10 @@ TEST(ColourProfile, BadValuesAreRefused) {
             std::string::npos);
   EXPECT_NE(error_of(write("e.toml", "[[species]\n")).find("e.toml:1"), std::string::npos);
   EXPECT_NE(error_of("/nonexistent/p.toml").find("no such profile file"), std::string::npos);
+  // floats where whole numbers belong, in range or far out of it (a cast of 1e58 is undefined)
+  for (const char* c : {"1E58", "-1e300", "2.5", "nan", "inf"})
+    EXPECT_NE(error_of(write("f.toml", std::string("[[species]]\nname = \"A\"\ncolour = [1, ") + c + ", 3]\n")).find("0..255"),
+              std::string::npos) << c;
+  // a whole float is a whole number
+  EXPECT_EQ(error_of(write("g.toml", "[[species]]\nname = \"A\"\ncolour = [1.0, 2, 3]\n")), "");
 }

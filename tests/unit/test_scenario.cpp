@@ -236,3 +236,15 @@ TEST(Scenario, AClumpWhoseSpheresDoNotOverlapIsRefused) {
   const std::string touching = "[[shape]]\nname = \"kiss\"\nmaterial = \"A\"\nspheres = [[0.0, 0.0, 0.0, 5e-4], [1e-3, 0.0, 0.0, 5e-4]]\n";
   EXPECT_NE(error_of(good() + touching).find("2 separate bodies"), std::string::npos);
 }
+
+TEST(Scenario, WholeNumbersOutOfRangeAreRefusedNotCast) {
+  // (casting 1e58 to an int is undefined behaviour: found by fuzz/fuzz_scenario's kind of input)
+  for (const char* v : {"1e58", "-1", "2.5"}) {
+    std::string t = good();
+    replace(t, "[simulation]\n", std::string("[simulation]\nthreads = ") + v + "\n");
+    EXPECT_NE(error_of(t).find("simulation.threads: must be a whole number from 0 to 4096"), std::string::npos) << error_of(t);
+    t = good();
+    replace(t, "[simulation]\n", std::string("[simulation]\nseed = ") + v + "\n");
+    EXPECT_NE(error_of(t).find("simulation.seed: must be a whole number from 0 to 9e15"), std::string::npos) << error_of(t);
+  }
+}

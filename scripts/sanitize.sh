@@ -10,5 +10,7 @@ cmake --build "$root/build-asan" -j"$(nproc)"
 # a report stops the process with exit 1 and its stack; LeakSanitizer is on (ASan's default)
 export ASAN_OPTIONS=abort_on_error=0:detect_stack_use_after_return=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+# (leaks that are a library's own, kept until exit: lsan.supp says which)
+export LSAN_OPTIONS=suppressions=$root/scripts/lsan.supp:print_suppressions=0
 cd "$root/build-asan"
 ctest --output-on-failure -L "unit|pipeline" -LE slow -j"$(nproc)" "$@"

@@ -162,6 +162,15 @@ std::string check_state(const Model& m, const State& s) {
       return "a mesh candidate is out of range";
     if (!nl.mesh_slot_key.empty() && (nl.mesh_slot_key.size() != ns * kMeshSlots || nl.mesh_slot_history.size() != ns * kMeshSlots))
       return "mesh history slots of the wrong size";
+    // the walls' contact memory, read by the steps until the next build: one slot per sphere
+    // and wall, a rolling spring where the laws keep one, and no mask bit for a missing wall
+    const std::size_t n_walls = m.planes.size() + m.rects.size();
+    const bool rolling = keeps_rolling_history(m.pair_laws);
+    if (nl.wall_history.tangential.size() != ns * n_walls || nl.wall_history.rolling.size() != (rolling ? ns * n_walls : 0))
+      return "wall contact history of the wrong size";
+    if (rolling && nl.history.rolling.size() != nl.partner.size()) return "neighbour list arrays of different lengths";
+    if (n_walls < 64 && std::any_of(nl.wall_mask.begin(), nl.wall_mask.end(), [&](std::uint64_t w) { return (w >> n_walls) != 0; }))
+      return "a sphere's wall mask names a wall the scenario does not have";
   }
   if (s.factories.size() != m.factories.size()) return "another number of factories than the scenario's";
   for (std::size_t f = 0; f < s.factories.size(); ++f)

@@ -10,13 +10,17 @@ scenario=$root/assets/scenarios/validation/pour.toml
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*"; exit 1; }
+# waits (up to 2 minutes) until the run in OUT has begun stepping: its first snapshot is written
+# after its signal handlers are set, so a signal from then on is the run's to handle (a slow
+# build, under the sanitizers, takes seconds to compile the scenario first)
+started() { for _ in $(seq 1 1200); do [[ -s $1/snapshots/snap_000000.snap ]] && return; sleep 0.1; done; fail "the run in $1 never started"; }
 
 "$segheap" simulate "$scenario" --out "$work/whole" --quiet --threads 2 || fail "uninterrupted run exited $?"
 
 # kill -9 after at least one periodic checkpoint
 "$segheap" simulate "$scenario" --out "$work/killed" --quiet --threads 2 --checkpoint-every 0.3 &
 pid=$!
-for _ in $(seq 1 100); do [[ -s $work/killed/checkpoint.bin ]] && break; sleep 0.1; done
+for _ in $(seq 1 1200); do [[ -s $work/killed/checkpoint.bin ]] && break; sleep 0.1; done
 sleep 0.4
 kill -9 "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null
@@ -28,7 +32,8 @@ cmp -s "$work/whole/final.csv" "$work/killed/final.csv" || fail "final.csv after
 # SIGINT: checkpoint on the way out, exit code 1
 "$segheap" simulate "$scenario" --out "$work/int" --quiet --threads 2 2>"$work/err" &
 pid=$!
-sleep 1.2
+started "$work/int"
+sleep 0.5
 kill -INT "$pid"
 wait "$pid"
 rc=$?
@@ -51,7 +56,8 @@ python3 -c "import json,sys; s=json.load(open('$work/longer/summary.json')); sys
 # a corrupt checkpoint is refused with exit 2
 "$segheap" simulate "$scenario" --out "$work/bad" --quiet --threads 2 2>/dev/null &
 pid=$!
-sleep 1.0
+started "$work/bad"
+sleep 0.5
 kill -TERM "$pid"
 wait "$pid"
 printf '\x00\x00\x00\x00' | dd of="$work/bad/checkpoint.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
@@ -66,7 +72,8 @@ mkdir -p "$work/foreign" && cp "$work/foreign.bin" "$work/foreign/checkpoint.bin
 # each, the next run clears the half-written temporary, and the end is the uninterrupted one's
 "$segheap" simulate "$scenario" --out "$work/busy" --quiet --threads 2 --checkpoint-every 0.001 2>/dev/null &
 pid=$!
-sleep 1.0
+for _ in $(seq 1 1200); do [[ -s $work/busy/checkpoint.bin ]] && break; sleep 0.1; done
+sleep 0.3
 kill -9 "$pid"
 wait "$pid" 2>/dev/null
 for k in 1 2 3; do
@@ -87,7 +94,8 @@ cmp -s "$work/whole/final.csv" "$work/busy/final.csv" || fail "final.csv after k
 interrupted() {
   "$segheap" simulate "$1" --out "$2" --quiet --threads 2 2>/dev/null &
   local pid=$!
-  sleep 1.0
+  started "$2"
+  sleep 0.5
   kill -INT "$pid"
   wait "$pid"
   [[ -s $2/checkpoint.bin ]] || fail "no checkpoint of $1 after SIGINT"

@@ -145,7 +145,7 @@ TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
 TEST(LiggghtsExport, EpsdCarriesItsRollingDamping) {
   std::string text = clump_scenario();
   for (auto p = text.find("\"cdt\""); p != std::string::npos; p = text.find("\"cdt\"")) text.replace(p, 5, "\"epsd\"");
-  const std::string& d = deck_text(snapshot::export_liggghts(compile(text), "e.toml"), snapshot::kDeckFile);
+  const std::string d = deck_text(snapshot::export_liggghts(compile(text), "e.toml"), snapshot::kDeckFile);  // (a copy: the deck is a temporary)
   EXPECT_NE(d.find("rolling_friction epsd"), std::string::npos);
   // the default damping ratio 0.3 for every pair (LIGGGHTS 3.8 runs this deck: checked by hand)
   EXPECT_NE(d.find("coefficientRollingViscousDamping peratomtypepair 3 0.3 0.3 0.3 0.3 0.3 0.3 0.3 0.3 0.3"), std::string::npos);

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <fstream>
 #include <functional>
 #include <gtest/gtest.h>
@@ -84,7 +85,8 @@ TEST(Snapshot, CarriesMaterialColoursAndTheContainerBox) {
 }
 
 // A checkpoint whose checksum is valid but whose indices are not (a body's shape, its first
-// sphere, a list partner, a sphere's body) is caught by check_state before a step reads it.
+// sphere, a list partner, a sphere's body), or whose values are not finite, is caught by
+// check_state before a step reads it.
 
 TEST(Checkpoint, OutOfRangeIndicesAreFoundBeforeAStep) {
   const auto model = scenario::load_scenario(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/validation/pour.toml");
@@ -103,6 +105,15 @@ TEST(Checkpoint, OutOfRangeIndicesAreFoundBeforeAStep) {
       {"sphere body", [](dem::State& s) { s.sphere_body[1] = std::int32_t(s.n_bodies()); }},
       {"material", [](dem::State& s) { s.sphere_material[0] = -1; }},
       {"factory", [](dem::State& s) { s.factories.clear(); }},
+      // values no step can use (a NaN position reached an int cast in the grid: fuzz finding)
+      {"NaN position", [](dem::State& s) { s.sphere_position[4].x() = std::nan(""); }},
+      {"infinite velocity", [](dem::State& s) { s.velocity[2].z() = -INFINITY; }},
+      {"zero quaternion", [](dem::State& s) { s.orientation[1].coeffs().setZero(); }},
+      {"negative radius", [](dem::State& s) { s.sphere_radius[0] = -1e-3; }},
+      {"NaN time", [](dem::State& s) { s.time = std::nan(""); }},
+      // a wall mask naming a wall the scenario lacks, and wall memory of the wrong size
+      {"wall mask", [](dem::State& s) { s.neighbours.wall_mask[0] |= std::uint64_t(1) << 40; }},
+      {"wall history", [](dem::State& s) { s.neighbours.wall_history.tangential.pop_back(); }},
   };
   for (const auto& [what, hurt] : damage) {
     dem::State bad = state;

@@ -14,6 +14,7 @@ as_user=()
 if [[ $(id -u) -eq 0 ]]; then
   command -v setpriv >/dev/null || { echo "setpriv not found: cannot drop root"; exit 1; }
   as_user=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+  "${as_user[@]}" true 2>/dev/null || { echo "skip: cannot drop root here (setpriv refused)"; exit 77; }
   # the unprivileged user must reach the binary and the shipped assets: where the checkout is
   # closed to others, both are copied into the (open) scratch folder
   if ! "${as_user[@]}" test -x "$segheap" -a -r "$root/assets/studies/demo.toml"; then

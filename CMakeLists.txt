@@ -59,6 +59,6 @@ endif()
 add_subdirectory(fuzz)
 
 find_package(benchmark QUIET)
-if(benchmark_FOUND AND NOT SEGHEAP_FUZZ)
+if(benchmark_FOUND AND NOT SEGHEAP_FUZZ AND NOT SEGHEAP_SANITIZE)  # (benchmarks under a sanitizer measure nothing)
   add_subdirectory(bench)
 endif()

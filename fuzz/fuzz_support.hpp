@@ -50,7 +50,7 @@ inline std::string with_checksum(const std::uint8_t* data, std::size_t size) {
 }
 
 // For targets that compile scenarios: one thread, and a coarse clump mass integration, so an
-// input takes milliseconds (the integration's bounds are tested in unit_geometry).
+// input takes milliseconds (the default resolution's accuracy is tested in tests/validation/test_clumps.cpp).
 inline void fast_compile() {
   setenv("OMP_NUM_THREADS", "1", 1);
   geometry::set_integration_limits({4, 1e5, 1e6});

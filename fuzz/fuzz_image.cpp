@@ -1,5 +1,6 @@
 // Image decode and analysis: the bytes as a photo (PNG or JPEG by their signature, anything
-// else as given), analysed as `segheap analyse IMAGE --mm-per-px 0.5` with the shipped profile.
+// else as given), analysed as `segheap analyse IMAGE --mm-per-px 0.5 --bin-mm 5` with the
+// shipped profile and 5 random-mixture realisations (each input fast).
 #include <cstdlib>
 #include "analysis/pipeline.hpp"
 #include "fuzz_support.hpp"

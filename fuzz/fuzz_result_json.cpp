@@ -6,9 +6,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const auto file = fuzz::scratch_file("result.json", data, size);
   fuzz::expect_clean_errors([&] {
-    auto entries = report::load_compare_entries(file);
-    auto more = report::load_compare_entries(file);  // compared with itself: two entries at least
-    entries.insert(entries.end(), more.begin(), more.end());
+    const auto loaded = report::load_compare_entries(file);
+    auto entries = loaded;  // compared with itself: two entries at least
+    entries.insert(entries.end(), loaded.begin(), loaded.end());
     const report::Comparison c = report::compare(entries, std::nullopt);
     (void)report::comparison_text(c);
     (void)report::comparison_csv(c);

@@ -153,7 +153,9 @@ std::string check_state(const Model& m, const State& s) {
     if (!csr_ok(nl.start, ns, nl.partner.size()) || !all_below(nl.partner, ns)) return "a neighbour list partner is out of range";
     for (std::size_t len : {nl.history.tangential.size(), nl.touching.size(), nl.force.size(), nl.torque_j.size()})
       if (len != nl.partner.size()) return "neighbour list arrays of different lengths";
-    if (!nl.history.rolling.empty() && nl.history.rolling.size() != nl.partner.size()) return "neighbour list arrays of different lengths";
+    // a rolling spring per pair and per wall slot where the laws keep one, none otherwise
+    const bool rolling = keeps_rolling_history(m.pair_laws);
+    if (nl.history.rolling.size() != (rolling ? nl.partner.size() : 0)) return "neighbour list arrays of different lengths";
     if (!nl.gather_start.empty() && (!csr_ok(nl.gather_start, ns, nl.gather.size()) || !all_below(nl.gather, nl.partner.size())))
       return "the neighbour list's reverse index is out of range";
     if (nl.wall_mask.size() != ns || nl.position_at_build.size() != ns) return "neighbour list arrays of different lengths";
@@ -163,12 +165,10 @@ std::string check_state(const Model& m, const State& s) {
     if (!nl.mesh_slot_key.empty() && (nl.mesh_slot_key.size() != ns * kMeshSlots || nl.mesh_slot_history.size() != ns * kMeshSlots))
       return "mesh history slots of the wrong size";
     // the walls' contact memory, read by the steps until the next build: one slot per sphere
-    // and wall, a rolling spring where the laws keep one, and no mask bit for a missing wall
+    // and wall, and no mask bit for a missing wall
     const std::size_t n_walls = m.planes.size() + m.rects.size();
-    const bool rolling = keeps_rolling_history(m.pair_laws);
     if (nl.wall_history.tangential.size() != ns * n_walls || nl.wall_history.rolling.size() != (rolling ? ns * n_walls : 0))
       return "wall contact history of the wrong size";
-    if (rolling && nl.history.rolling.size() != nl.partner.size()) return "neighbour list arrays of different lengths";
     if (n_walls < 64 && std::any_of(nl.wall_mask.begin(), nl.wall_mask.end(), [&](std::uint64_t w) { return (w >> n_walls) != 0; }))
       return "a sphere's wall mask names a wall the scenario does not have";
   }

@@ -377,7 +377,6 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       if (!(f.top_diameter > f.outlet_diameter)) throw core::InputError(r.where("top_diameter"), "must exceed outlet_diameter");
       if (!(f.height > 0)) throw core::InputError(r.where("height"), "must be > 0");
       if (f.pipe_length < 0) throw core::InputError(r.where("pipe_length"), "must be >= 0");
-      if (f.segments < 8 || f.segments > 1024) throw core::InputError(r.where("segments"), "must be 8..1024");
       add_mesh(m, geometry::funnel_mesh(f), mat, "funnel " + std::to_string(idx - 1));
     } else {
       throw core::InputError(r.where("type"), "expected \"plane\", \"box\", \"mesh\" or \"funnel\", got \"" + type + "\"");
@@ -539,7 +538,6 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     f.give_up_after = r.number("give_up_after", 1.0);
     if (f.start < 0) throw core::InputError(r.where("start"), "must be >= 0");
     if (!(f.insert_every > 0)) throw core::InputError(r.where("insert_every"), "must be > 0");
-    if (f.max_attempts < 1) throw core::InputError(r.where("max_attempts"), "must be >= 1");
     if (!(f.give_up_after > 0)) throw core::InputError(r.where("give_up_after"), "must be > 0");
     r.reject_unknown();
     m.factories.push_back(f);

@@ -16,6 +16,7 @@ segheap_test(unit_analysis unit
   unit/test_square_bins.cpp
   unit/test_calibration.cpp
   unit/test_random_mixture.cpp
+  unit/test_mixing_indices.cpp
   unit/test_layer_bins.cpp
   unit/test_repose.cpp
   unit/test_lighting.cpp

@@ -11,6 +11,9 @@ add_library(segheap_analysis
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp
+  mixing_indices.cpp
+  offset_spread.cpp
+  grid_offsets.cpp
   layer_bins.cpp
   snapshot_bodies.cpp
   repose.cpp

@@ -60,10 +60,37 @@ FreeSurface free_surface(const std::vector<const CountedBody*>& bodies, double x
   return s;
 }
 
+namespace {
+// the layer's CoV on each shifted grid (no baseline drawn for them)
+GridOffsets layer_grid_offsets(const std::vector<CountedBody>& bodies, const std::vector<std::string>& names,
+                               const LayerSpec& layer, const LayerOptions& options, int steps) {
+  std::vector<GridOffset> out;
+  for (int j = 0; j < steps; ++j)
+    for (int i = 0; i < steps; ++i) {
+      LayerOptions o = options;
+      o.grid_offset_mm = {i * options.bin_mm / steps, j * options.bin_mm / steps};
+      o.draw_baseline = false;
+      o.grid_offset_steps = 0;
+      try {
+        const auto r = layer_bins(bodies, names, layer, o);
+        GridOffset g{o.grid_offset_mm[0], o.grid_offset_mm[1], r.used.size(), {}};
+        for (const auto& s : r.species) g.cov.push_back(s.cov);
+        out.push_back(std::move(g));
+      } catch (const core::InputError&) {
+        out.push_back({o.grid_offset_mm[0], o.grid_offset_mm[1], 0, std::vector<double>(names.size(), std::numeric_limits<double>::quiet_NaN())});
+      }
+    }
+  return summarise_offsets(std::move(out), names, steps, options.bin_mm);
+}
+
+}  // namespace
+
 LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector<std::string>& names,
                        const LayerSpec& layer, const LayerOptions& o) {
   if (!(o.bin_mm > 0)) throw core::InputError("--bin-mm", "must be > 0");
   if (!(o.min_coverage >= 0 && o.min_coverage <= 1)) throw core::InputError("--min-coverage", "must be in [0, 1]");
+  for (double d : o.grid_offset_mm)
+    if (!(d >= 0 && d < o.bin_mm)) throw core::InputError("--grid-offsets", "a grid offset must be in [0, bin_mm)");
   LayerResult r;
   r.layer = layer;
   r.options = o;
@@ -87,21 +114,25 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
   r.column_mm = col * 1000;
   for (double v : h) r.surface_mm.push_back((v - o.floor_z) * 1000);
   // coverage of a bin: area under h(x) within the bin's square, integrated column piece by piece
+  // (a shifted grid's bins may reach past a wall or below the floor: that part holds no heap)
+  const double gx = o.box_x_min + o.grid_offset_mm[0] / 1000, gz = o.floor_z + o.grid_offset_mm[1] / 1000;
   auto coverage = [&](int bc, int br) {
-    const double xa = o.box_x_min + bc * b, xb = std::min(xa + b, o.box_x_max), za = o.floor_z + br * b;
+    const double x0 = gx + bc * b, z0 = gz + br * b;
+    const double xa = std::max(x0, o.box_x_min), xb = std::min(x0 + b, o.box_x_max);
+    const double za = std::max(z0, o.floor_z), zb = z0 + b;
     double area = 0;
     for (int c = std::max(0, int((xa - o.box_x_min) / col)); c < n_cols; ++c) {
       const double ca = o.box_x_min + c * col, cb = ca + col;
       if (ca >= xb) break;
       const double w = std::min(cb, xb) - std::max(ca, xa);
-      if (w > 0) area += w * std::clamp(h[c] - za, 0.0, b);
+      if (w > 0) area += w * std::max(0.0, std::min(h[c], zb) - za);
     }
     return area / (b * b);
   };
   std::map<std::pair<int, int>, LayerBin> by_bin;  // (row, col) -> bin, ordered row then column
   for (const auto* p : in) {
-    const int bc = static_cast<int>(std::floor((p->x - o.box_x_min) / b));
-    const int br = static_cast<int>(std::floor((p->z - o.floor_z) / b));
+    const int bc = static_cast<int>(std::floor((p->x - gx) / b));
+    const int br = static_cast<int>(std::floor((p->z - gz) / b));
     auto& bin = by_bin[{br, bc}];
     if (bin.counts.empty()) {
       bin.col = bc, bin.row = br;
@@ -141,7 +172,11 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
     overall[i] = s.fraction;
     r.species.push_back(s);
   }
-  r.baseline = random_mixture_baseline(r.particles, overall, names, o.baseline);
+  if (o.draw_baseline) r.baseline = random_mixture_baseline(r.particles, overall, names, o.baseline);
+  if (o.grid_offset_steps > 0) {
+    check_offset_steps(o.grid_offset_steps);
+    r.grid_offsets = layer_grid_offsets(bodies, names, layer, o, o.grid_offset_steps);
+  }
   return r;
 }
 

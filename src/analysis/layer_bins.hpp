@@ -12,11 +12,14 @@
 //   ∫ clamp(h(x) − z_bin, 0, bin) dx / bin² over the bin's width. Bins under the surface
 //   near the peak or a flank are the ones that fall short.
 #pragma once
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/concentration_stats.hpp"
+#include "analysis/offset_spread.hpp"
 #include "analysis/random_mixture.hpp"
 
 namespace analysis {
@@ -51,7 +54,12 @@ struct LayerOptions {
   double box_x_min = 0, box_x_max = 0;  // m; bins anchored at box_x_min
   double front_y = 0;                   // m; the front wall, where layer depths start
   double floor_z = 0;                   // m
+  // the grid shifted right (x) and up (z) by these, mm, each in [0, bin_mm): bins then start
+  // at box_x_min + dx and floor_z + dz, and the parts of a bin outside the box count as empty
+  std::array<double, 2> grid_offset_mm{0.0, 0.0};
   BaselineOptions baseline;
+  bool draw_baseline = true;            // false: r.baseline stays empty (the grid-offset sweep)
+  int grid_offset_steps = 0;            // > 0: also the CoV over steps x steps shifted grids
 };
 
 struct LayerResult {
@@ -67,6 +75,7 @@ struct LayerResult {
   Baseline baseline;
   std::vector<double> surface_mm;             // h(x) per column, mm above the floor
   double column_mm = 0;
+  std::optional<GridOffsets> grid_offsets;  // when options.grid_offset_steps > 0
 };
 
 // A heap's free surface from its bodies: the highest body top (z + r) in columns one mean

@@ -217,6 +217,7 @@ AnalysisResult analyse(AnalyseOptions o) {
                                " px at this scale, more than half the analysed image (" + size + ")");
   for (double b : o.bin_sweep_mm)
     if (!(b > 0)) throw core::InputError("--bin-sweep", "every bin size must be > 0");
+  if (o.grid_offset_steps != 0) check_offset_steps(o.grid_offset_steps);
   r.heap = heap_mask(r.labels, r.roi, particle_px);
   r.heap_px = cv::countNonZero(r.heap);
   if (r.heap_px == 0)
@@ -236,6 +237,11 @@ AnalysisResult analyse(AnalyseOptions o) {
       if (e.where() != "--bin-mm") throw;
       throw core::InputError("--bin-sweep", std::string(e.what()).substr(e.where().size() + 2));
     }
+  }
+  if (o.grid_offset_steps > 0) {
+    std::vector<std::string> names;
+    for (const auto& sp : r.profile.species) names.push_back(sp.name);
+    r.grid_offsets = image_grid_offsets(r.labels, r.heap, r.main.grid, r.main.bin_mm, names, o.min_coverage, o.grid_offset_steps);
   }
   surface_and_repose(r);
   return r;

@@ -10,6 +10,7 @@
 
 #include "analysis/calibration.hpp"
 #include "analysis/colour_profile.hpp"
+#include "analysis/grid_offsets.hpp"
 #include "analysis/random_mixture.hpp"
 #include "analysis/repose.hpp"
 #include "analysis/segmentation.hpp"
@@ -35,6 +36,7 @@ struct AnalyseOptions {
   double bin_mm = 10.0;
   double min_coverage = 0.9;
   std::vector<double> bin_sweep_mm;
+  int grid_offset_steps = 4;       // the CoV also on steps x steps shifted grids (0: not)
   BaselineOptions baseline;
 };
 
@@ -60,6 +62,7 @@ struct AnalysisResult {
   std::vector<std::string> warnings;
   BinSizeResult main;                  // at bin_mm
   std::vector<BinSizeResult> sweep;    // at each bin_sweep_mm size
+  std::optional<GridOffsets> grid_offsets;  // the main bins' CoV over shifted grids
   Repose repose;
   // images, for the report
   cv::Mat3b image;                     // analysed (rectified, corrected) image

@@ -15,7 +15,7 @@ struct AnalyseArgs {
   std::string image, profile, roi, corners, box_mm, origin_px, bin_sweep, species_masks, flat_field, draw = "binomial";
   std::string out = "out/analyse";
   double mm_per_px = 0, bin_mm = 10, min_coverage = 0.9, diameter_mm = 0;
-  int realisations = 100, auto_species = 2;
+  int realisations = 100, auto_species = 2, grid_offsets = 4;
   unsigned long seed = 1;
   bool white_balance = false, no_sidecar = false;
   std::string mask_foreground = "white";
@@ -61,6 +61,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   o.bin_mm = a.bin_mm;
   o.min_coverage = a.min_coverage;
   if (!a.bin_sweep.empty()) o.bin_sweep_mm = core::parse_doubles(a.bin_sweep, "--bin-sweep");
+  o.grid_offset_steps = a.grid_offsets;
   o.baseline.realisations = a.realisations;
   o.baseline.seed = a.seed;
   if (a.draw == "normal") o.baseline.draw = analysis::BaselineDraw::Normal;
@@ -94,6 +95,9 @@ Action add_analyse(CLI::App& app) {
   cmd->add_option("--bin-mm", args->bin_mm, "square bin side in mm")->capture_default_str();
   cmd->add_option("--min-coverage", args->min_coverage, "a bin counts where the heap covers at least this share")->capture_default_str();
   cmd->add_option("--bin-sweep", args->bin_sweep, "comma-separated bin sizes in mm for sweep.csv, e.g. 5,10,15,20");
+  cmd->add_option("--grid-offsets", args->grid_offsets,
+                  "N: also the CoV on N x N grids shifted by bin/N (mean and range in result.json; 0: not)")
+      ->capture_default_str();
   cmd->add_option("--realisations", args->realisations, "random-mixture realisations")->capture_default_str();
   cmd->add_option("--seed", args->seed, "seed of the random-mixture draws (and of --profile auto)")->capture_default_str();
   cmd->add_option("--baseline-draw", args->draw, "binomial or normal (the paper's choice)")

@@ -14,7 +14,7 @@ struct LayersArgs {
   std::string snapshot, out;
   double bin_mm = 10, min_coverage = 0.9;
   std::vector<std::string> layers;
-  int realisations = 100;
+  int realisations = 100, grid_offsets = 4;
   unsigned long seed = 1;
   std::string draw = "binomial";
 };
@@ -29,6 +29,9 @@ Action add_layers(CLI::App& app) {
                   "NAME:FROM_MM:TO_MM, depth from the front wall; repeat for more layers "
                   "(default: front:0:2 and middle, 2 mm about half the box depth)");
   cmd->add_option("--min-coverage", a->min_coverage, "fraction of a bin's volume the heap must fill")->capture_default_str();
+  cmd->add_option("--grid-offsets", a->grid_offsets,
+                  "N: also the CoV on N x N grids shifted by bin/N (mean and range in result.json; 0: not)")
+      ->capture_default_str();
   cmd->add_option("--realisations", a->realisations, "random-mixture realisations")->capture_default_str();
   cmd->add_option("--seed", a->seed, "random-mixture seed")->capture_default_str();
   cmd->add_option("--baseline-draw", a->draw, "binomial | normal (as the paper did)")->capture_default_str();
@@ -49,6 +52,8 @@ Action add_layers(CLI::App& app) {
     o.bin_mm = a->bin_mm;
     o.min_coverage = a->min_coverage;
     o.box_x_min = sb.x_min, o.box_x_max = sb.x_max, o.floor_z = sb.floor_z, o.front_y = sb.y_min;
+    if (a->grid_offsets != 0) analysis::check_offset_steps(a->grid_offsets);
+    o.grid_offset_steps = a->grid_offsets;
     o.baseline.realisations = a->realisations;
     o.baseline.seed = a->seed;
     if (a->draw == "normal") o.baseline.draw = analysis::BaselineDraw::Normal;

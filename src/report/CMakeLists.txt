@@ -3,7 +3,8 @@ add_library(segheap_report
   concentration_map.cpp
   gnuplot.cpp
   layers_report.cpp
-  comparison.cpp)
+  comparison.cpp
+  index_json.cpp)
 target_include_directories(segheap_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_report
   PUBLIC segheap_analysis

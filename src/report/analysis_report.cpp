@@ -9,6 +9,7 @@
 #include "core/text.hpp"
 #include "core/error.hpp"
 #include "report/concentration_map.hpp"
+#include "report/index_json.hpp"
 
 namespace report {
 namespace {
@@ -33,6 +34,10 @@ json species_json(const analysis::BinSizeResult& b) {
   for (const auto& s : b.stats.species)
     arr.push_back({{"name", s.name}, {"fraction", s.fraction}, {"mean", s.mean}, {"std", s.std}, {"cov", s.cov}});
   return arr;
+}
+
+std::vector<analysis::MixingIndices> indices_of(const analysis::BinSizeResult& b) {
+  return analysis::mixing_indices(b.stats.species, b.particles, b.baseline);
 }
 
 json flank_json(const std::optional<analysis::FlankFit>& f) {
@@ -76,6 +81,8 @@ std::string result_json(const analysis::AnalysisResult& r) {
   j["bins_touched"] = r.main.counts.size();
   j["species"] = species_json(r.main);
   j["baseline"] = baseline_json(r.main);
+  j["mixing_indices"] = mixing_indices_json(indices_of(r.main));
+  if (r.grid_offsets) j["grid_offsets"] = grid_offsets_json(*r.grid_offsets);
   if (!r.baseline_note.empty()) j["baseline_note"] = r.baseline_note;
   if (!r.warnings.empty()) j["warnings"] = r.warnings;
   j["angle_of_repose"] = {{"left", flank_json(r.repose.left)},
@@ -85,7 +92,7 @@ std::string result_json(const analysis::AnalysisResult& r) {
                           {"method", "line fit to the heap mask's top edge, 15-80 % of the way from each wall to the peak"}};
   for (const auto& s : r.sweep)
     j["bin_sweep"].push_back({{"bin_mm", s.bin_mm}, {"bins_used", s.stats.used.size()}, {"species", species_json(s)},
-                              {"baseline", baseline_json(s)}});
+                              {"baseline", baseline_json(s)}, {"mixing_indices", mixing_indices_json(indices_of(s))}});
   return j.dump(2) + "\n";
 }
 
@@ -156,6 +163,7 @@ std::string summary_text(const analysis::AnalysisResult& r) {
                   core::cov_text(s.cov).c_str(), base.c_str());
     o << line;
   }
+  o << indices_text(indices_of(m), r.grid_offsets, "  ");
   if (!r.baseline_note.empty()) o << "  " << r.baseline_note << "\n";
   for (const auto& w : r.warnings) o << "  warning      " << w << "\n";
   auto angle = [](const std::optional<analysis::FlankFit>& f) {

@@ -39,6 +39,27 @@ CompareEntry entry_of(const json& j, const std::string& tool, const std::string&
           cs.baseline_cov = number_or_nan(b.at("cov"));
           cs.baseline_sd = number_or_nan(b.at("cov_sd"));
         }
+  // optional blocks (results written before they existed have neither)
+  auto optional_number = [](const json& o, const char* k) -> std::optional<double> {
+    if (!o.contains(k) || o[k].is_null()) return std::nullopt;
+    return o[k].get<double>();
+  };
+  if (j.contains("mixing_indices") && j["mixing_indices"].is_object())
+    for (const auto& m : j["mixing_indices"].at("species"))
+      for (auto& cs : e.species)
+        if (cs.name == m.at("name").get<std::string>()) {
+          cs.lacey = optional_number(m, "lacey");
+          cs.danckwerts = optional_number(m, "danckwerts");
+          cs.cov_over_random = optional_number(m, "cov_over_random");
+        }
+  if (j.contains("grid_offsets") && j["grid_offsets"].is_object())
+    for (const auto& g : j["grid_offsets"].at("species"))
+      for (auto& cs : e.species)
+        if (cs.name == g.at("name").get<std::string>()) {
+          cs.offset_mean = optional_number(g, "mean");
+          cs.offset_min = optional_number(g, "min");
+          cs.offset_max = optional_number(g, "max");
+        }
   if (e.species.empty()) throw core::InputError(where, "result has no species");
   return e;
 }
@@ -141,6 +162,25 @@ std::string comparison_text(const Comparison& c) {
     }
     o << "\n";
   }
+  auto value = [](const std::optional<double>& v) {
+    char b[32];
+    if (!v || !std::isfinite(*v)) return std::string("-");
+    std::snprintf(b, sizeof b, "%.3f", *v);
+    return std::string(b);
+  };
+  o << "mixing indices (Lacey M: 0 segregated, 1 random; Danckwerts I: 1 segregated; CoV / random CoV)\n";
+  std::snprintf(line, sizeof line, "%-22s %-10s %7s %11s %11s   %s\n", "source", "species", "Lacey", "Danckwerts", "CoV/random",
+                "CoV over grid offsets: mean (min-max)");
+  o << line;
+  for (const auto& e : c.entries)
+    for (const auto& s : e.species) {
+      std::string range = "-";
+      if (s.offset_mean && std::isfinite(*s.offset_mean))
+        range = value(s.offset_mean) + " (" + value(s.offset_min) + "-" + value(s.offset_max) + ")";
+      std::snprintf(line, sizeof line, "%-22s %-10s %7s %11s %11s   %s\n", e.label.c_str(), s.name.c_str(), value(s.lacey).c_str(),
+                    value(s.danckwerts).c_str(), value(s.cov_over_random).c_str(), range.c_str());
+      o << line;
+    }
   if (!c.ratios.empty()) o << "ratios of CoV:\n";
   for (const auto& r : c.ratios) {
     std::snprintf(line, sizeof line, "  %-40s %-10s %.3f\n", r.what.c_str(), r.species.c_str(), r.value);
@@ -151,13 +191,19 @@ std::string comparison_text(const Comparison& c) {
 
 std::string comparison_csv(const Comparison& c) {
   std::ostringstream o;
-  o << "label,method,tool,input,bin_mm,bins_used,species,fraction,cov,baseline_cov,baseline_cov_sd\n";
+  o << "label,method,tool,input,bin_mm,bins_used,species,fraction,cov,baseline_cov,baseline_cov_sd,lacey,danckwerts,"
+       "cov_over_random,offset_cov_mean,offset_cov_min,offset_cov_max\n";
+  auto field = [&o](const std::optional<double>& v) {
+    o << ",";
+    if (v) o << *v;
+  };
   for (const auto& e : c.entries)
     for (const auto& s : e.species) {
       o << '"' << e.label << "\"," << e.method << "," << e.tool << ",\"" << e.input << "\"," << e.bin_mm << "," << e.bins_used
-        << "," << s.name << "," << s.fraction << "," << s.cov << ",";
-      if (s.baseline_cov) o << *s.baseline_cov << "," << *s.baseline_sd;
-      else o << ",";
+        << "," << s.name << "," << s.fraction << "," << s.cov;
+      for (const auto& v : {s.baseline_cov, s.baseline_sd, s.lacey, s.danckwerts, s.cov_over_random, s.offset_mean,
+                            s.offset_min, s.offset_max})
+        field(v);
       o << "\n";
     }
   return o.str();
@@ -175,6 +221,9 @@ std::string comparison_json(const Comparison& c) {
     for (const auto& s : e.species) {
       json js = {{"name", s.name}, {"fraction", s.fraction}, {"cov", s.cov}};
       if (s.baseline_cov) js["baseline"] = {{"cov", *s.baseline_cov}, {"cov_sd", *s.baseline_sd}};
+      auto put = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+      js["indices"] = {{"lacey", put(s.lacey)}, {"danckwerts", put(s.danckwerts)}, {"cov_over_random", put(s.cov_over_random)}};
+      if (s.offset_mean) js["grid_offsets"] = {{"mean", put(s.offset_mean)}, {"min", put(s.offset_min)}, {"max", put(s.offset_max)}};
       je["species"].push_back(js);
     }
     j["entries"].push_back(je);
@@ -189,25 +238,56 @@ std::vector<std::filesystem::path> write_comparison(const Comparison& c, const s
   out.write("comparison.csv", comparison_csv(c));
   out.write("comparison.json", comparison_json(c));
   out.write("comparison.txt", comparison_text(c));
+  const auto dir = out.path("comparison.csv").parent_path();
+  // one grouped-bar chart per quantity: [source][species] of what `pick` gives (NaN: none)
+  auto table = [&](auto pick) {
+    std::vector<std::vector<double>> t;
+    for (const auto& e : c.entries) {
+      std::vector<double> row;
+      for (const auto& sp : c.species) {
+        double v = NAN;
+        for (const auto& s : e.species)
+          if (s.name == sp) {
+            const std::optional<double> x = pick(s);
+            if (x) v = *x;
+          }
+        row.push_back(v);
+      }
+      t.push_back(row);
+    }
+    return t;
+  };
   CovChart chart;
   chart.title = "Segregation: CoV of each species, with the random-mixture CoV of the same bins";
   chart.species = c.species;
-  for (const auto& e : c.entries) {
-    chart.sources.push_back(e.label + " (" + e.method + ")");
-    std::vector<double> cov, base, sd;
-    for (const auto& sp : c.species) {
-      double v = NAN, b = NAN, d = NAN;
-      for (const auto& s : e.species)
-        if (s.name == sp) {
-          v = s.cov;
-          if (s.baseline_cov) b = *s.baseline_cov, d = *s.baseline_sd;
-        }
-      cov.push_back(v), base.push_back(b), sd.push_back(d);
-    }
-    chart.cov.push_back(cov), chart.baseline.push_back(base), chart.baseline_sd.push_back(sd);
-  }
+  for (const auto& e : c.entries) chart.sources.push_back(e.label + " (" + e.method + ")");
+  chart.cov = table([](const CompareSpecies& s) { return std::optional<double>(s.cov); });
+  chart.baseline = table([](const CompareSpecies& s) { return s.baseline_cov; });
+  chart.baseline_sd = table([](const CompareSpecies& s) { return s.baseline_sd; });
+  chart.range_lo = table([](const CompareSpecies& s) { return s.offset_min; });
+  chart.range_hi = table([](const CompareSpecies& s) { return s.offset_max; });
   out.path("cov.png");
-  run_gnuplot(cov_chart_script(chart, "cov.png"), out.path("comparison.csv").parent_path());
+  run_gnuplot(cov_chart_script(chart, "cov.png"), dir);
+  CovChart lacey;
+  lacey.title = "Lacey's mixing index M = (s0^2 - s^2) / (s0^2 - sR^2): 0 fully segregated, 1 random";
+  lacey.species = c.species;
+  lacey.sources = chart.sources;
+  lacey.cov = table([](const CompareSpecies& s) { return s.lacey; });
+  lacey.y_label = "Lacey index M";
+  lacey.reference = 1.0;
+  lacey.reference_label = "random mixture (M = 1)";
+  out.path("lacey.png");
+  run_gnuplot(cov_chart_script(lacey, "lacey.png"), dir);
+  CovChart times;
+  times.title = "How many times random: CoV over the random-mixture CoV of the same bins";
+  times.species = c.species;
+  times.sources = chart.sources;
+  times.cov = table([](const CompareSpecies& s) { return s.cov_over_random; });
+  times.y_label = "CoV / random-mixture CoV";
+  times.reference = 1.0;
+  times.reference_label = "random mixture (1)";
+  out.path("cov_over_random.png");
+  run_gnuplot(cov_chart_script(times, "cov_over_random.png"), dir);
   return out.commit();
 }
 

@@ -13,6 +13,8 @@ struct CompareSpecies {
   std::string name;
   double fraction = 0, cov = 0;
   std::optional<double> baseline_cov, baseline_sd;
+  std::optional<double> lacey, danckwerts, cov_over_random;  // result.json's mixing_indices
+  std::optional<double> offset_mean, offset_min, offset_max;  // its grid_offsets
 };
 
 struct CompareEntry {
@@ -44,7 +46,8 @@ Comparison compare(std::vector<CompareEntry> entries, const std::optional<std::s
 std::string comparison_text(const Comparison& c);
 std::string comparison_csv(const Comparison& c);
 std::string comparison_json(const Comparison& c);
-// comparison.csv, comparison.json and cov.png (grouped bars, gnuplot); returns the files.
+// comparison.csv, comparison.json, comparison.txt, cov.png (CoV with its baseline and
+// grid-offset range), lacey.png and cov_over_random.png (grouped bars, gnuplot); returns the files.
 std::vector<std::filesystem::path> write_comparison(const Comparison& c, const std::filesystem::path& out_dir);
 
 }  // namespace report

@@ -120,7 +120,7 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
   s << "set terminal pngcairo size 1000,600 font 'DejaVu Sans,11' noenhanced\n"
     << "set output " << string_literal(png_name) << "\n"
     << "set title " << string_literal(c.title) << "\n"
-    << "set ylabel 'CoV of the number (or area) fraction'\nset yrange [0:*]\nset grid ytics\n"
+    << "set ylabel " << string_literal(c.y_label) << "\nset yrange [0:*]\nset grid ytics\n"
     << "set style fill solid 0.85 border -1\nset boxwidth 0.8\nset key outside right top\n";
   s << "set xtics (";
   for (std::size_t i = 0; i < ns; ++i) s << (i ? ", " : "") << tic_label(c.species[i]) << " " << i * (nb + 1) + (nb - 1) / 2.0;
@@ -131,7 +131,10 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
       const double base = j < c.baseline.size() && i < c.baseline[j].size() ? c.baseline[j][i] : NAN;
       const double sd = j < c.baseline_sd.size() && i < c.baseline_sd[j].size() ? c.baseline_sd[j][i] : NAN;
       auto number = [](double v) { return std::isnan(v) ? std::string("NaN") : std::to_string(v); };  // (an absent species' CoV)
-      s << i * (nb + 1) + j << " " << number(c.cov[j][i]) << " " << number(base) << " " << number(sd) << "\n";
+      const double lo = j < c.range_lo.size() && i < c.range_lo[j].size() ? c.range_lo[j][i] : NAN;
+      const double hi = j < c.range_hi.size() && i < c.range_hi[j].size() ? c.range_hi[j][i] : NAN;
+      s << i * (nb + 1) + j << " " << number(c.cov[j][i]) << " " << number(base) << " " << number(sd) << " "
+        << number(lo) << " " << number(hi) << "\n";
     }
     s << "EOD\n";
   }
@@ -139,9 +142,22 @@ std::string cov_chart_script(const CovChart& c, const std::string& png_name) {
   for (std::size_t j = 0; j < nb; ++j)
     s << (j ? ", \\\n     " : "") << "$src" << j << " using 1:2 with boxes lc rgb '" << kColours[j % std::size(kColours)]
       << "' title " << string_literal(c.sources[j]);
-  for (std::size_t j = 0; j < nb; ++j)
-    s << ", \\\n     $src" << j << " using 1:3:4 with yerrorbars pt 2 ps 1.5 lw 2 lc rgb 'black' "
-      << (j ? "notitle" : "title 'random mixture (±sd)'");
+  auto any = [](const std::vector<std::vector<double>>& v) {
+    for (const auto& row : v)
+      for (double x : row)
+        if (!std::isnan(x)) return true;
+    return false;
+  };
+  if (any(c.range_lo))
+    for (std::size_t j = 0; j < nb; ++j)
+      s << ", \\\n     $src" << j << " using ($1+0.2):2:5:6 with yerrorbars pt 0 lw 2 lc rgb '#777777' "
+        << (j ? "notitle" : "title " + string_literal(c.range_label));
+  if (any(c.baseline))
+    for (std::size_t j = 0; j < nb; ++j)
+      s << ", \\\n     $src" << j << " using 1:3:4 with yerrorbars pt 2 ps 1.5 lw 2 lc rgb 'black' "
+        << (j ? "notitle" : "title 'random mixture (±sd)'");
+  if (!std::isnan(c.reference))
+    s << ", \\\n     " << c.reference << " with lines dt 2 lw 2 lc rgb 'black' title " << string_literal(c.reference_label);
   s << "\n";
   return s.str();
 }

@@ -40,6 +40,11 @@ struct CovChart {
   std::vector<std::string> sources;                   // bars in each group
   std::vector<std::vector<double>> cov;               // [source][species]
   std::vector<std::vector<double>> baseline, baseline_sd;  // [source][species]; NaN = none
+  std::vector<std::vector<double>> range_lo, range_hi;     // [source][species]: a grey range bar; NaN = none
+  std::string range_label = "range over grid offsets";
+  std::string y_label = "CoV of the number (or area) fraction";
+  double reference = NAN;                                   // a horizontal line; NaN: none
+  std::string reference_label;
 };
 std::string cov_chart_script(const CovChart& c, const std::string& png_name);
 

@@ -7,6 +7,7 @@
 #include "core/atomic_file.hpp"
 #include "core/text.hpp"
 #include "report/gnuplot.hpp"
+#include "report/index_json.hpp"
 
 namespace report {
 
@@ -19,6 +20,10 @@ std::vector<std::string> layer_warnings(const analysis::LayerResult& r) {
     if (!(s.mean > 0))
       out.push_back("species " + s.name + " is in no bin of layer " + r.layer.name + ": its CoV is undefined (written as null), not a perfect mix");
   return out;
+}
+
+std::vector<analysis::MixingIndices> layer_indices(const analysis::LayerResult& r) {
+  return analysis::mixing_indices(r.species, r.particles, r.baseline);
 }
 
 json layer_json(const analysis::LayerResult& r) {
@@ -40,6 +45,8 @@ json layer_json(const analysis::LayerResult& r) {
                    {"draw", analysis::to_string(r.baseline.draw)}, {"generator", r.baseline.generator},
                    {"mean_particles_per_bin", n / double(r.particles.size())}};
   for (const auto& s : r.baseline.species) j["baseline"]["species"].push_back({{"name", s.name}, {"cov", s.cov}, {"cov_sd", s.cov_sd}});
+  j["mixing_indices"] = mixing_indices_json(layer_indices(r));
+  if (r.grid_offsets) j["grid_offsets"] = grid_offsets_json(*r.grid_offsets);
   for (const auto& w : layer_warnings(r)) j["warnings"].push_back(w);
   return j;
 }
@@ -88,6 +95,7 @@ std::string layers_summary_text(const std::vector<analysis::LayerResult>& layers
                     core::cov_text(r.baseline.species[i].cov_sd, 4).c_str());
       o << line;
     }
+    o << indices_text(layer_indices(r), r.grid_offsets, "  ");
     for (const auto& w : layer_warnings(r)) o << "  warning    " << core::one_line(w) << "\n";
   }
   return o.str();
@@ -105,7 +113,8 @@ std::vector<std::filesystem::path> write_layers(const std::vector<analysis::Laye
   for (const auto& r : layers) all["layers"].push_back(layer_json(r));
   // the first layer's numbers at the top level too, so a one-layer result reads like `analyse`'s
   if (!layers.empty())
-    for (const char* k : {"bin_mm", "min_coverage", "bins_used", "species", "baseline"}) all[k] = all["layers"][0][k];
+    for (const char* k : {"bin_mm", "min_coverage", "bins_used", "species", "baseline", "mixing_indices", "grid_offsets"})
+      if (all["layers"][0].contains(k)) all[k] = all["layers"][0][k];
   out.write("result.json", all.dump(1) + "\n");
   for (const auto& r : layers) out.write("result_" + core::file_safe(r.layer.name) + ".json", layer_result_json(r, source));
   out.write("bins.csv", layers_bins_csv(layers));

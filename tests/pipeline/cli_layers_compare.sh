@@ -15,8 +15,31 @@ grep -q '"baseline"' "$work/layers/result_front.json" && echo "ok   layers" || {
   "$segheap" analyse "$work/front.png" --out "$work/front" >/dev/null || { echo "FAIL render/analyse"; fail=1; }
 if "$segheap" compare "$work/front/result.json" "$work/layers/result.json" --label "render front" --label "front layer" \
      --label "middle layer" --out "$work/cmp" >"$work/log"; then
-  [[ -s $work/cmp/cov.png && -s $work/cmp/comparison.csv && -s $work/cmp/comparison.json ]] &&
+  [[ -s $work/cmp/cov.png && -s $work/cmp/lacey.png && -s $work/cmp/cov_over_random.png && -s $work/cmp/comparison.csv &&
+     -s $work/cmp/comparison.json ]] &&
     grep -q "middle layer / front layer" "$work/log" && echo "ok   compare" || { echo "FAIL compare outputs"; cat "$work/log"; fail=1; }
+  # the indices of every source reach the table, the CSV and the JSON, equal to each result's own
+  python3 - "$work" <<'PY' && echo "ok   compare indices" || { echo "FAIL compare indices"; cat "$work/log"; fail=1; }
+import csv, json, sys
+w = sys.argv[1]
+front = json.load(open(w + "/front/result.json"))
+layers = json.load(open(w + "/layers/result.json"))
+cmp = json.load(open(w + "/cmp/comparison.json"))
+rows = list(csv.DictReader(open(w + "/cmp/comparison.csv")))
+sources = [front] + layers["layers"]
+for entry, src in zip(cmp["entries"], sources):
+    for sp, idx in zip(entry["species"], src["mixing_indices"]["species"]):
+        for k in ("lacey", "danckwerts", "cov_over_random"):
+            assert idx[k] is not None, (entry["label"], k)
+            assert abs(sp["indices"][k] - idx[k]) < 1e-12, (entry["label"], k)
+            row = [r for r in rows if r["label"] == entry["label"] and r["species"] == sp["name"]][0]
+            assert abs(float(row[k]) - idx[k]) < 1e-5 * max(1, abs(idx[k])), (entry["label"], k, row[k])
+    for sp, g in zip(entry["species"], src["grid_offsets"]["species"]):
+        assert abs(sp["grid_offsets"]["mean"] - g["mean"]) < 1e-12
+        assert g["min"] <= g["anchored"] <= g["max"]
+text = open(w + "/log").read()
+assert "Lacey" in text and "CoV over grid offsets" in text
+PY
 else
   echo "FAIL compare"; cat "$work/log"; fail=1
 fi

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "analysis/pipeline.hpp"
+#include <nlohmann/json.hpp>
+#include "report/analysis_report.hpp"
 #include "support/paths.hpp"
 #include "synth/synthetic_heap.hpp"
 
@@ -142,4 +144,43 @@ TEST(ExactImages, RandomDiscMixtureSitsOnTheBaseline) {
   // and a random mixture's measured CoV is near its baseline (pixel areas scatter a little more
   // than counts: particle sizes vary by 10 %)
   EXPECT_NEAR(r.main.stats.species[1].cov, r.main.baseline->species[1].cov, 0.35 * analytic);
+}
+
+TEST(ExactImages, MixingIndicesOfPrescribedBins) {
+  const auto dir = testing_support::scratch("indices");
+  cv::Mat3b img;
+  const auto nb = prescribed_image(img, 1);
+  cv::imwrite((dir / "indices.png").string(), img);
+  AnalyseOptions o;
+  o.image = dir / "indices.png";
+  o.profile = write_profile(dir).string();
+  o.calibration.mm_per_px = 1.0;
+  const auto r = analyse(o);
+  // B's overall fraction P, the bins' variance σ² (1/n), and N_k = 100 mm² / (π (1 mm)² / 4)
+  double p = 0, mean = 0, ss = 0;
+  for (int v : nb) p += v, mean += v / 100.0;
+  p /= 6000, mean /= 60;
+  for (int v : nb) ss += (v / 100.0 - mean) * (v / 100.0 - mean);
+  const double var = ss / 60, s0 = p * (1 - p), sr = s0 * M_PI / 400;
+  const auto json = nlohmann::json::parse(report::result_json(r));
+  const auto& b = json["mixing_indices"]["species"][1];
+  EXPECT_EQ(b["name"], "B");
+  EXPECT_NEAR(b["variance"].get<double>(), var, 1e-12);
+  EXPECT_NEAR(b["segregated_variance"].get<double>(), s0, 1e-12);
+  EXPECT_NEAR(b["random_variance"].get<double>(), sr, 1e-12);
+  EXPECT_NEAR(b["lacey"].get<double>(), (s0 - var) / (s0 - sr), 1e-12);
+  EXPECT_NEAR(b["danckwerts"].get<double>(), var / s0, 1e-12);
+  EXPECT_NEAR(b["cov_over_random"].get<double>(), r.main.stats.species[1].cov / r.main.baseline->species[1].cov, 1e-12);
+  for (const char* k : {"lacey", "danckwerts", "cov_over_random"}) {
+    EXPECT_TRUE(json["mixing_indices"]["definitions"][k].contains("formula")) << k;
+    EXPECT_TRUE(json["mixing_indices"]["definitions"][k].contains("source")) << k;
+  }
+  // the grid offsets: (0, 0) is the anchored grid, and the block says how it was shifted
+  const auto& g = json["grid_offsets"];
+  EXPECT_EQ(g["steps"], 4);
+  EXPECT_DOUBLE_EQ(g["step_mm"].get<double>(), 2.5);
+  EXPECT_EQ(g["offsets"].size(), 16u);
+  EXPECT_NEAR(g["species"][1]["anchored"].get<double>(), r.main.stats.species[1].cov, 1e-15);
+  EXPECT_LE(g["species"][1]["min"].get<double>(), g["species"][1]["mean"].get<double>());
+  EXPECT_GE(g["species"][1]["max"].get<double>(), g["species"][1]["mean"].get<double>());
 }

@@ -71,7 +71,9 @@ TEST(LayerBins, BinsOnTheFreeSurfaceAreLeftOutAsDocumented) {
   const auto strict = layer_bins(bodies, kNames, {"front", 0, 2}, o);
   EXPECT_EQ(strict.used.size(), 30u);
   for (const auto& b : strict.bins)
-    if (b.row == 3) EXPECT_NEAR(b.coverage, 0.5, 0.01);
+    if (b.row == 3) {
+      EXPECT_NEAR(b.coverage, 0.5, 0.01);
+    }
   o.min_coverage = 0.4;
   EXPECT_EQ(layer_bins(bodies, kNames, {"front", 0, 2}, o).used.size(), 40u);
   // a body counts in the bin holding its centre, so the bins below have all their bodies

@@ -18,6 +18,8 @@ packages=(
   libosmesa6-dev libgl-dev   # off-screen renderer (libOSMesa; GL headers)
   gnuplot-nox fonts-dejavu-core   # charts and concentration maps (pngcairo)
   liggghts mpi-default-bin   # LIGGGHTS interop test (export -> mpirun -np 2 liggghts -> import)
+  chromium               # the HTML report's test opens it in a real browser (headless)
+  help2man dpkg-dev file # the man page from --help; the .deb's dependencies (dpkg-shlibdeps)
   "$@"
 )
 missing=()

@@ -6,6 +6,7 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "report/html_report.hpp"
 #include "report/analysis_report.hpp"
 
 namespace cli {
@@ -115,6 +116,7 @@ Action add_analyse(CLI::App& app) {
     std::cout << "  results      " << args->out << "/ (";
     for (std::size_t i = 0; i < files.size(); ++i) std::cout << (i ? ", " : "") << files[i].filename().string();
     std::cout << ")\n";
+    std::cout << "  report       " << report::write_folder_report(args->out).string() << "\n";
     return 0;
   };
 }

@@ -5,6 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "report/html_report.hpp"
 #include "report/comparison.hpp"
 
 namespace cli {
@@ -36,8 +37,12 @@ Action add_compare(CLI::App& app) {
     }
     const auto c = report::compare(entries, a->experiment.empty() ? std::nullopt : std::optional<std::string>(a->experiment));
     const auto files = report::write_comparison(c, a->out);
+    std::vector<std::filesystem::path> sources;
+    for (const auto& r : a->results) sources.push_back(std::filesystem::path(r).parent_path().empty() ? "." : std::filesystem::path(r).parent_path());
+    const auto page = report::write_folder_report(a->out, sources);
     std::cout << report::comparison_text(c);
     std::cout << "Chart: " << std::filesystem::absolute(std::filesystem::path(a->out) / "cov.png").string() << "\n";
+    std::cout << "Report: " << std::filesystem::absolute(page).string() << "\n";
     return 0;
   };
 }

@@ -15,8 +15,10 @@
 #include "cli/commands.hpp"
 #include "core/assets.hpp"
 #include "core/error.hpp"
+#include "core/invocation.hpp"
 #include "core/process.hpp"
 #include "report/analysis_report.hpp"
+#include "report/html_report.hpp"
 
 namespace cli {
 
@@ -54,6 +56,19 @@ std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
   std::cout << "(from the generator's clean image)\n";
   return out / "result.json";
 }
+// One page for everything the demo made (the folders it wrote, in the order it wrote them).
+void demo_report(const std::filesystem::path& out) {
+  report::ReportOptions r;
+  for (const char* f : {"study", "photo", "compare", "analysis-front", "analysis-mid", "layers", "."})
+    if (std::filesystem::exists(out / f / "study.json") || std::filesystem::exists(out / f / "result.json") ||
+        std::filesystem::exists(out / f / "comparison.json"))
+      r.folders.push_back(f == std::string(".") ? out : out / f);
+  r.out = out / "report.html";
+  r.title = "segheap demo";
+  r.command_line = core::invocation();
+  std::cout << "\nThe report (open it in a browser; one file, images included): "
+            << std::filesystem::absolute(report::write_html_report(r)).string() << "\n";
+}
 }  // namespace
 
 Action add_demo(CLI::App& app) {
@@ -85,6 +100,7 @@ Action add_demo(CLI::App& app) {
                    "Maps of both models side by side: "
                 << std::filesystem::absolute(o / "study/maps.png").string() << "\n";
       if (*study_only) {
+        demo_report(o);
         std::cout << "Results in " << std::filesystem::absolute(o / "study").string() << "/\n";
         return 0;
       }
@@ -95,7 +111,8 @@ Action add_demo(CLI::App& app) {
                  "classifies every pixel, bins it in 10 mm squares and compares with a random mixture.\n\n";
     const auto photo = analyse_sample_photo(*photo_only ? o : o / "photo");
     if (*photo_only) {
-      std::cout << "\nResults in " << std::filesystem::absolute(o).string() << "/\n";
+      demo_report(o);
+      std::cout << "Results in " << std::filesystem::absolute(o).string() << "/\n";
       return 0;
     }
     const std::string scenario = (std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/demo.toml").string();
@@ -126,8 +143,9 @@ Action add_demo(CLI::App& app) {
           (o / "layers/result.json").string(), "--label", "sample photo", "--label", "render front", "--label",
           "render mid", "--label", "front layer", "--label", "middle layer", "--experiment", "render front", "--out",
           (o / "compare").string()});
-    std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n"
-              << "Results in " << std::filesystem::absolute(o).string()
+    std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n";
+    demo_report(o);
+    std::cout << "Results in " << std::filesystem::absolute(o).string()
               << "/ (study/, run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
     return 0;
   };

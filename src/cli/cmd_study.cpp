@@ -8,6 +8,7 @@
 #include "cli/heap_commands.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
+#include "report/html_report.hpp"
 #include "study/study.hpp"
 
 namespace cli {
@@ -73,6 +74,7 @@ Action add_study(CLI::App& app) {
     std::printf("%s", r.findings_table.c_str());
     std::printf("  results      %s/ (study.json, maps.png, comparison/, a folder per heap%s)\n", r.out.string().c_str(),
                 runs ? ", runs/" : "");
+    std::printf("  report       %s\n", report::write_folder_report(r.out).string().c_str());
     return 0;
   };
 }

@@ -20,5 +20,6 @@ Action add_export(CLI::App& app);
 Action add_import(CLI::App& app);
 Action add_calibrate(CLI::App& app);
 Action add_study(CLI::App& app);
+Action add_report(CLI::App& app);
 
 }  // namespace cli

@@ -7,11 +7,13 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/invocation.hpp"
 
 int main(int argc, char** argv) {
   // past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
   // disk, instead of the process being killed half-way through its outputs
   std::signal(SIGXFSZ, SIG_IGN);
+  core::set_invocation(argc, argv);
   CLI::App app{"segheap " SEGHEAP_VERSION
                " — shape-driven segregation in binary powder heaps.\n"
                "Analyse heap photos (CoV of each species' concentration over square bins, with a\n"
@@ -39,6 +41,7 @@ int main(int argc, char** argv) {
   reg(&cli::add_import);
   reg(&cli::add_calibrate);
   reg(&cli::add_study);
+  reg(&cli::add_report);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/invocation.hpp"
 #include "core/text.hpp"
 #include "core/error.hpp"
 #include "report/concentration_map.hpp"
@@ -58,6 +59,7 @@ std::string result_json(const analysis::AnalysisResult& r) {
   json j;
   j["tool"] = "segheap analyse";
   j["version"] = SEGHEAP_VERSION;
+  if (!core::invocation().empty()) j["command"] = core::invocation();
   j["input"] = r.input;
   j["image_px"] = {r.input_size.width, r.input_size.height};
   j["calibration"] = {{"method", cal.method},

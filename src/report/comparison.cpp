@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/invocation.hpp"
 #include "core/error.hpp"
 #include "report/gnuplot.hpp"
 
@@ -213,6 +214,7 @@ std::string comparison_json(const Comparison& c) {
   json j;
   j["tool"] = "segheap compare";
   j["version"] = SEGHEAP_VERSION;
+  if (!core::invocation().empty()) j["command"] = core::invocation();
   j["species"] = c.species;
   j["entries"] = json::array();
   for (const auto& e : c.entries) {

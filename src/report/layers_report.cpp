@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/atomic_file.hpp"
+#include "core/invocation.hpp"
 #include "core/text.hpp"
 #include "report/gnuplot.hpp"
 #include "report/index_json.hpp"
@@ -56,6 +57,7 @@ std::string layer_result_json(const analysis::LayerResult& r, const std::string&
   json j = layer_json(r);
   j["tool"] = "segheap layers";
   j["version"] = SEGHEAP_VERSION;
+  if (!core::invocation().empty()) j["command"] = core::invocation();
   j["input"] = source;
   return j.dump(1) + "\n";
 }
@@ -108,6 +110,7 @@ std::vector<std::filesystem::path> write_layers(const std::vector<analysis::Laye
   json all;
   all["tool"] = "segheap layers";
   all["version"] = SEGHEAP_VERSION;
+  if (!core::invocation().empty()) all["command"] = core::invocation();
   all["input"] = source;
   all["layers"] = json::array();
   for (const auto& r : layers) all["layers"].push_back(layer_json(r));

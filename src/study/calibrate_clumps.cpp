@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <set>
 
+#include "core/invocation.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
@@ -27,6 +28,7 @@ ClumpSweep calibrate_clumps(const ClumpSweepOptions& o) {
   c.shapes = o.shapes;
   nlohmann::json j = {{"tool", "segheap calibrate clumps"},
                       {"version", SEGHEAP_VERSION},
+                      {"command", core::invocation()},
                       {"scenario", o.scenario.string()},
                       {"angle", "mean of the two flanks' line fits (segheap repose)"}};
   report::TrendChart chart;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "core/invocation.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "report/gnuplot.hpp"
@@ -89,6 +90,7 @@ RollingCalibration calibrate_rolling(const RollingCalibrationOptions& o) {
   // calibration.json
   nlohmann::json j = {{"tool", "segheap calibrate rolling"},
                       {"version", SEGHEAP_VERSION},
+                      {"command", core::invocation()},
                       {"scenario", o.scenario.string()},
                       {"varied", "rolling_friction of every interaction a particle takes part in (particle-particle and "
                                  "particle-wall together)"},

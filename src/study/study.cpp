@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "core/invocation.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
@@ -409,6 +410,7 @@ StudyResult run_study(const StudyOptions& o) {
 
   json study = {{"tool", "segheap study"},
                 {"version", SEGHEAP_VERSION},
+                {"command", core::invocation()},
                 {"file", o.file.string()},
                 {"name", spec.name},
                 {"scale", spec.scale},

@@ -88,9 +88,9 @@ std::vector<double> nice_ticks(double lo, double hi, int about) {
       step = m * p;
       break;
     }
-  std::vector<double> t;
-  for (double v = std::floor(lo / step) * step; v <= hi + step * 1e-9; v += step) t.push_back(v);
-  if (t.back() < hi - step * 1e-9) t.push_back(t.back() + step);
+  std::vector<double> t;  // integer multiples of the step, so 0.3 is 3 x 0.1 and not 0.1 + 0.1 + 0.1
+  const auto k0 = static_cast<long long>(std::floor(lo / step + 1e-9)), k1 = static_cast<long long>(std::ceil(hi / step - 1e-9));
+  for (long long k = k0; k <= std::max(k1, k0 + 1); ++k) t.push_back(static_cast<double>(k) * step);
   return t;
 }
 

@@ -37,8 +37,11 @@ find_package(nlohmann_json REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 
+# SEGHEAP_SOURCE_DIR serves executables run from this build tree only (core/assets.cpp); an
+# installed segheap finds its data beside itself
 add_compile_definitions(SEGHEAP_VERSION="${PROJECT_VERSION}"
-                        SEGHEAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                        SEGHEAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                        SEGHEAP_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 add_subdirectory(src/core)
 add_subdirectory(src/geometry)
@@ -51,6 +54,8 @@ add_subdirectory(src/synth)
 add_subdirectory(src/report)
 add_subdirectory(src/study)
 add_subdirectory(src/cli)
+
+include(packaging.cmake)
 
 include(CTest)
 if(BUILD_TESTING AND NOT SEGHEAP_FUZZ)

@@ -37,7 +37,8 @@ target_link_libraries(unit_study PRIVATE segheap_study)
 segheap_test(pipeline_analyse pipeline
   pipeline/test_exact_images.cpp
   pipeline/test_samples.cpp
-  pipeline/test_real_photos.cpp)
+  pipeline/test_real_photos.cpp
+  pipeline/test_box_corners.cpp)
 
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_bad_input.sh $<TARGET_FILE:segheap>)
 set_tests_properties(cli_bad_input PROPERTIES LABELS pipeline)
@@ -98,6 +99,8 @@ set_tests_properties(cli_layers_compare PROPERTIES LABELS pipeline)
 add_test(NAME cli_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_report.sh $<TARGET_FILE:segheap>
          $<TARGET_FILE:make_heap_snapshot> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_report PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)
+add_test(NAME cli_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_install PROPERTIES LABELS pipeline)
 
 # LIGGGHTS interop: export -> mpirun -np 2 liggghts -> import -> render -> analyse (skips when
 # liggghts is not installed)

@@ -7,6 +7,7 @@ add_library(segheap_analysis
   jpeg_decode.cpp
   png_decode.cpp
   calibration.cpp
+  box_corners.cpp
   heap_mask.cpp
   concentration_stats.cpp
   square_bins.cpp

@@ -36,6 +36,7 @@ struct CalibrationRequest {
   std::optional<double> mm_per_px;
   std::optional<cv::Point2d> origin_px;        // with mm_per_px only; default: image bottom-left
   std::optional<std::vector<cv::Point2d>> corners;  // box interior: BL, BR, TR, TL
+  bool auto_corners = false;                   // find the corners in the image (box_corners.hpp)
   std::optional<cv::Size2d> box_mm;            // with corners
   std::optional<Roi> roi;
   const Sidecar* sidecar = nullptr;

@@ -162,7 +162,18 @@ AnalysisResult analyse(AnalyseOptions o) {
   }
   r.input_size = input.size();
   if (sidecar) o.calibration.sidecar = &*sidecar;
+  if (o.calibration.auto_corners) {
+    if (!o.species_masks.empty()) throw core::InputError("--corners", "auto needs a photo, not --species-masks");
+    if (!o.calibration.box_mm) throw core::InputError("--box-mm", "needed with --corners auto (box interior width,height in mm)");
+    r.found_box = find_box_corners(input);
+    o.calibration.corners = r.found_box->corners;
+    // the input, at most 1200 px wide, for the picture of the corners found
+    const double f = std::min(1.0, 1200.0 / input.cols);
+    cv::resize(input, r.input_preview, cv::Size(), f, f, cv::INTER_AREA);
+    r.input_preview_scale = f;
+  }
   Calibrated c = calibrate(input, o.calibration);
+  if (r.found_box) c.calibration.method = "corners found automatically";
   r.calibration = c.calibration;
   r.roi = c.roi;
 

@@ -8,6 +8,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "analysis/box_corners.hpp"
 #include "analysis/calibration.hpp"
 #include "analysis/colour_profile.hpp"
 #include "analysis/grid_offsets.hpp"
@@ -53,6 +54,9 @@ struct AnalysisResult {
   std::string input;
   cv::Size input_size;
   Calibration calibration;
+  std::optional<FoundBox> found_box;   // the corners --corners auto found
+  cv::Mat3b input_preview;             // with found_box: the input, downscaled by input_preview_scale
+  double input_preview_scale = 1;
   ColourProfile profile;
   std::string profile_source;
   LabelCounts label_counts;            // inside the ROI

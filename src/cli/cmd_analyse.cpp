@@ -41,7 +41,9 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
     const auto v = core::parse_doubles(a.origin_px, "--origin-px", 2);
     c.origin_px = cv::Point2d(v[0], v[1]);
   }
-  if (!a.corners.empty()) {
+  if (a.corners == "auto") {
+    c.auto_corners = true;
+  } else if (!a.corners.empty()) {
     std::vector<cv::Point2d> pts;
     for (const auto& p : core::parse_points(a.corners, "--corners")) pts.emplace_back(p[0], p[1]);
     c.corners = pts;
@@ -87,7 +89,8 @@ Action add_analyse(CLI::App& app) {
   cmd->add_option("--diameter-mm", args->diameter_mm, "particle diameter for every species (overrides the profile)");
   cmd->add_option("--mm-per-px", args->mm_per_px, "scale of a fronto-parallel image");
   cmd->add_option("--origin-px", args->origin_px, "X,Y: pixel of the box's bottom-left interior corner (with --mm-per-px)");
-  cmd->add_option("--corners", args->corners, "\"x,y;x,y;x,y;x,y\": box interior corners, bottom-left; bottom-right; top-right; top-left");
+  cmd->add_option("--corners", args->corners, "\"x,y;x,y;x,y;x,y\": box interior corners, bottom-left; bottom-right; top-right; top-left; or auto: "
+                  "found in the photo (printed, drawn in corners.png, refused when not found with confidence)");
   cmd->add_option("--box-mm", args->box_mm, "W,H: box interior width and height in mm");
   cmd->add_option("--roi", args->roi, "circle:CX,CY,R or polygon:\"x,y;x,y;...\" in input pixels (default: the box interior)");
   cmd->add_flag("--no-sidecar", args->no_sidecar, "ignore IMAGE.json beside the image");

@@ -35,7 +35,7 @@ void step(const std::string& title, const std::vector<std::string>& args) {
 
 // The sample photo, rectified from its four box corners; returns its result.json.
 std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
-  const std::filesystem::path dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
+  const std::filesystem::path dir = core::sample_images_dir();
   const auto image = dir / "heap-perspective.jpg";
   const auto truth_file = dir / "heap-perspective.truth.json";
   std::ifstream in(truth_file);
@@ -115,7 +115,7 @@ Action add_demo(CLI::App& app) {
       std::cout << "Results in " << std::filesystem::absolute(o).string() << "/\n";
       return 0;
     }
-    const std::string scenario = (std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios/demo.toml").string();
+    const std::string scenario = core::asset("scenarios/demo.toml").string();
     const std::string run = (o / "run").string(), snap = (o / "run/final.snap").string();
     // the demo heap is ~5 particle diameters high: bins of 2.5 mm (the paper's 10 mm bins
     // are ~10 diameters on a heap 100 mm high)

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
                "Analyse heap photos (CoV of each species' concentration over square bins, with a\n"
                "random-mixture baseline), run the DEM engine, and make test images whose answer is known."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", SEGHEAP_VERSION);
+  app.set_version_flag("--version", "segheap " SEGHEAP_VERSION);
   app.footer("Run 'segheap COMMAND --help' for a command's options. Exit codes: 0 ok, 2 bad input, 3 run failed, 1 other.");
   std::map<CLI::App*, cli::Action> actions;
   auto reg = [&](cli::Action (*add)(CLI::App&)) {

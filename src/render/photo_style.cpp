@@ -11,8 +11,20 @@ std::vector<cv::Point2d> box_corners(const cv::Rect2d& b) {
 Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
                  const PhotoOptions& o) {
   Photo p;
+  // the walls and floor seen edge-on as a frame, the room beyond: the image grows by both
+  const int side = std::max(shaded.cols, shaded.rows);
+  const int fw = static_cast<int>(std::lround(o.frame * side)), mw = static_cast<int>(std::lround(o.margin * side));
+  cv::Mat3b framed = shaded;
+  cv::Rect2d box = box_px;
+  if (fw + mw > 0) {
+    auto bgr = [](const std::array<std::uint8_t, 3>& c) { return cv::Scalar(c[2], c[1], c[0]); };
+    cv::Mat3b walls;
+    cv::copyMakeBorder(shaded, walls, fw, fw, fw, fw, cv::BORDER_CONSTANT, bgr(o.frame_rgb));
+    cv::copyMakeBorder(walls, framed, mw, mw, mw, mw, cv::BORDER_CONSTANT, bgr(o.room_rgb));
+    box.x += fw + mw, box.y += fw + mw;
+  }
   cv::Mat3f img;
-  shaded.convertTo(img, CV_32FC3);
+  framed.convertTo(img, CV_32FC3);
   // light falling off from left to right
   for (int y = 0; y < img.rows; ++y) {
     auto* row = img.ptr<cv::Vec3f>(y);
@@ -26,7 +38,7 @@ Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::a
     img += noise;
   }
   img.convertTo(p.image, CV_8UC3);  // saturates
-  p.corners = box_corners(box_px);
+  p.corners = box_corners(box);
   if (o.perspective > 0) {
     // a camera slightly off-axis: the top edge shrinks, the right side drops a little
     const double dx = o.perspective * p.image.cols, dy = o.perspective * p.image.rows;
@@ -43,7 +55,9 @@ Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::a
     }
     cv::Mat3b warped;
     cv::warpPerspective(p.image, warped, cv::getPerspectiveTransform(from, to), p.image.size(), cv::INTER_LINEAR,
-                        cv::BORDER_CONSTANT, cv::Scalar(background[2], background[1], background[0]));
+                        cv::BORDER_CONSTANT,
+                        fw + mw > 0 ? cv::Scalar(o.room_rgb[2], o.room_rgb[1], o.room_rgb[0])
+                                    : cv::Scalar(background[2], background[1], background[0]));
     p.image = warped;
   }
   return p;

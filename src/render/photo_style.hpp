@@ -1,6 +1,7 @@
 // The `photo` render style's camera faults, added to a shaded render on the CPU: an uneven
 // light, a little optical blur, sensor noise and an optional slight perspective (the JPEG
-// comes from the file name). Seeded, so the same frame and seed give the same photo.
+// comes from the file name), and the box's walls and the room around it. Seeded, so the
+// same frame and seed give the same photo.
 #pragma once
 #include <array>
 #include <vector>
@@ -14,6 +15,10 @@ struct PhotoOptions {
   double blur_px = 0.7;          // Gaussian sigma
   double noise_sigma = 4.0;      // 8-bit units
   double perspective = 0.0;      // box corners moved inwards by up to this fraction of the image size
+  // the box as a camera sees it: the walls' edges and the floor as a grey frame around the
+  // interior, the room beyond (a share of the interior's larger side each; 0: no frame)
+  double frame = 0.03, margin = 0.03;
+  std::array<std::uint8_t, 3> frame_rgb{150, 152, 156}, room_rgb{190, 186, 177};
   unsigned long seed = 1;
 };
 

@@ -67,6 +67,15 @@ std::string result_json(const analysis::AnalysisResult& r) {
                       {"origin_px", {cal.origin_px.x, cal.origin_px.y}},
                       {"roi", cal.roi_description}};
   if (cal.box_mm) j["calibration"]["box_mm"] = {cal.box_mm->width, cal.box_mm->height};
+  if (r.found_box) {
+    json corners = json::array();
+    for (const auto& c : r.found_box->corners) corners.push_back({c.x, c.y});
+    j["calibration"]["corners_found"] = {{"corners_px", corners},
+                                         {"corners", r.found_box->text()},
+                                         {"side_rms_px", r.found_box->side_rms_px},
+                                         {"fill", r.found_box->fill},
+                                         {"order", "bottom-left, bottom-right, top-right, top-left"}};
+  }
   j["profile"] = {{"source", r.profile_source}, {"name", r.profile.name},
                   {"rejection_distance", r.profile.rejection_distance}};
   const auto& lc = r.label_counts;
@@ -145,6 +154,7 @@ std::string summary_text(const analysis::AnalysisResult& r) {
   std::snprintf(line, sizeof line, "  calibration  %s, %.4g mm/px, ROI: %s\n", r.calibration.method.c_str(),
                 r.calibration.mm_per_px, r.calibration.roi_description.c_str());
   o << line;
+  if (r.found_box) o << "  corners      found: " << r.found_box->text() << "  (reuse: --corners \"" << r.found_box->text() << "\")\n";
   std::snprintf(line, sizeof line, "  profile      %s   unclassified %.1f %% of ROI\n", r.profile_source.c_str(),
                 100.0 * r.label_counts.unclassified_px / double(std::max<std::int64_t>(r.label_counts.roi_px, 1)));
   o << line;
@@ -184,6 +194,7 @@ std::vector<std::filesystem::path> write_analysis(const analysis::AnalysisResult
   out.write("bins.csv", bins_csv(r));
   if (!r.sweep.empty()) out.write("sweep.csv", sweep_csv(r));
   out.write("overlay.png", png(classification_overlay(r)));
+  if (r.found_box) out.write("corners.png", png(found_corners_picture(r)));
   for (std::size_t i = 0; i < r.profile.species.size(); ++i)
     out.write("map_" + core::file_safe(r.profile.species[i].name) + ".png", png(concentration_map(r, i)));
   if (r.profile.name == "auto") out.write("profile.toml", r.profile.to_toml());

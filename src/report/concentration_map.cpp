@@ -106,4 +106,21 @@ cv::Mat3b concentration_map(const analysis::AnalysisResult& r, std::size_t speci
   return out;
 }
 
+cv::Mat3b found_corners_picture(const analysis::AnalysisResult& r) {
+  cv::Mat3b img = r.input_preview.clone();
+  if (img.empty() || !r.found_box) return img;
+  const double f = r.input_preview_scale;
+  std::vector<cv::Point> quad;
+  for (const auto& c : r.found_box->corners) quad.emplace_back(cvRound(c.x * f * 16), cvRound(c.y * f * 16));
+  const int thick = std::max(2, img.cols / 400);
+  cv::polylines(img, std::vector<std::vector<cv::Point>>{quad}, true, cv::Scalar(0, 0, 255), thick, cv::LINE_AA, 4);
+  for (std::size_t i = 0; i < quad.size(); ++i) {
+    const cv::Point p(quad[i].x / 16, quad[i].y / 16);
+    cv::circle(img, p, 3 * thick, cv::Scalar(0, 255, 255), thick, cv::LINE_AA);
+    cv::putText(img, std::to_string(i + 1), p + cv::Point(4 * thick, -4 * thick), cv::FONT_HERSHEY_SIMPLEX, 0.4 * thick,
+                cv::Scalar(0, 255, 255), thick, cv::LINE_AA);
+  }
+  return img;
+}
+
 }  // namespace report

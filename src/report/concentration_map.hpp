@@ -11,6 +11,9 @@ namespace report {
 // outlined. Downscaled (nearest neighbour, colours stay exact) so its long side is at most
 // max_side px.
 cv::Mat3b classification_overlay(const analysis::AnalysisResult& r, int max_side = 2400);
+// With --corners auto: the input image with the box found drawn on it (outline, corners
+// numbered in --corners order: 1 bottom-left, 2 bottom-right, 3 top-right, 4 top-left).
+cv::Mat3b found_corners_picture(const analysis::AnalysisResult& r);
 
 // Species i's per-bin fraction C_ik as a colour map on the bin grid (viridis, 0..1), used
 // bins only, with the grid, axis ticks in mm and a labelled colour bar.

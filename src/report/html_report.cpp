@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "analysis/image_io.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/invocation.hpp"
@@ -115,15 +116,15 @@ std::string embedded_image(const fs::path& file, bool photo) {
   const auto size = fs::file_size(file, ec);
   if (ec) return {};
   const auto ext = file.extension().string();
-  if (!photo && size < (512u << 10) && (ext == ".png" || ext == ".PNG")) {
-    const auto bytes = read_bytes(file);
-    const cv::Mat probe = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
-                                       cv::IMREAD_UNCHANGED);
-    if (probe.empty()) return {};
-    if (probe.cols <= kPageImageWidth * 1.5) return html::data_uri("image/png", bytes);
+  // segheap's own readers: a damaged file is refused with its reason, libpng's warnings stay off the terminal
+  cv::Mat3b img;
+  try {
+    img = analysis::load_colour_image(file);
+  } catch (const core::InputError&) {
+    return {};
   }
-  cv::Mat img = cv::imread(file.string(), cv::IMREAD_COLOR);
-  if (img.empty()) return {};
+  if (!photo && size < (512u << 10) && (ext == ".png" || ext == ".PNG") && img.cols <= kPageImageWidth * 1.5)
+    return html::data_uri("image/png", read_bytes(file));
   if (img.cols > kPageImageWidth) {
     const double f = double(kPageImageWidth) / img.cols;
     cv::resize(img, img, cv::Size(), f, f, cv::INTER_AREA);
@@ -281,6 +282,8 @@ std::string analyse_section(Page& page, const fs::path& folder, const std::strin
   } else {
     s << "<p class=\"missing\">The analysed image (" << escape(text_of(r, "input")) << ") is not where the result says.</p>";
   }
+  if (fs::exists(folder / "corners.png"))
+    s << figure(page, folder / "corners.png", "The box interior found (--corners auto): " + text_of(member(cal, "corners_found"), "corners"), true);
   if (fs::exists(folder / "overlay.png")) s << figure(page, folder / "overlay.png", "Classification, heap outline and the bins used", true);
   for (const auto& sp : member(r, "species")) {
     const fs::path map = folder / ("map_" + core::file_safe(text_of(sp, "name")) + ".png");

@@ -28,7 +28,30 @@ fi
   [[ -s $work/photo.jpg && -s $work/photo.truth.json && ! -e $work/photo.json ]] && echo "ok   photo style with truth" ||
   { echo "FAIL photo style"; fail=1; }
 
+# --corners auto finds a tilted photo's box (its truth file carries the corners) within 2 px
 source "$(dirname "$0")/expect_refusal.sh"
+if "$segheap" render "$work/run/final.snap" --style photo --perspective 0.03 --px-per-mm 40 --truth-bin-mm 0.25 \
+     --out "$work/tilted.jpg" >/dev/null &&
+   box=$(python3 -c "import json,sys; print('%g,%g' % tuple(json.load(open(sys.argv[1]))['box_mm']))" "$work/tilted.truth.json") &&
+   "$segheap" analyse "$work/tilted.jpg" --corners auto --box-mm "$box" --bin-mm 1 --min-coverage 0.5 --out "$work/tilted" \
+     >"$work/log" 2>&1; then
+  python3 - "$work" <<'PY' && grep -q "reuse: --corners" "$work/log" && [[ -s $work/tilted/corners.png ]] &&
+import json, math, sys
+w = sys.argv[1]
+truth = json.load(open(w + "/tilted.truth.json"))["corners_px"]
+found = json.load(open(w + "/tilted/result.json"))["calibration"]["corners_found"]["corners_px"]
+worst = max(math.dist(a, b) for a, b in zip(truth, found))
+print("ok   --corners auto on a tilted photo render: worst corner %.2f px from the truth" % worst)
+sys.exit(0 if worst < 2 else 1)
+PY
+    true || { echo "FAIL --corners auto: corners off, or not printed, or no corners.png"; cat "$work/log"; fail=1; }
+else
+  echo "FAIL --corners auto on a photo render"; cat "$work/log"; fail=1
+fi
+# an image that is all interior (no walls to see) is refused, not guessed
+cp "$work/front.png" "$work/nobox.png"
+expect_refusal "corners auto without a box" "--corners" "$work/nobox" analyse "$work/nobox.png" --corners auto --box-mm 20,20
+
 expect() {  # expect NAME PATTERN OUT ARGS...: `segheap render ARGS` must refuse
   local name=$1 pattern=$2 out=$3
   shift 3

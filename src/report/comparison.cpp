@@ -270,26 +270,24 @@ std::vector<std::filesystem::path> write_comparison(const Comparison& c, const s
   chart.range_hi = table([](const CompareSpecies& s) { return s.offset_max; });
   out.path("cov.png");
   run_gnuplot(cov_chart_script(chart, "cov.png"), dir);
-  CovChart lacey;
-  lacey.title = "Lacey's mixing index M = (s0^2 - s^2) / (s0^2 - sR^2): 0 fully segregated, 1 random";
-  lacey.species = c.species;
-  lacey.sources = chart.sources;
-  lacey.cov = table([](const CompareSpecies& s) { return s.lacey; });
-  lacey.y_label = "Lacey index M";
-  lacey.reference = 1.0;
-  lacey.reference_label = "random mixture (M = 1)";
-  out.path("lacey.png");
-  run_gnuplot(cov_chart_script(lacey, "lacey.png"), dir);
-  CovChart times;
-  times.title = "How many times random: CoV over the random-mixture CoV of the same bins";
-  times.species = c.species;
-  times.sources = chart.sources;
-  times.cov = table([](const CompareSpecies& s) { return s.cov_over_random; });
-  times.y_label = "CoV / random-mixture CoV";
-  times.reference = 1.0;
-  times.reference_label = "random mixture (1)";
-  out.path("cov_over_random.png");
-  run_gnuplot(cov_chart_script(times, "cov_over_random.png"), dir);
+  // the indices, each against the value a random mixture has (1 for both)
+  auto index_chart = [&](const std::string& png, const std::string& title, const std::string& y_label,
+                         const std::string& reference_label, auto pick) {
+    CovChart ic;
+    ic.title = title;
+    ic.species = c.species;
+    ic.sources = chart.sources;
+    ic.cov = table(pick);
+    ic.y_label = y_label;
+    ic.reference = 1.0;
+    ic.reference_label = reference_label;
+    out.path(png);
+    run_gnuplot(cov_chart_script(ic, png), dir);
+  };
+  index_chart("lacey.png", "Lacey's mixing index M = (s0^2 - s^2) / (s0^2 - sR^2): 0 fully segregated, 1 random", "Lacey index M",
+              "random mixture (M = 1)", [](const CompareSpecies& s) { return s.lacey; });
+  index_chart("cov_over_random.png", "How many times random: CoV over the random-mixture CoV of the same bins",
+              "CoV / random-mixture CoV", "random mixture (1)", [](const CompareSpecies& s) { return s.cov_over_random; });
   return out.commit();
 }
 

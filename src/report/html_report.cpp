@@ -102,6 +102,13 @@ struct Page {
   }
 };
 
+// a result file, read and listed in the provenance
+json read_recorded(Page& page, const fs::path& file, const std::string& role) {
+  json j = read_json(file);
+  page.record(file, role);
+  return j;
+}
+
 std::string read_bytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::ostringstream s;
@@ -259,8 +266,7 @@ std::string open_section(Page& page, const std::string& title, const fs::path& f
 
 std::string analyse_section(Page& page, const fs::path& folder, const std::string& title, int level) {
   const fs::path file = folder / "result.json";
-  const json r = read_json(file);
-  page.record(file, "analyse result");
+  const json r = read_recorded(page, file, "analyse result");
   std::ostringstream s;
   const std::string heading = title.empty() ? "Analysis of " + fs::path(text_of(r, "input")).filename().string() : title;
   s << open_section(page, heading, folder, level) << how_obtained(r);
@@ -295,8 +301,7 @@ std::string analyse_section(Page& page, const fs::path& folder, const std::strin
 
 std::string layers_section(Page& page, const fs::path& folder, const std::string& title, int level) {
   const fs::path file = folder / "result.json";
-  const json r = read_json(file);
-  page.record(file, "layers result");
+  const json r = read_recorded(page, file, "layers result");
   if (const auto snap = find_input(text_of(r, "input"), folder)) page.record(*snap, "counted snapshot");
   std::ostringstream s;
   const std::string heading = title.empty() ? "Layers of " + fs::path(text_of(r, "input")).filename().string() : title;
@@ -327,8 +332,7 @@ std::string layers_section(Page& page, const fs::path& folder, const std::string
 
 std::string comparison_section(Page& page, const fs::path& folder, const std::string& title, int level) {
   const fs::path file = folder / "comparison.json";
-  const json c = read_json(file);
-  page.record(file, "comparison");
+  const json c = read_recorded(page, file, "comparison");
   std::ostringstream s;
   s << open_section(page, title, folder, level);
   const json& entries = member(c, "entries");
@@ -383,8 +387,7 @@ std::string comparison_section(Page& page, const fs::path& folder, const std::st
 
 std::string calibration_section(Page& page, const fs::path& folder, const std::string& title, int level) {
   const fs::path file = folder / "calibration.json";
-  const json c = read_json(file);
-  page.record(file, "calibration");
+  const json c = read_recorded(page, file, "calibration");
   std::ostringstream s;
   s << open_section(page, title, folder, level) << how_obtained(c);
   const json& sol = member(c, "solution");
@@ -433,8 +436,7 @@ std::string sections_of(Page& page, const fs::path& folder, const std::string& t
 
 std::string study_section(Page& page, const fs::path& folder, int level) {
   const fs::path file = folder / "study.json";
-  const json st = read_json(file);
-  page.record(file, "study");
+  const json st = read_recorded(page, file, "study");
   std::ostringstream s;
   s << open_section(page, "Study " + text_of(st, "name"), folder, level) << how_obtained(st);
   s << "<p>Scale " << html::number(opt_number(st, "scale"), 2) << " of the paper's box and counts, " << member(st, "replicas").dump()

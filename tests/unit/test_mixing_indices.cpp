@@ -74,14 +74,19 @@ void stripes(cv::Mat1b& labels, cv::Mat1b& heap) {
     for (int x = 0; x < labels.cols; ++x) labels(y, x) = (x / 40) % 2 ? 1 : 0;
 }
 const std::vector<std::string> kNames = {"A", "B"};
+// the stripes' grid: 10 mm bins at 4 px/mm, anchored at the image's bottom-left corner
+BinGrid stripe_grid() {
+  BinGrid g;
+  g.bin_px = 40;
+  g.origin_px = {0, 240};
+  return g;
+}
 }  // namespace
 
 TEST(GridOffsets, StripesGiveTheirAnalyticCovAtEachShift) {
   cv::Mat1b labels, heap;
   stripes(labels, heap);
-  BinGrid g;
-  g.bin_px = 40;
-  g.origin_px = {0, 240};
+  const BinGrid g = stripe_grid();
   const auto r = image_grid_offsets(labels, heap, g, 10.0, kNames, 0.9, 4);
   ASSERT_EQ(r.offsets.size(), 16u);
   EXPECT_DOUBLE_EQ(r.step_mm, 2.5);
@@ -134,9 +139,7 @@ TEST(GridOffsets, EachShiftEqualsCountingItsOwnGrid) {
 TEST(GridOffsets, StepsOutsideTheirRangeAreRefused) {
   cv::Mat1b labels, heap;
   stripes(labels, heap);
-  BinGrid g;
-  g.bin_px = 40;
-  g.origin_px = {0, 240};
+  const BinGrid g = stripe_grid();
   EXPECT_THROW(image_grid_offsets(labels, heap, g, 10.0, kNames, 0.9, 0), core::InputError);
   EXPECT_THROW(image_grid_offsets(labels, heap, g, 10.0, kNames, 0.9, 17), core::InputError);
 }

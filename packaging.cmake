@@ -4,6 +4,9 @@
 # a .deb whose dependencies are the Debian packages segheap's libraries come from
 # (dpkg-shlibdeps) and the programs it runs.
 include(GNUInstallDirs)
+# installing (and cpack) copies what is built and builds nothing: a test that packages the
+# build tree must not relink the executables other tests are running
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 
 install(TARGETS segheap RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY assets/ DESTINATION ${CMAKE_INSTALL_DATADIR}/segheap/assets)

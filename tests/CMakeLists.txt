@@ -18,6 +18,7 @@ segheap_test(unit_analysis unit
   unit/test_random_mixture.cpp
   unit/test_mixing_indices.cpp
   unit/test_report_html.cpp
+  unit/test_image_encode.cpp
   unit/test_layer_bins.cpp
   unit/test_repose.cpp
   unit/test_lighting.cpp

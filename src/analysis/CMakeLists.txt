@@ -6,6 +6,7 @@ add_library(segheap_analysis
   image_io.cpp
   jpeg_decode.cpp
   png_decode.cpp
+  tiff_decode.cpp
   calibration.cpp
   box_corners.cpp
   heap_mask.cpp
@@ -22,4 +23,4 @@ add_library(segheap_analysis
 target_include_directories(segheap_analysis PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_analysis
   PUBLIC segheap_core segheap_snapshot opencv_core opencv_imgproc
-  PRIVATE opencv_imgcodecs JPEG::JPEG PNG::PNG GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE segheap_image_encode JPEG::JPEG PNG::PNG TIFF::TIFF GSL::gsl tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

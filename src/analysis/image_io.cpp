@@ -3,12 +3,12 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <vector>
 
 #include "analysis/jpeg_decode.hpp"
 #include "analysis/png_decode.hpp"
+#include "analysis/tiff_decode.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -91,20 +91,13 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   return bytes;
 }
 
-cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, int flags) {
+cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, bool grey) {
   if (is_jpeg(bytes)) {
-    cv::Mat jpeg = decode_jpeg(bytes, flags == cv::IMREAD_GRAYSCALE, file.string());
-    if (!jpeg.empty()) return jpeg;
+    return decode_jpeg(bytes, grey, file.string());
   }
-  if (is_png(bytes)) return decode_png(bytes, flags == cv::IMREAD_GRAYSCALE, file.string()).image;
-  cv::Mat img;
-  try {
-    img = cv::imdecode(bytes, flags);
-  } catch (const cv::Exception&) {
-    img.release();
-  }
-  if (img.empty()) throw core::InputError(file.string(), "not an image OpenCV can decode (PNG, JPEG, TIFF, BMP, ...)");
-  return img;
+  if (is_png(bytes)) return decode_png(bytes, grey, file.string()).image;
+  if (is_tiff(bytes)) return decode_tiff(bytes, grey, file.string());
+  throw core::InputError(file.string(), "not an image segheap reads (PNG, JPEG or TIFF)");
 }
 
 }  // namespace
@@ -112,7 +105,7 @@ cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::p
 cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share, std::vector<std::string>* warnings) {
   if (transparent_share) *transparent_share = 0;
   const auto bytes = read_checked(file);
-  if (!is_png(bytes)) return decode(bytes, file, cv::IMREAD_COLOR);
+  if (!is_png(bytes)) return decode(bytes, file, false);
   // a PNG: its colour as OpenCV reads it, the share of fully transparent pixels said (all of
   // them: nothing to analyse), and libpng's warnings passed on instead of printed
   DecodedPng png = decode_png(bytes, false, file.string());
@@ -124,7 +117,7 @@ cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transpare
 }
 
 cv::Mat1b load_grey_image(const std::filesystem::path& file) {
-  cv::Mat img = decode(read_checked(file), file, cv::IMREAD_GRAYSCALE);
+  cv::Mat img = decode(read_checked(file), file, true);
   return img;
 }
 

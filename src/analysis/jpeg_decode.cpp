@@ -1,5 +1,7 @@
 #include "analysis/jpeg_decode.hpp"
 
+#include <vector>
+
 #include <algorithm>
 #include <csetjmp>
 #include <cstdio>
@@ -92,16 +94,33 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const st
     jpeg_create_decompress(&info);
     jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
     jpeg_read_header(&info, TRUE);
-    if (info.jpeg_color_space == JCS_CMYK || info.jpeg_color_space == JCS_YCCK) {
-      jpeg_destroy_decompress(&info);
-      return {};  // printing-press JPEGs: left to OpenCV, which converts CMYK
-    }
-    info.out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
-    jpeg_start_decompress(&info);
-    image.create(int(info.output_height), int(info.output_width), grey ? CV_8UC1 : CV_8UC3);
-    while (info.output_scanline < info.output_height) {
-      row = image.ptr<unsigned char>(int(info.output_scanline));
-      jpeg_read_scanlines(&info, &row, 1);
+    const bool cmyk = info.jpeg_color_space == JCS_CMYK || info.jpeg_color_space == JCS_YCCK;
+    if (cmyk) {
+      // printing-press JPEGs: CMYK as Adobe writes it (inverted), R = C K / 255 and so on
+      info.out_color_space = JCS_CMYK;
+      jpeg_start_decompress(&info);
+      image.create(int(info.output_height), int(info.output_width), grey ? CV_8UC1 : CV_8UC3);
+      std::vector<unsigned char> line(std::size_t(info.output_width) * 4);
+      unsigned char* lp = line.data();
+      while (info.output_scanline < info.output_height) {
+        const int y = int(info.output_scanline);
+        jpeg_read_scanlines(&info, &lp, 1);
+        for (int x = 0; x < image.cols; ++x) {
+          const unsigned k = line[4 * x + 3];
+          const unsigned char r = static_cast<unsigned char>(line[4 * x] * k / 255), g = static_cast<unsigned char>(line[4 * x + 1] * k / 255),
+                              b = static_cast<unsigned char>(line[4 * x + 2] * k / 255);
+          if (grey) image.at<unsigned char>(y, x) = static_cast<unsigned char>((299 * r + 587 * g + 114 * b + 500) / 1000);
+          else image.at<cv::Vec3b>(y, x) = cv::Vec3b(b, g, r);
+        }
+      }
+    } else {
+      info.out_color_space = grey ? JCS_GRAYSCALE : JCS_EXT_BGR;
+      jpeg_start_decompress(&info);
+      image.create(int(info.output_height), int(info.output_width), grey ? CV_8UC1 : CV_8UC3);
+      while (info.output_scanline < info.output_height) {
+        row = image.ptr<unsigned char>(int(info.output_scanline));
+        jpeg_read_scanlines(&info, &row, 1);
+      }
     }
     jpeg_finish_decompress(&info);
   }

@@ -10,8 +10,8 @@ namespace analysis {
 
 // Decodes a whole JPEG into 8-bit BGR (grey = false) or one channel (grey = true), turned
 // upright by its EXIF orientation as OpenCV's reader does. Any libjpeg warning or error throws
-// core::InputError(where, libjpeg's message); libjpeg prints nothing. A CMYK or YCCK JPEG
-// returns an empty matrix (the caller leaves it to OpenCV).
+// core::InputError(where, libjpeg's message); libjpeg prints nothing. A CMYK or YCCK JPEG is
+// read as Adobe writes it (inverted CMYK).
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where);
 
 }  // namespace analysis

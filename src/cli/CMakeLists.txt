@@ -13,5 +13,5 @@ add_executable(segheap
   cmd_calibrate.cpp
   cmd_study.cpp
   cmd_report.cpp)
-target_link_libraries(segheap PRIVATE segheap_study segheap_report segheap_synth segheap_render segheap_scenario segheap_snapshot segheap_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(segheap PRIVATE segheap_image_encode segheap_study segheap_report segheap_synth segheap_render segheap_scenario segheap_snapshot segheap_dem CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(segheap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -81,7 +81,7 @@ Action add_analyse(CLI::App& app) {
       "bottom-left), or --corners with --box-mm to rectify a photo taken at an angle, or nothing for a render\n"
       "whose sidecar IMAGE.json lies beside it. Example:\n"
       "  segheap analyse heap.jpg --corners \"102,1530;1480,1522;1490,130;95,140\" --box-mm 191,200 --out out/heap");
-  cmd->add_option("IMAGE", args->image, "photo or render (PNG, JPEG, TIFF, ...)");
+  cmd->add_option("IMAGE", args->image, "photo or render (PNG, JPEG or TIFF)");
   cmd->add_option("--out", args->out, "output folder (result.json, bins.csv, overlay.png, map_*.png)")->capture_default_str();
   cmd->add_option("--profile", args->profile,
                   "colour profile TOML, or 'auto' to cluster the colours (default: the sidecar's, else assets/profiles/bp-taed.toml)");

@@ -2,11 +2,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 
 #include "cli/commands.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/image_encode.hpp"
 #include "synth/synthetic_heap.hpp"
 
 namespace cli {
@@ -60,10 +60,7 @@ Action add_sample(CLI::App& app) {
     const std::string ext = out.extension().string();
     if (ext != ".jpg" && ext != ".jpeg" && ext != ".png") throw core::InputError("--out", "must end in .jpg or .png");
     const auto photo = synth::make_heap_photo(spec);
-    std::vector<unsigned char> buf;
-    std::vector<int> params;
-    if (ext != ".png") params = {cv::IMWRITE_JPEG_QUALITY, args->jpeg_quality};
-    cv::imencode(ext, photo.image, buf, params);
+    const std::string encoded = core::encode_image(photo.image, ext, args->jpeg_quality);
     std::string command = "segheap sample heap --preset " + args->preset + " --out " + out.filename().string();
     if (args->seed) command += " --seed " + std::to_string(args->seed);
     if (args->px_per_mm > 0) command += " --px-per-mm " + std::to_string(args->px_per_mm);
@@ -71,7 +68,7 @@ Action add_sample(CLI::App& app) {
     truth_path.replace_extension(".truth.json");
     if (!out.parent_path().empty()) std::filesystem::create_directories(out.parent_path());
     core::write_file_atomic(truth_path, synth::truth_json(photo, 10.0, 0.9, command));
-    core::write_file_atomic(out, std::string(buf.begin(), buf.end()));
+    core::write_file_atomic(out, encoded);
     std::cout << "wrote " << out.string() << " (" << photo.image.cols << "x" << photo.image.rows << ") and "
               << truth_path.string() << "\n";
     return 0;

@@ -4,4 +4,4 @@ add_library(segheap_render scene_frame.cpp screen.cpp osmesa_renderer.cpp photo_
 target_include_directories(segheap_render PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_render
   PUBLIC segheap_core segheap_snapshot opencv_core Eigen3::Eigen
-  PRIVATE ${OSMESA_LIBRARY} opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+  PRIVATE ${OSMESA_LIBRARY} opencv_imgproc segheap_image_encode nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -1,10 +1,10 @@
 #include "render/render_file.hpp"
 
 #include <chrono>
-#include <opencv2/imgcodecs.hpp>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/image_encode.hpp"
 #include "render/sidecar.hpp"
 
 namespace render {
@@ -26,11 +26,7 @@ void check_image_extension(const std::filesystem::path& file) {
 std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality) {
   check_image_extension(file);
   const std::string ext = lower_extension(file);
-  std::vector<int> params;
-  if (ext == ".jpg" || ext == ".jpeg") params = {cv::IMWRITE_JPEG_QUALITY, jpeg_quality};
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(ext, image, buf, params)) throw core::RunError("encoding " + file.string() + " failed");
-  return std::string(buf.begin(), buf.end());
+  return core::encode_image(image, ext, jpeg_quality);
 }
 
 RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& req, Renderer& renderer) {

@@ -2,13 +2,13 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/invocation.hpp"
 #include "core/text.hpp"
 #include "core/error.hpp"
+#include "core/image_encode.hpp"
 #include "report/concentration_map.hpp"
 #include "report/index_json.hpp"
 
@@ -47,9 +47,7 @@ json flank_json(const std::optional<analysis::FlankFit>& f) {
 }
 
 std::string png(const cv::Mat& img) {
-  std::vector<unsigned char> buf;
-  if (!cv::imencode(".png", img, buf)) throw core::RunError("PNG encoding failed");
-  return {buf.begin(), buf.end()};
+  return core::encode_png(img);
 }
 
 }  // namespace

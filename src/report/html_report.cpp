@@ -7,7 +7,6 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <set>
@@ -16,6 +15,7 @@
 #include "analysis/image_io.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/image_encode.hpp"
 #include "core/invocation.hpp"
 #include "core/sha256.hpp"
 #include "core/text.hpp"
@@ -136,13 +136,8 @@ std::string embedded_image(const fs::path& file, bool photo) {
     const double f = double(kPageImageWidth) / img.cols;
     cv::resize(img, img, cv::Size(), f, f, cv::INTER_AREA);
   }
-  std::vector<unsigned char> buf;
-  if (photo) {
-    cv::imencode(".jpg", img, buf, {cv::IMWRITE_JPEG_QUALITY, 85});
-    return html::data_uri("image/jpeg", {reinterpret_cast<const char*>(buf.data()), buf.size()});
-  }
-  cv::imencode(".png", img, buf);
-  return html::data_uri("image/png", {reinterpret_cast<const char*>(buf.data()), buf.size()});
+  if (photo) return html::data_uri("image/jpeg", core::encode_jpeg(img, 85));
+  return html::data_uri("image/png", core::encode_png(img));
 }
 
 std::string figure(Page& page, const fs::path& file, const std::string& caption, bool photo) {

@@ -4,13 +4,14 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "core/invocation.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/image_encode.hpp"
+#include "analysis/image_io.hpp"
 #include "core/process.hpp"
 #include "core/text.hpp"
 #include "scenario/scenario.hpp"
@@ -65,8 +66,12 @@ void write_maps(const std::vector<std::string>& models, const std::vector<fs::pa
   for (std::size_t m = 0; m < models.size(); ++m) {
     std::vector<cv::Mat> tiles;
     auto add = [&](const fs::path& p, const std::string& caption) {
-      cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-      if (img.empty()) return;
+      cv::Mat3b img;
+      try {
+        img = analysis::load_colour_image(p);
+      } catch (const core::InputError&) {
+        return;  // a map that was not drawn
+      }
       cv::resize(img, img, cv::Size(std::max(1, img.cols * kHeight / img.rows), kHeight), 0, 0, cv::INTER_AREA);
       cv::Mat framed(kHeight + 30, img.cols + 10, CV_8UC3, cv::Scalar(255, 255, 255));
       img.copyTo(framed(cv::Rect(5, 30, img.cols, img.rows)));
@@ -87,7 +92,7 @@ void write_maps(const std::vector<std::string>& models, const std::vector<fs::pa
     if (r.cols < width) cv::copyMakeBorder(r, r, 0, 0, 0, width - r.cols, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
   cv::Mat all;
   cv::vconcat(rows, all);
-  if (!cv::imwrite(file.string(), all)) throw core::RunError(file.string() + ": cannot write");
+  core::write_file_atomic(file, core::encode_png(all));
 }
 
 }  // namespace

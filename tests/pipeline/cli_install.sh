@@ -54,11 +54,14 @@ if command -v dpkg-deb >/dev/null && command -v dpkg-shlibdeps >/dev/null; then
   check "deb: built" "[[ -s '$deb' ]]"
   depends=$(dpkg-deb -f "$deb" Depends)
   echo "     Depends: $depends"
-  for pkg in libopencv-core libopencv-imgproc libopencv-imgcodecs libosmesa6 libgsl libgomp1 gnuplot-nox; do
+  for pkg in libopencv-core libopencv-imgproc libosmesa6 libgsl libgomp1 libpng16 libjpeg libtiff gnuplot-nox; do
     check "deb: depends on $pkg" "grep -q '$pkg' <<<'$depends'"
   done
-  check "deb: files" "dpkg-deb -c '$deb' | grep -q ' ./usr/bin/segheap$' && dpkg-deb -c '$deb' | grep -q 'usr/share/segheap/assets/profiles/bp-taed.toml' &&
-                      dpkg-deb -c '$deb' | grep -q 'usr/share/man/man1/segheap.1'"
+  # (no codec module of OpenCV: segheap reads and writes its images itself)
+  check "deb: not on libopencv-imgcodecs" "! grep -q 'libopencv-imgcodecs' <<<'$depends'"
+  dpkg-deb -c "$deb" >"$work/deb-files"
+  check "deb: files" "grep -q ' ./usr/bin/segheap$' '$work/deb-files' && grep -q 'usr/share/segheap/assets/profiles/bp-taed.toml' '$work/deb-files' &&
+                      grep -q 'usr/share/man/man1/segheap.1' '$work/deb-files'"
   dpkg-deb -x "$deb" "$work/debroot"
   installed_runs "$work/debroot/usr" deb
 else

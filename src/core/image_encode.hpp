@@ -1,0 +1,18 @@
+// PNG and JPEG files written by libpng and libjpeg directly: segheap's only image outputs
+// (renders, overlays, maps, the report's pictures). OpenCV's codec module would load some
+// 140 shared libraries (GDAL, GDCM, ...) into every process for formats segheap never writes.
+#pragma once
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace core {
+
+// image: 8-bit, 1 (grey), 3 (BGR) or 4 (BGRA) channels. zlib level 1, as fast renders want.
+std::string encode_png(const cv::Mat& image);
+// image: 8-bit grey or BGR; quality 1-100.
+std::string encode_jpeg(const cv::Mat& image, int quality);
+// By the file's extension (.png, .jpg, .jpeg, any case); core::InputError("--out") otherwise.
+std::string encode_image(const cv::Mat& image, const std::string& extension, int jpeg_quality = 95);
+
+}  // namespace core

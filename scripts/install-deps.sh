@@ -8,6 +8,7 @@ packages=(
   libopencv-dev          # segmentation, morphology, image I/O (core/imgproc/imgcodecs used)
   libjpeg-dev            # JPEG decoding with damaged files refused (OpenCV's reader only warns)
   libpng-dev             # PNG decoding with libpng's warnings kept off the terminal
+  libtiff-dev            # TIFF reading (species masks from ImageJ)
   libgsl-dev             # random-mixture baseline draws
   libeigen3-dev          # DEM vectors, quaternions, clump inertia
   libtomlplusplus-dev    # colour profiles, scenario files

@@ -79,6 +79,8 @@ double at(const std::vector<std::vector<double>>& v, std::size_t i, std::size_t 
 }  // namespace
 
 std::vector<double> nice_ticks(double lo, double hi, int about) {
+  // values no chart of fractions, CoVs or angles holds (a damaged file's 1e308) get a plain axis
+  if (!std::isfinite(lo) || !std::isfinite(hi) || std::abs(lo) > 1e12 || std::abs(hi) > 1e12) lo = 0, hi = 1;
   if (!(hi > lo)) hi = lo + 1;
   const double raw = (hi - lo) / std::max(1, about);
   const double p = std::pow(10.0, std::floor(std::log10(raw)));

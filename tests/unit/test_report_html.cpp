@@ -1,7 +1,9 @@
 // The HTML report's pieces on inputs with known answers: SHA-256 test vectors (FIPS 180-4
 // examples), base64 (RFC 4648 vectors), HTML escaping of markup and of bytes that are not UTF-8,
 // round tick steps.
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <gtest/gtest.h>
 
 #include "core/sha256.hpp"
@@ -54,4 +56,7 @@ TEST(SvgChart, TicksAreRound) {
   EXPECT_DOUBLE_EQ(t.front(), 15);
   EXPECT_DOUBLE_EQ(t[1] - t[0], 2.5);
   EXPECT_GE(t.back(), 27);
+  // what a damaged result could hold: an axis all the same, never a cast of inf or NaN
+  for (double bad : {1e308, std::numeric_limits<double>::infinity(), std::nan("")})
+    EXPECT_EQ(report::nice_ticks(0, bad), report::nice_ticks(0, 1)) << bad;
 }

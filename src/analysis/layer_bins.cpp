@@ -91,6 +91,7 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
   if (!(o.min_coverage >= 0 && o.min_coverage <= 1)) throw core::InputError("--min-coverage", "must be in [0, 1]");
   for (double d : o.grid_offset_mm)
     if (!(d >= 0 && d < o.bin_mm)) throw core::InputError("--grid-offsets", "a grid offset must be in [0, bin_mm)");
+  if (o.grid_offset_steps != 0) check_offset_steps(o.grid_offset_steps);
   LayerResult r;
   r.layer = layer;
   r.options = o;
@@ -173,10 +174,7 @@ LayerResult layer_bins(const std::vector<CountedBody>& bodies, const std::vector
     r.species.push_back(s);
   }
   if (o.draw_baseline) r.baseline = random_mixture_baseline(r.particles, overall, names, o.baseline);
-  if (o.grid_offset_steps > 0) {
-    check_offset_steps(o.grid_offset_steps);
-    r.grid_offsets = layer_grid_offsets(bodies, names, layer, o, o.grid_offset_steps);
-  }
+  if (o.grid_offset_steps > 0) r.grid_offsets = layer_grid_offsets(bodies, names, layer, o, o.grid_offset_steps);
   return r;
 }
 

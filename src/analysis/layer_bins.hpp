@@ -59,7 +59,7 @@ struct LayerOptions {
   std::array<double, 2> grid_offset_mm{0.0, 0.0};
   BaselineOptions baseline;
   bool draw_baseline = true;            // false: r.baseline stays empty (the grid-offset sweep)
-  int grid_offset_steps = 0;            // > 0: also the CoV over steps x steps shifted grids
+  int grid_offset_steps = 0;            // 1-16: also the CoV over steps x steps shifted grids (0: not)
 };
 
 struct LayerResult {

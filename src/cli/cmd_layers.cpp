@@ -52,7 +52,6 @@ Action add_layers(CLI::App& app) {
     o.bin_mm = a->bin_mm;
     o.min_coverage = a->min_coverage;
     o.box_x_min = sb.x_min, o.box_x_max = sb.x_max, o.floor_z = sb.floor_z, o.front_y = sb.y_min;
-    if (a->grid_offsets != 0) analysis::check_offset_steps(a->grid_offsets);
     o.grid_offset_steps = a->grid_offsets;
     o.baseline.realisations = a->realisations;
     o.baseline.seed = a->seed;

@@ -11,6 +11,7 @@
 #include "core/invocation.hpp"
 #include "core/error.hpp"
 #include "report/gnuplot.hpp"
+#include "report/index_json.hpp"
 
 namespace report {
 
@@ -33,34 +34,35 @@ CompareEntry entry_of(const json& j, const std::string& tool, const std::string&
     cs.cov = number_or_nan(s.at("cov"));
     e.species.push_back(cs);
   }
-  if (j.contains("baseline") && j["baseline"].is_object() && j["baseline"].contains("species"))
-    for (const auto& b : j["baseline"]["species"])
+  // a block's per-species entries ({name, ...} in its "species") given to `take` with the
+  // species they belong to
+  auto per_species = [&e](const json& list, auto take) {
+    for (const auto& x : list)
       for (auto& cs : e.species)
-        if (cs.name == b.at("name").get<std::string>()) {
-          cs.baseline_cov = number_or_nan(b.at("cov"));
-          cs.baseline_sd = number_or_nan(b.at("cov_sd"));
-        }
+        if (cs.name == x.at("name").get<std::string>()) take(x, cs);
+  };
+  if (j.contains("baseline") && j["baseline"].is_object() && j["baseline"].contains("species"))
+    per_species(j["baseline"]["species"], [](const json& b, CompareSpecies& cs) {
+      cs.baseline_cov = number_or_nan(b.at("cov"));
+      cs.baseline_sd = number_or_nan(b.at("cov_sd"));
+    });
   // optional blocks (results written before they existed have neither)
   auto optional_number = [](const json& o, const char* k) -> std::optional<double> {
     if (!o.contains(k) || o[k].is_null()) return std::nullopt;
     return o[k].get<double>();
   };
   if (j.contains("mixing_indices") && j["mixing_indices"].is_object())
-    for (const auto& m : j["mixing_indices"].at("species"))
-      for (auto& cs : e.species)
-        if (cs.name == m.at("name").get<std::string>()) {
-          cs.lacey = optional_number(m, "lacey");
-          cs.danckwerts = optional_number(m, "danckwerts");
-          cs.cov_over_random = optional_number(m, "cov_over_random");
-        }
+    per_species(j["mixing_indices"].at("species"), [&](const json& m, CompareSpecies& cs) {
+      cs.lacey = optional_number(m, "lacey");
+      cs.danckwerts = optional_number(m, "danckwerts");
+      cs.cov_over_random = optional_number(m, "cov_over_random");
+    });
   if (j.contains("grid_offsets") && j["grid_offsets"].is_object())
-    for (const auto& g : j["grid_offsets"].at("species"))
-      for (auto& cs : e.species)
-        if (cs.name == g.at("name").get<std::string>()) {
-          cs.offset_mean = optional_number(g, "mean");
-          cs.offset_min = optional_number(g, "min");
-          cs.offset_max = optional_number(g, "max");
-        }
+    per_species(j["grid_offsets"].at("species"), [&](const json& g, CompareSpecies& cs) {
+      cs.offset_mean = optional_number(g, "mean");
+      cs.offset_min = optional_number(g, "min");
+      cs.offset_max = optional_number(g, "max");
+    });
   if (e.species.empty()) throw core::InputError(where, "result has no species");
   return e;
 }
@@ -163,12 +165,6 @@ std::string comparison_text(const Comparison& c) {
     }
     o << "\n";
   }
-  auto value = [](const std::optional<double>& v) {
-    char b[32];
-    if (!v || !std::isfinite(*v)) return std::string("-");
-    std::snprintf(b, sizeof b, "%.3f", *v);
-    return std::string(b);
-  };
   o << "mixing indices (Lacey M: 0 segregated, 1 random; Danckwerts I: 1 segregated; CoV / random CoV)\n";
   std::snprintf(line, sizeof line, "%-22s %-10s %7s %11s %11s   %s\n", "source", "species", "Lacey", "Danckwerts", "CoV/random",
                 "CoV over grid offsets: mean (min-max)");
@@ -177,9 +173,9 @@ std::string comparison_text(const Comparison& c) {
     for (const auto& s : e.species) {
       std::string range = "-";
       if (s.offset_mean && std::isfinite(*s.offset_mean))
-        range = value(s.offset_mean) + " (" + value(s.offset_min) + "-" + value(s.offset_max) + ")";
-      std::snprintf(line, sizeof line, "%-22s %-10s %7s %11s %11s   %s\n", e.label.c_str(), s.name.c_str(), value(s.lacey).c_str(),
-                    value(s.danckwerts).c_str(), value(s.cov_over_random).c_str(), range.c_str());
+        range = index_text(s.offset_mean) + " (" + index_text(s.offset_min) + "-" + index_text(s.offset_max) + ")";
+      std::snprintf(line, sizeof line, "%-22s %-10s %7s %11s %11s   %s\n", e.label.c_str(), s.name.c_str(), index_text(s.lacey).c_str(),
+                    index_text(s.danckwerts).c_str(), index_text(s.cov_over_random).c_str(), range.c_str());
       o << line;
     }
   if (!c.ratios.empty()) o << "ratios of CoV:\n";
@@ -223,9 +219,12 @@ std::string comparison_json(const Comparison& c) {
     for (const auto& s : e.species) {
       json js = {{"name", s.name}, {"fraction", s.fraction}, {"cov", s.cov}};
       if (s.baseline_cov) js["baseline"] = {{"cov", *s.baseline_cov}, {"cov_sd", *s.baseline_sd}};
-      auto put = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
-      js["indices"] = {{"lacey", put(s.lacey)}, {"danckwerts", put(s.danckwerts)}, {"cov_over_random", put(s.cov_over_random)}};
-      if (s.offset_mean) js["grid_offsets"] = {{"mean", put(s.offset_mean)}, {"min", put(s.offset_min)}, {"max", put(s.offset_max)}};
+      js["indices"] = {{"lacey", number_or_null(s.lacey)},
+                       {"danckwerts", number_or_null(s.danckwerts)},
+                       {"cov_over_random", number_or_null(s.cov_over_random)}};
+      if (s.offset_mean)
+        js["grid_offsets"] = {{"mean", number_or_null(s.offset_mean)}, {"min", number_or_null(s.offset_min)},
+                              {"max", number_or_null(s.offset_max)}};
       je["species"].push_back(js);
     }
     j["entries"].push_back(je);

@@ -7,16 +7,16 @@
 #include "core/text.hpp"
 
 namespace report {
-namespace {
 using nlohmann::json;
-json optional_number(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
-std::string optional_text(const std::optional<double>& v) {
+
+json number_or_null(const std::optional<double>& v) { return v && std::isfinite(*v) ? json(*v) : json(nullptr); }
+
+std::string index_text(const std::optional<double>& v) {
   if (!v || !std::isfinite(*v)) return "-";
   char b[32];
   std::snprintf(b, sizeof b, "%.3f", *v);
   return b;
 }
-}  // namespace
 
 json mixing_indices_json(const std::vector<analysis::MixingIndices>& indices) {
   json j;
@@ -25,11 +25,11 @@ json mixing_indices_json(const std::vector<analysis::MixingIndices>& indices) {
   for (const auto& m : indices)
     j["species"].push_back({{"name", m.name},
                             {"variance", m.variance},
-                            {"segregated_variance", optional_number(m.segregated_variance)},
-                            {"random_variance", optional_number(m.random_variance)},
-                            {"lacey", optional_number(m.lacey)},
-                            {"danckwerts", optional_number(m.danckwerts)},
-                            {"cov_over_random", optional_number(m.cov_over_random)}});
+                            {"segregated_variance", number_or_null(m.segregated_variance)},
+                            {"random_variance", number_or_null(m.random_variance)},
+                            {"lacey", number_or_null(m.lacey)},
+                            {"danckwerts", number_or_null(m.danckwerts)},
+                            {"cov_over_random", number_or_null(m.cov_over_random)}});
   return j;
 }
 
@@ -61,8 +61,8 @@ std::string indices_text(const std::vector<analysis::MixingIndices>& indices, co
   o << "\n";
   for (std::size_t i = 0; i < indices.size(); ++i) {
     const auto& m = indices[i];
-    std::snprintf(line, sizeof line, "%s%-10s %7s %11s %11s", indent, m.name.c_str(), optional_text(m.lacey).c_str(),
-                  optional_text(m.danckwerts).c_str(), optional_text(m.cov_over_random).c_str());
+    std::snprintf(line, sizeof line, "%s%-10s %7s %11s %11s", indent, m.name.c_str(), index_text(m.lacey).c_str(),
+                  index_text(m.danckwerts).c_str(), index_text(m.cov_over_random).c_str());
     o << line;
     if (g && i < g->species.size()) {
       const auto& s = g->species[i];

@@ -19,6 +19,10 @@ nlohmann::json mixing_indices_json(const std::vector<analysis::MixingIndices>& i
 // offsets: [{dx_mm, dy_mm, bins_used, cov: [...]}]}; anchored: the CoV at offset (0, 0).
 nlohmann::json grid_offsets_json(const analysis::GridOffsets& g);
 
+// An index for JSON (null when undefined or not finite) and for a table ("-" then, else 3 decimals).
+nlohmann::json number_or_null(const std::optional<double>& v);
+std::string index_text(const std::optional<double>& v);
+
 // Terminal lines: per species, Lacey, Danckwerts, CoV/random and the CoV's range over the offsets.
 std::string indices_text(const std::vector<analysis::MixingIndices>& indices, const std::optional<analysis::GridOffsets>& g,
                          const char* indent);

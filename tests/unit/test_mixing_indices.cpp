@@ -168,4 +168,6 @@ TEST(GridOffsets, LayerBinsShiftedLikeImageBins) {
   EXPECT_EQ(g.offsets[2].bins_used, 10u * 3u);
   EXPECT_FALSE(g.offsets[1].cov.empty());
   EXPECT_TRUE(r.baseline.species.size() == 2);  // the main result keeps its baseline
+  o.grid_offset_steps = -1;  // a step count out of range is refused by layer_bins itself
+  EXPECT_THROW(layer_bins(bodies, kNames, {"front", 0, 2}, o), core::InputError);
 }

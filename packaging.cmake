@@ -38,7 +38,8 @@ set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# programs segheap runs, which no shared library names: gnuplot draws the charts and maps
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "gnuplot-nox | gnuplot, fonts-dejavu-core")
+# what no linked library names, so shlibdeps cannot see it: gnuplot draws the charts and maps,
+# libOSMesa is opened at run time by the renderer
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libosmesa6, gnuplot-nox | gnuplot, fonts-dejavu-core")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "chromium | www-browser, liggghts, mpi-default-bin")
 include(CPack)

@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/error.hpp"
+#include "render/osmesa_library.hpp"
 #include "render/renderer.hpp"
 
 namespace render {
@@ -78,8 +79,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-// GL 2.0+ entry points, fetched through OSMesaGetProcAddress (GL 1.x ones are linked from
-// libOSMesa directly; linking libGL as well would send them to glvnd and render black).
+// Every GL entry point is fetched through OSMesaGetProcAddress from the libOSMesa that
+// osmesa_library() opened (never from libGL: glvnd's would draw into no context, black).
 struct OsmesaRenderer::Impl {
   // every GL call runs on this thread, which owns the context (GL contexts are per thread)
   std::thread thread;
@@ -120,6 +121,15 @@ struct OsmesaRenderer::Impl {
 
 #define SEGHEAP_GL(type, name) type name = nullptr;
 #define SEGHEAP_GL_FUNCTIONS(X)                                                                                    \
+  X(decltype(&::glViewport), Viewport)                                                                             \
+  X(decltype(&::glClearColor), ClearColor)                                                                         \
+  X(decltype(&::glClearDepth), ClearDepth)                                                                         \
+  X(decltype(&::glEnable), Enable)                                                                                 \
+  X(decltype(&::glDepthFunc), DepthFunc)                                                                           \
+  X(decltype(&::glClear), Clear)                                                                                   \
+  X(decltype(&::glFinish), Finish)                                                                                 \
+  X(decltype(&::glGetError), GetError)                                                                             \
+  X(decltype(&::glGetString), GetString)                                                                           \
   X(PFNGLCREATESHADERPROC, CreateShader)                                                                           \
   X(PFNGLSHADERSOURCEPROC, ShaderSource)                                                                           \
   X(PFNGLCOMPILESHADERPROC, CompileShader)                                                                         \
@@ -155,7 +165,7 @@ struct OsmesaRenderer::Impl {
 
   void load() {
 #define SEGHEAP_LOAD(type, name)                                                           \
-  name = reinterpret_cast<type>(OSMesaGetProcAddress("gl" #name));                        \
+  name = reinterpret_cast<type>(osmesa_library().GetProcAddress("gl" #name));                        \
   if (!name) throw core::RunError("OSMesa has no gl" #name " (a GL 4.5 core context is needed)");
     SEGHEAP_GL_FUNCTIONS(SEGHEAP_LOAD)
 #undef SEGHEAP_LOAD
@@ -178,9 +188,9 @@ struct OsmesaRenderer::Impl {
 
   void make_current(int w, int h) {
     buffer.resize(static_cast<std::size_t>(w) * h * 4);
-    if (!OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
+    if (!osmesa_library().MakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, w, h))
       throw core::RunError("OSMesaMakeCurrent failed for a " + std::to_string(w) + " x " + std::to_string(h) + " buffer");
-    OSMesaPixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as cv::Mat
+    osmesa_library().PixelStore(OSMESA_Y_UP, 0);  // row 0 at the top, as cv::Mat
   }
 };
 
@@ -201,7 +211,7 @@ void OsmesaRenderer::init() {
   const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA, OSMESA_DEPTH_BITS, 24, OSMESA_STENCIL_BITS, 0,
                          OSMESA_ACCUM_BITS, 0, OSMESA_PROFILE, OSMESA_CORE_PROFILE,
                          OSMESA_CONTEXT_MAJOR_VERSION, 4, OSMESA_CONTEXT_MINOR_VERSION, 5, 0};
-  impl_->ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+  impl_->ctx = osmesa_library().CreateContextAttribs(attribs, nullptr);
   if (!impl_->ctx) throw core::RunError("OSMesa cannot create a GL 4.5 core context (is libosmesa6 installed?)");
   auto& g = *impl_;
   try {
@@ -239,7 +249,7 @@ void OsmesaRenderer::init() {
     g.VertexAttribDivisor(0, 1);
     g.VertexAttribDivisor(1, 1);
   } catch (...) {
-    OSMesaDestroyContext(impl_->ctx);
+    osmesa_library().DestroyContext(impl_->ctx);
     impl_->ctx = nullptr;
     throw;
   }
@@ -269,7 +279,7 @@ OsmesaRenderer::~OsmesaRenderer() {
      g.DeleteBuffers(1, &g.vbo);
      g.DeleteVertexArrays(1, &g.vao);
      g.DeleteProgram(g.program);
-     OSMesaDestroyContext(g.ctx);
+     osmesa_library().DestroyContext(g.ctx);
    }).wait();
   {
     std::lock_guard<std::mutex> lock(g.mutex);
@@ -282,8 +292,10 @@ OsmesaRenderer::~OsmesaRenderer() {
 std::string OsmesaRenderer::gl_renderer() const {
   impl_->ready.wait();
   std::string name = "(unknown)";
-  impl_->post([&name] {
-     if (const auto* s = glGetString(GL_RENDERER)) name = reinterpret_cast<const char*>(s);
+  auto& g = *impl_;
+  g.post([&g, &name] {
+     if (!g.ctx) return;
+     if (const auto* s = g.GetString(GL_RENDERER)) name = reinterpret_cast<const char*>(s);
    }).get();
   return name;
 }
@@ -323,13 +335,13 @@ void OsmesaRenderer::draw_on_gl_thread(const SceneFrame& frame, const ScreenScen
   auto& g = *impl_;
   const int w = scene.width, h = scene.height;
   g.make_current(w, h);
-  glViewport(0, 0, w, h);
+  g.Viewport(0, 0, w, h);
   const auto& bg = frame.background;
-  glClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
-  glClearDepth(1.0);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.ClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
+  g.ClearDepth(1.0);
+  g.Enable(GL_DEPTH_TEST);
+  g.DepthFunc(GL_LESS);
+  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   g.UseProgram(g.program);
   std::vector<float> colours(3 * kMaxSpecies, 0.0f);
   for (std::size_t i = 0; i < frame.species.size(); ++i)
@@ -348,8 +360,8 @@ void OsmesaRenderer::draw_on_gl_thread(const SceneFrame& frame, const ScreenScen
   g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.spheres.size() * sizeof(ScreenSphere)),
                scene.spheres.data(), GL_STREAM_DRAW);
   if (!scene.spheres.empty()) g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(scene.spheres.size()));
-  glFinish();
-  if (const GLenum err = glGetError(); err != GL_NO_ERROR)
+  g.Finish();
+  if (const GLenum err = g.GetError(); err != GL_NO_ERROR)
     throw core::RunError("GL error " + std::to_string(err) + " while rendering");
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 #include <omp.h>
 
 namespace render {
@@ -35,6 +36,52 @@ ScreenScene project(const SceneFrame& frame) {
   return out;
 }
 
+namespace {
+
+constexpr int kTile = 8;  // pixels per side of the tiles whose farthest depth pass 1 keeps
+
+// Visits the pixel centres of rows [row_lo, row_hi) that a sphere covers, with its visible
+// depth there (front surface, or the cut plane where the sphere straddles it); stops when
+// visit returns true.
+template <class Visit>
+void for_pixels(const ScreenSphere& s, int w, int row_lo, int row_hi, float clip, Visit&& visit) {
+  const int y0 = std::max(row_lo, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
+  const int y1 = std::min(row_hi - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
+  const float r2 = s.r * s.r;
+  for (int j = y0; j <= y1; ++j) {
+    const float dy = j + 0.5f - s.y, rem = r2 - dy * dy;
+    if (rem < 0) continue;
+    const float half = std::sqrt(rem);
+    const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - half - 0.5f)));
+    const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + half - 0.5f)));
+    for (int i = x0; i <= x1; ++i) {
+      const float dx = i + 0.5f - s.x, d2 = dx * dx + dy * dy;
+      if (d2 > r2) continue;
+      const float hh = std::sqrt(r2 - d2);
+      if (s.depth + hh <= clip) continue;
+      if (visit(static_cast<std::size_t>(j) * w + i, std::max(clip, s.depth - hh))) return;
+    }
+  }
+}
+
+// The spheres' order, nearest first by the nearest depth any of their pixels can have
+// (a counting sort on that depth: the order only makes pass 1 skip more, any order is right).
+std::vector<std::uint32_t> near_first(const std::vector<ScreenSphere>& sp, float clip, float lo, float hi) {
+  const std::size_t buckets = std::clamp<std::size_t>(sp.size() / 8, 1, 1 << 16);
+  const float scale = hi > lo ? float(buckets) / (hi - lo) : 0.0f;
+  auto bucket = [&](const ScreenSphere& s) {
+    const float v = (std::max(clip, s.depth - s.r) - lo) * scale;
+    return std::min(buckets - 1, static_cast<std::size_t>(std::max(0.0f, v)));
+  };
+  std::vector<std::uint32_t> start(buckets + 1, 0), order(sp.size());
+  for (const auto& s : sp) ++start[bucket(s) + 1];
+  for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
+  for (std::size_t k = 0; k < sp.size(); ++k) order[start[bucket(sp[k])]++] = static_cast<std::uint32_t>(k);
+  return order;
+}
+
+}  // namespace
+
 CullStats cull_hidden(ScreenScene& scene) {
   CullStats st;
   auto& sp = scene.spheres;
@@ -45,48 +92,71 @@ CullStats cull_hidden(ScreenScene& scene) {
   // a sphere within eps of the nearest surface at a pixel centre is kept (the GL depth test
   // resolves 2^-24 of the range; CPU and GPU square roots differ by far less than eps)
   const float eps = 1e-5f * (scene.far - scene.near);
-  // visits the pixel centres a sphere covers, with its visible depth there (front surface,
-  // or the cut plane where the sphere straddles it)
-  auto for_pixels = [&](const ScreenSphere& s, auto&& visit) {
-    const int y0 = std::max(0, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
-    const int y1 = std::min(h - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
-    const float r2 = s.r * s.r;
-    for (int j = y0; j <= y1; ++j) {
-      const float dy = j + 0.5f - s.y, rem = r2 - dy * dy;
-      if (rem < 0) continue;
-      const float half = std::sqrt(rem);
-      const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - half - 0.5f)));
-      const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + half - 0.5f)));
-      for (int i = x0; i <= x1; ++i) {
-        const float dx = i + 0.5f - s.x, d2 = dx * dx + dy * dy;
-        if (d2 > r2) continue;
-        const float hh = std::sqrt(r2 - d2);
-        if (s.depth + hh <= clip) continue;
-        if (visit(static_cast<std::size_t>(j) * w + i, std::max(clip, s.depth - hh))) return;
-      }
-    }
-  };
-  // Pass 1: a CPU depth buffer of pixel centres; each thread owns a band of rows.
+  const std::vector<std::uint32_t> order = near_first(sp, clip, scene.near, scene.far);
+  // Pass 1: a CPU depth buffer of pixel centres, filled nearest sphere first; each thread
+  // owns a band of rows. A sphere whose nearest possible depth lies beyond the farthest
+  // depth already drawn in every tile it touches (by more than eps) can neither lower the
+  // buffer nor be kept, so it is skipped without visiting its pixels: behind the first
+  // layers that is nearly every sphere of a deep heap.
   std::vector<float> zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+  std::vector<unsigned char> candidate(sp.size(), 0);
+  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
+  std::vector<std::vector<std::uint32_t>> drawn;
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
-    const float band_lo = float(h) * t / threads, band_hi = float(h) * (t + 1) / threads;
-    const std::size_t px_lo = static_cast<std::size_t>(std::ceil(band_lo - 0.5f)) * w;
-    const std::size_t px_hi = static_cast<std::size_t>(std::ceil(band_hi - 0.5f)) * w;
-    for (const auto& s : sp) {
-      if (s.y + s.r < band_lo - 1 || s.y - s.r > band_hi + 1) continue;
-      for_pixels(s, [&](std::size_t px, float z) {
-        if (px >= px_lo && px < px_hi) zbuf[px] = std::min(zbuf[px], z);
-        return false;
-      });
-    }
+#pragma omp single
+    drawn.resize(threads);
+    // whole tile rows per band, so no tile is shared between threads
+    const int row_lo = std::min(h, tiles_y * t / threads * kTile), row_hi = std::min(h, tiles_y * (t + 1) / threads * kTile);
+    const int band_tiles_y = (row_hi - row_lo + kTile - 1) / kTile;
+    std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * band_tiles_y, std::numeric_limits<float>::infinity());
+    std::vector<unsigned char> stale(tile_far.size(), 0);
+    auto farthest = [&](int tx, int ty) {  // ty relative to the band
+      const std::size_t k = static_cast<std::size_t>(ty) * tiles_x + tx;
+      if (stale[k]) {
+        float m = -std::numeric_limits<float>::infinity();
+        const int y1 = std::min(row_hi, row_lo + (ty + 1) * kTile), x1 = std::min(w, (tx + 1) * kTile);
+        for (int y = row_lo + ty * kTile; y < y1; ++y)
+          for (int x = tx * kTile; x < x1; ++x) m = std::max(m, zbuf[static_cast<std::size_t>(y) * w + x]);
+        tile_far[k] = m;
+        stale[k] = 0;
+      }
+      return tile_far[k];
+    };
+    if (row_lo < row_hi)
+      for (const std::uint32_t k : order) {
+        const ScreenSphere& s = sp[k];
+        const int y0 = std::max(row_lo, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
+        const int y1 = std::min(row_hi - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
+        const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - s.r - 0.5f)));
+        const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + s.r - 0.5f)));
+        if (y0 > y1 || x0 > x1) continue;
+        const float nearest = std::max(clip, s.depth - s.r) - eps;
+        bool hidden = true;
+        for (int ty = (y0 - row_lo) / kTile; hidden && ty <= (y1 - row_lo) / kTile; ++ty)
+          for (int tx = x0 / kTile; hidden && tx <= x1 / kTile; ++tx) hidden = nearest > farthest(tx, ty);
+        if (hidden) continue;
+        bool lowered = false, near = false;  // near: within eps of the buffer somewhere, a candidate for pass 2
+        for_pixels(s, w, row_lo, row_hi, clip, [&](std::size_t px, float z) {
+          near = near || z <= zbuf[px] + eps;
+          if (z < zbuf[px]) zbuf[px] = z, lowered = true;
+          return false;
+        });
+        if (!near) continue;
+        if (lowered)
+          for (int ty = (y0 - row_lo) / kTile; ty <= (y1 - row_lo) / kTile; ++ty)
+            for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) stale[static_cast<std::size_t>(ty) * tiles_x + tx] = 1;
+        drawn[t].push_back(k);
+      }
   }
-  // Pass 2: keep the spheres that are nearest (within eps) at one pixel centre at least.
+  for (const auto& d : drawn)
+    for (const std::uint32_t k : d) candidate[k] = 1;
+  // Pass 2: keep the candidates that are nearest (within eps) at one pixel centre at least.
   std::vector<unsigned char> keep(sp.size(), 0);
 #pragma omp parallel for schedule(dynamic, 4096)
   for (std::size_t k = 0; k < sp.size(); ++k)
-    for_pixels(sp[k], [&](std::size_t px, float z) { return keep[k] = z <= zbuf[px] + eps; });
+    if (candidate[k]) for_pixels(sp[k], w, 0, h, clip, [&](std::size_t px, float z) { return keep[k] = z <= zbuf[px] + eps; });
   std::size_t n = 0;
   for (std::size_t k = 0; k < sp.size(); ++k)
     if (keep[k]) sp[n++] = sp[k];

@@ -128,6 +128,45 @@ TEST(Render, CullingDropsMostOfADeepPileAndChangesNoPixel) {
   }
 }
 
+// The cull's skipping (tiles, nearest-first order, bands per thread) is an optimisation only:
+// it must keep exactly the spheres a plain depth buffer of every pixel centre says are
+// nearest somewhere, within eps, in their original order.
+TEST(Render, CullingKeepsExactlyTheSpheresAPlainDepthBufferKeeps) {
+  const auto s = scenes::random_pile(40000, 11, 40, 16, 30);
+  for (auto v : {render::View::Front, render::View::Mid, render::View::Back}) {
+    render::ScreenScene scene = render::project(frame(s, v, 7.3));
+    const auto all = scene.spheres;
+    const int w = scene.width, h = scene.height;
+    const float eps = 1e-5f * (scene.far - scene.near);
+    auto visit = [&](const render::ScreenSphere& q, auto&& f) {
+      for (int j = 0; j < h; ++j)
+        for (int i = std::max(0, int(q.x - q.r) - 1); i < std::min(w, int(q.x + q.r) + 2); ++i) {
+          const float dx = i + 0.5f - q.x, dy = j + 0.5f - q.y, d2 = dx * dx + dy * dy;
+          if (d2 > q.r * q.r) continue;
+          const float hh = std::sqrt(q.r * q.r - d2);
+          if (q.depth + hh <= scene.clip) continue;
+          f(std::size_t(j) * w + i, std::max(scene.clip, q.depth - hh));
+        }
+    };
+    std::vector<float> z(std::size_t(w) * h, INFINITY);
+    for (const auto& q : all) visit(q, [&](std::size_t px, float d) { z[px] = std::min(z[px], d); });
+    std::vector<render::ScreenSphere> expected;
+    for (const auto& q : all) {
+      bool keep = false;
+      visit(q, [&](std::size_t px, float d) { keep = keep || d <= z[px] + eps; });
+      if (keep) expected.push_back(q);
+    }
+    const auto st = render::cull_hidden(scene);
+    EXPECT_EQ(st.before, all.size());
+    ASSERT_EQ(scene.spheres.size(), expected.size()) << render::to_string(v);
+    ASSERT_LT(expected.size(), all.size() / 2);
+    for (std::size_t k = 0; k < expected.size(); ++k)
+      ASSERT_TRUE(scene.spheres[k].x == expected[k].x && scene.spheres[k].y == expected[k].y &&
+                  scene.spheres[k].depth == expected[k].depth && scene.spheres[k].r == expected[k].r)
+          << render::to_string(v) << " sphere " << k;
+  }
+}
+
 TEST(Render, NullRendererGivesTheFrameSizeWithoutGl) {
   auto s = scenes::two_species(1e-3, 1e-3, {19.1, 16, 20});
   scenes::add(s, 0, 3e-3, 5e-3, 5e-3);

@@ -116,6 +116,12 @@ cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transpare
   return png.image;
 }
 
+cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width) {
+  const auto bytes = read_checked(file);
+  if (is_jpeg(bytes)) return decode_jpeg(bytes, false, file.string(), min_width);
+  return load_colour_image(file);
+}
+
 cv::Mat1b load_grey_image(const std::filesystem::path& file) {
   cv::Mat img = decode(read_checked(file), file, true);
   return img;

@@ -16,6 +16,10 @@ namespace analysis {
 // (a damaged ancillary chunk: the pixels are whole) go to `warnings` when given, "FILE: PNG: ...".
 cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share = nullptr,
                             std::vector<std::string>* warnings = nullptr);
+// A colour image to look at, at least `min_width` px wide where it is wider: a JPEG is
+// decoded at the smallest of libjpeg's 1/2, 1/4 and 1/8 scales that keeps that width (a
+// 6000 px photo in a tenth of the time of the whole), any other image whole. Same checks.
+cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width);
 // Reads an 8-bit single-channel image (a binary mask, say) with the same checks.
 cv::Mat1b load_grey_image(const std::filesystem::path& file);
 

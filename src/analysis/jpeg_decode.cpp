@@ -81,7 +81,8 @@ void apply_orientation(cv::Mat& m, int orientation) {
 
 }  // namespace
 
-cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where) {
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width) {
+  const int orientation = exif_orientation(bytes);
   jpeg_decompress_struct info{};
   ErrorManager err;
   info.err = jpeg_std_error(&err.base);
@@ -94,6 +95,16 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const st
     jpeg_create_decompress(&info);
     jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
     jpeg_read_header(&info, TRUE);
+    if (min_width > 0) {
+      // EXIF orientations 5-8 turn the picture a quarter: its upright width is the stored height
+      const unsigned upright_width = orientation >= 5 ? info.image_height : info.image_width;
+      for (unsigned denom : {8u, 4u, 2u})
+        if ((upright_width + denom - 1) / denom >= unsigned(min_width)) {
+          info.scale_num = 1;
+          info.scale_denom = denom;
+          break;
+        }
+    }
     const bool cmyk = info.jpeg_color_space == JCS_CMYK || info.jpeg_color_space == JCS_YCCK;
     if (cmyk) {
       // printing-press JPEGs: CMYK as Adobe writes it (inverted), R = C K / 255 and so on
@@ -126,7 +137,7 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const st
   }
   jpeg_destroy_decompress(&info);
   if (err.failed) throw core::InputError(where, std::string("damaged JPEG (") + err.message + ")");
-  apply_orientation(image, exif_orientation(bytes));
+  apply_orientation(image, orientation);
   return image;
 }
 

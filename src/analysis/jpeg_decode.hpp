@@ -11,7 +11,8 @@ namespace analysis {
 // Decodes a whole JPEG into 8-bit BGR (grey = false) or one channel (grey = true), turned
 // upright by its EXIF orientation as OpenCV's reader does. Any libjpeg warning or error throws
 // core::InputError(where, libjpeg's message); libjpeg prints nothing. A CMYK or YCCK JPEG is
-// read as Adobe writes it (inverted CMYK).
-cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where);
+// read as Adobe writes it (inverted CMYK). With min_width > 0 the picture is decoded at the
+// smallest DCT scale (1/2, 1/4, 1/8) whose upright width is still at least min_width px.
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width = 0);
 
 }  // namespace analysis

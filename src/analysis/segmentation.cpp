@@ -4,38 +4,34 @@
 #include <limits>
 #include <mutex>
 #include <string>
-#include <opencv2/imgproc.hpp>
 
 #include "analysis/labels.hpp"
 
 namespace analysis {
 
-cv::Vec3f rgb_to_lab(const Rgb& c) {
-  cv::Mat3f px(1, 1, cv::Vec3f(c[2] / 255.f, c[1] / 255.f, c[0] / 255.f));
-  cv::Mat3f lab;
-  cv::cvtColor(px, lab, cv::COLOR_BGR2Lab);
-  return lab(0, 0);
-}
+static_assert(kMaxSpecies < 252 && kOutsideRoi > 252, "the classifier marks cells not yet computed with 252");
 
 namespace {
 
-// CIELAB of every 7-bit cell centre, laid out in the LUT's own index order (r, g, b), converted
-// at once; the same for every profile, so computed once per process
-const cv::Mat3f& cell_centres_lab() {
-  static const cv::Mat3f lab = [] {
-    cv::Mat3f grid(1 << 14, 1 << 7);
-    for (int r = 0; r < 128; ++r)
-      for (int g = 0; g < 128; ++g)
-        for (int b = 0; b < 128; ++b)
-          grid((r << 7) | g, b) = cv::Vec3f(((b << 1) | 1) / 255.f, ((g << 1) | 1) / 255.f, ((r << 1) | 1) / 255.f);
-    cv::Mat3f out;
-    cv::cvtColor(grid, out, cv::COLOR_BGR2Lab);
-    return out;
-  }();
-  return lab;
-}
+// sRGB (0..1) to linear light, the IEC 61966-2-1 curve
+double linear(double v) { return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4); }
+double lab_f(double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 / 116.0; }
 
 }  // namespace
+
+// CIELAB of sRGB, D65, with OpenCV's matrix and white point (so as cv::cvtColor computes it,
+// to ~1e-3 of a unit: OpenCV's float path interpolates its gamma curve)
+cv::Vec3f srgb_to_lab(double r, double g, double b) {
+  const double lr = linear(r), lg = linear(g), lb = linear(b);
+  const double x = (0.412453 * lr + 0.357580 * lg + 0.180423 * lb) / 0.950456;
+  const double y = 0.212671 * lr + 0.715160 * lg + 0.072169 * lb;
+  const double z = (0.019334 * lr + 0.119193 * lg + 0.950227 * lb) / 1.088754;
+  const double fx = lab_f(x), fy = lab_f(y), fz = lab_f(z);
+  const double l = y > 0.008856 ? 116.0 * fy - 16.0 : 903.3 * y;
+  return {static_cast<float>(l), static_cast<float>(500.0 * (fx - fy)), static_cast<float>(200.0 * (fy - fz))};
+}
+
+cv::Vec3f rgb_to_lab(const Rgb& c) { return srgb_to_lab(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0); }
 
 std::shared_ptr<const ColourClassifier> ColourClassifier::for_profile(const ColourProfile& profile) {
   static std::mutex mutex;
@@ -50,34 +46,34 @@ std::shared_ptr<const ColourClassifier> ColourClassifier::for_profile(const Colo
   return last;
 }
 
-ColourClassifier::ColourClassifier(const ColourProfile& profile) : lut_(std::size_t{1} << 21) {
-  struct Ref {
-    cv::Vec3f lab;
-    std::uint8_t label;
-  };
-  std::vector<Ref> refs;
+ColourClassifier::ColourClassifier(const ColourProfile& profile)
+    : lut_(new std::atomic<std::uint8_t>[kCells]),
+      lightness_weight_(static_cast<float>(profile.lightness_weight)),
+      reject2_(static_cast<float>(profile.rejection_distance * profile.rejection_distance)) {
   for (std::size_t s = 0; s < profile.species.size(); ++s)
-    for (const auto& c : profile.species[s].colours) refs.push_back({rgb_to_lab(c), static_cast<std::uint8_t>(s)});
-  for (const auto& c : profile.background) refs.push_back({rgb_to_lab(c), kBackground});
+    for (const auto& c : profile.species[s].colours) refs_.push_back({rgb_to_lab(c), static_cast<std::uint8_t>(s)});
+  for (const auto& c : profile.background) refs_.push_back({rgb_to_lab(c), kBackground});
+  for (std::size_t i = 0; i < kCells; ++i) lut_[i].store(kNotYet, std::memory_order_relaxed);
+}
 
-  const cv::Mat3f& lab = cell_centres_lab();
-  const float wl = static_cast<float>(profile.lightness_weight);
-  const float reject2 = static_cast<float>(profile.rejection_distance * profile.rejection_distance);
-  const auto* px = lab.ptr<cv::Vec3f>(0);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < static_cast<std::int64_t>(lut_.size()); ++i) {
-    float best = std::numeric_limits<float>::max();
-    std::uint8_t label = kUnclassified;
-    for (const auto& ref : refs) {
-      const cv::Vec3f d = px[i] - ref.lab;
-      const float dist2 = wl * d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-      if (dist2 < best) {
-        best = dist2;
-        label = ref.label;
-      }
+std::uint8_t ColourClassifier::fill(std::size_t cell) const {
+  // the cell's centre: 7-bit r, g, b as laid out by classify's index
+  const auto centre = [](std::size_t v) { return double((v << 1) | 1) / 255.0; };
+  const cv::Vec3f lab = srgb_to_lab(centre(cell >> 14), centre((cell >> 7) & 127), centre(cell & 127));
+  float best = std::numeric_limits<float>::max();
+  std::uint8_t label = kUnclassified;
+  for (const auto& ref : refs_) {
+    const cv::Vec3f d = lab - ref.lab;
+    const float dist2 = lightness_weight_ * d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    if (dist2 < best) {
+      best = dist2;
+      label = ref.label;
     }
-    lut_[static_cast<std::size_t>(i)] = best <= reject2 ? label : kUnclassified;
   }
+  label = best <= reject2_ ? label : kUnclassified;
+  // threads meeting the same new colour compute the same label: whichever store lands is right
+  lut_[cell].store(label, std::memory_order_relaxed);
+  return label;
 }
 
 cv::Mat1b ColourClassifier::classify(const cv::Mat3b& bgr, const cv::Mat1b& roi) const {
@@ -95,9 +91,19 @@ cv::Mat1b ColourClassifier::classify(const cv::Mat3b& bgr, const cv::Mat1b& roi)
 
 LabelCounts count_labels(const cv::Mat1b& labels, std::size_t n_species) {
   std::vector<std::int64_t> hist(256, 0);
-  for (int y = 0; y < labels.rows; ++y) {
-    const std::uint8_t* p = labels.ptr<std::uint8_t>(y);
-    for (int x = 0; x < labels.cols; ++x) ++hist[p[x]];
+#pragma omp parallel
+  {
+    // four histograms per thread, so runs of one label do not wait on their own increments
+    std::vector<std::int64_t> h(4 * 256, 0);
+#pragma omp for schedule(static) nowait
+    for (int y = 0; y < labels.rows; ++y) {
+      const std::uint8_t* p = labels.ptr<std::uint8_t>(y);
+      int x = 0;
+      for (; x + 4 <= labels.cols; x += 4) ++h[p[x]], ++h[256 + p[x + 1]], ++h[512 + p[x + 2]], ++h[768 + p[x + 3]];
+      for (; x < labels.cols; ++x) ++h[p[x]];
+    }
+#pragma omp critical
+    for (int k = 0; k < 256; ++k) hist[k] += h[k] + h[256 + k] + h[512 + k] + h[768 + k];
   }
   LabelCounts c;
   c.species_px.assign(hist.begin(), hist.begin() + static_cast<std::ptrdiff_t>(n_species));

@@ -7,9 +7,11 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/huge_pages.hpp"
 #include "core/invocation.hpp"
 
 int main(int argc, char** argv) {
+  core::restart_with_huge_pages(argv);
   // past a file-size limit (ulimit -f) a write fails with EFBIG and is reported like a full
   // disk, instead of the process being killed half-way through its outputs
   std::signal(SIGXFSZ, SIG_IGN);

@@ -4,6 +4,7 @@ add_library(segheap_core
   text.cpp
   assets.cpp
   process.cpp
+  huge_pages.cpp
   folder_lock.cpp
   sha256.cpp
   invocation.cpp)

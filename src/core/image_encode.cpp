@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <jpeglib.h>
 #include <png.h>
+#include <zlib.h>
 #include <vector>
 
 #include "core/error.hpp"
@@ -53,7 +54,12 @@ std::string encode_png(const cv::Mat& image) {
   const int type = image.channels() == 1 ? PNG_COLOR_TYPE_GRAY : image.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA;
   png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows), 8, type, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  // the "up" filter and run-length deflate: on segheap's pictures (flat-colour renders and
+  // overlays, photo-style renders) 2-3x faster than libpng's adaptive filters at level 1, and
+  // the files no larger (bench/RESULTS.md, 2026-12-20)
   png_set_compression_level(png, 1);
+  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+  png_set_compression_strategy(png, Z_RLE);
   png_write_info(png, info);
   if (image.channels() >= 3) png_set_bgr(png);  // OpenCV keeps blue first
   for (int y = 0; y < image.rows; ++y) png_write_row(png, const_cast<png_bytep>(image.ptr<png_byte>(y)));

@@ -11,4 +11,4 @@ add_library(segheap_report
 target_include_directories(segheap_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(segheap_report
   PUBLIC segheap_analysis
-  PRIVATE segheap_image_encode opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE segheap_image_encode opencv_imgproc nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

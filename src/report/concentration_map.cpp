@@ -23,22 +23,33 @@ std::string fmt(const char* f, double v) {
 
 cv::Mat3b classification_overlay(const analysis::AnalysisResult& r, int max_side) {
   const double scale = std::min(1.0, double(max_side) / std::max(r.labels.cols, r.labels.rows));
-  cv::Mat1b labels = r.labels, heap = r.heap;
-  cv::Mat3b img = r.image;
-  if (scale < 1.0) {
-    cv::resize(r.labels, labels, cv::Size(), scale, scale, cv::INTER_NEAREST);
-    cv::resize(r.heap, heap, labels.size(), 0, 0, cv::INTER_NEAREST);
-    cv::resize(r.image, img, labels.size(), 0, 0, cv::INTER_AREA);
-  }
-  cv::Mat3b out(labels.size());
-  for (int y = 0; y < labels.rows; ++y)
-    for (int x = 0; x < labels.cols; ++x) {
-      const std::uint8_t l = labels(y, x);
-      if (analysis::is_species(l)) out(y, x) = bgr(r.profile.species[l].colours.front());
-      else if (l == analysis::kUnclassified) out(y, x) = {255, 0, 255};
-      else if (l == analysis::kBackground) out(y, x) = {30, 30, 30};
-      else out(y, x) = img(y, x) * 0.35;  // outside the ROI: the photo, dimmed
+  const int w = scale < 1.0 ? std::max(1, int(std::lround(r.labels.cols * scale))) : r.labels.cols;
+  const int h = scale < 1.0 ? std::max(1, int(std::lround(r.labels.rows * scale))) : r.labels.rows;
+  // nearest-neighbour sampling of the labels, the heap mask and the photo in one pass (a
+  // resize of each, the photo's by area, cost several times the painting itself)
+  std::vector<int> sx(w);
+  for (int x = 0; x < w; ++x) sx[x] = std::min(r.labels.cols - 1, int(std::floor(x * double(r.labels.cols) / w)));
+  std::vector<cv::Vec3b> colour(r.profile.species.size());
+  for (std::size_t i = 0; i < colour.size(); ++i) colour[i] = bgr(r.profile.species[i].colours.front());
+  cv::Mat3b out(h, w);
+  cv::Mat1b heap(h, w);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < h; ++y) {
+    const int src_y = std::min(r.labels.rows - 1, int(std::floor(y * double(r.labels.rows) / h)));
+    const auto* labels = r.labels.ptr<std::uint8_t>(src_y);
+    const auto* in_heap = r.heap.ptr<std::uint8_t>(src_y);
+    const auto* img = r.image.ptr<cv::Vec3b>(src_y);
+    auto* o = out.ptr<cv::Vec3b>(y);
+    auto* hp = heap.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const std::uint8_t l = labels[sx[x]];
+      hp[x] = in_heap[sx[x]];
+      if (analysis::is_species(l)) o[x] = colour[l];
+      else if (l == analysis::kUnclassified) o[x] = {255, 0, 255};
+      else if (l == analysis::kBackground) o[x] = {30, 30, 30};
+      else o[x] = img[sx[x]] * 0.35;  // outside the ROI: the photo, dimmed
     }
+  }
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(heap, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
   cv::drawContours(out, contours, -1, cv::Scalar(0, 230, 255), std::max(1, out.cols / 600));

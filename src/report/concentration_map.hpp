@@ -8,7 +8,8 @@ namespace report {
 
 // The analysed image with every classified pixel painted in its species' reference colour
 // (background dark, unclassified magenta), the heap outline in yellow, and the used bins
-// outlined. Downscaled (nearest neighbour, colours stay exact) so its long side is at most
+// outlined. Downscaled (nearest neighbour, colours stay exact; the photo outside the ROI
+// sampled the same way) so its long side is at most
 // max_side px.
 cv::Mat3b classification_overlay(const analysis::AnalysisResult& r, int max_side = 2400);
 // With --corners auto: the input image with the box found drawn on it (outline, corners

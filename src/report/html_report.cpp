@@ -126,7 +126,7 @@ std::string embedded_image(const fs::path& file, bool photo) {
   // segheap's own readers: a damaged file is refused with its reason, libpng's warnings stay off the terminal
   cv::Mat3b img;
   try {
-    img = analysis::load_colour_image(file);
+    img = analysis::load_colour_preview(file, kPageImageWidth);
   } catch (const core::InputError&) {
     return {};
   }

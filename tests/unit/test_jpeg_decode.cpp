@@ -6,6 +6,7 @@
 #include <iterator>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "analysis/image_io.hpp"
 #include "analysis/jpeg_decode.hpp"
@@ -76,6 +77,32 @@ TEST(JpegDecode, EveryExifOrientationTurnsThePixelsAsOpenCVDoes) {
     const cv::Mat ours = analysis::decode_jpeg(b, false, "exif.jpg"), theirs = cv::imdecode(b, cv::IMREAD_COLOR);
     ASSERT_EQ(ours.size(), theirs.size()) << int(orientation);
     EXPECT_EQ(cv::norm(ours, theirs, cv::NORM_INF), 0) << int(orientation);
-    if (orientation >= 5) EXPECT_EQ(ours.cols, cv::imdecode(plain, cv::IMREAD_COLOR).rows);  // turned a quarter
+    if (orientation >= 5) {
+      EXPECT_EQ(ours.cols, cv::imdecode(plain, cv::IMREAD_COLOR).rows);  // turned a quarter
+    }
   }
+}
+
+// A preview is decoded at the coarsest DCT scale that keeps the width asked for, and holds
+// the same picture as the whole image shrunk (libjpeg's scaled IDCT is an area average).
+TEST(JpegDecode, APreviewIsTheCoarsestScaleWideEnoughAndTheSamePicture) {
+  const auto file = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg";
+  const auto b = bytes_of(file);
+  const cv::Mat whole = analysis::decode_jpeg(b, false, file.string());
+  for (const int want : {whole.cols / 8, whole.cols / 8 + 1, whole.cols / 3, whole.cols - 1, whole.cols}) {
+    const cv::Mat preview = analysis::decode_jpeg(b, false, file.string(), want);
+    int denom = 1;
+    for (int d : {8, 4, 2})
+      if ((whole.cols + d - 1) / d >= want) {
+        denom = d;
+        break;
+      }
+    EXPECT_EQ(preview.cols, (whole.cols + denom - 1) / denom) << want;
+    EXPECT_EQ(preview.rows, (whole.rows + denom - 1) / denom) << want;
+    EXPECT_GE(preview.cols, want);
+    cv::Mat shrunk;
+    cv::resize(whole, shrunk, preview.size(), 0, 0, cv::INTER_AREA);
+    EXPECT_LT(cv::norm(preview, shrunk, cv::NORM_L1) / double(preview.total() * 3), 4.0) << want;  // grey levels
+  }
+  EXPECT_EQ(cv::norm(analysis::load_colour_preview(file, 200), analysis::decode_jpeg(b, false, file.string(), 200), cv::NORM_INF), 0);
 }

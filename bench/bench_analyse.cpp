@@ -1,5 +1,7 @@
 // End-to-end analysis of a 6000 x 4000 heap photo, against cv::imread of the same file.
-// Target (issue 2): under 1.5 s on 2 threads; report the ratio analyse / imread.
+// Reports the time of analyse end to end (all outputs but the report page) against
+// cv::imread of the same file; the target is at most 2x. segheap itself runs on huge pages
+// (core/huge_pages.hpp): GLIBC_TUNABLES=glibc.malloc.hugetlb=1 measures both sides that way.
 //   build/bench/bench_analyse [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
 #include <filesystem>

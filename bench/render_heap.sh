@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Render benchmark (issue 6): the front and mid views of ~110,000 clumps (~715,000 spheres)
+# Render benchmark: the front and mid views of ~110,000 clumps (~715,000 spheres)
 # at 10 px/mm (1910 x 2000 px), snapshot read to PNG written, by `segheap render` — whose
 # own line splits the time into read, project, cull, draw, read-back and encode.
 # Usage: bench/render_heap.sh [BUILD=build] [RUNS=3]

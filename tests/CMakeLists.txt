@@ -90,6 +90,9 @@ target_include_directories(render_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(render_tests PROPERTIES LABELS pipeline DISCOVERY_TIMEOUT 60)
 add_test(NAME cli_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_render.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_render PROPERTIES LABELS pipeline)
+# the process: the restart onto huge pages, and libOSMesa opened only to render
+add_test(NAME cli_process COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_process.sh $<TARGET_FILE:segheap> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_process PROPERTIES LABELS pipeline)
 
 # a heap-shaped snapshot of clumps, without a DEM run (render benchmark, layers/compare tests)
 add_executable(make_heap_snapshot support/make_heap_snapshot.cpp)

@@ -9,12 +9,8 @@
 namespace analysis {
 
 cv::Mat1b heap_mask(const cv::Mat1b& labels, const cv::Mat1b& roi, double particle_px) {
-  cv::Mat1b particles(labels.size());
-  for (int y = 0; y < labels.rows; ++y) {
-    const auto* l = labels.ptr<std::uint8_t>(y);
-    auto* p = particles.ptr<std::uint8_t>(y);
-    for (int x = 0; x < labels.cols; ++x) p[x] = is_species(l[x]) ? 255 : 0;
-  }
+  cv::Mat1b particles;
+  cv::compare(labels, cv::Scalar(kMaxSpecies), particles, cv::CMP_LT);  // 255 where is_species
   const double scale = std::min(1.0, 4.0 / std::max(particle_px, 1.0));
   cv::Mat1b work = particles;
   if (scale < 1.0) cv::resize(particles, work, cv::Size(), scale, scale, cv::INTER_AREA);

@@ -102,9 +102,11 @@ cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::p
 
 }  // namespace
 
-cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share, std::vector<std::string>* warnings) {
+namespace {
+
+cv::Mat3b colour_from_bytes(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, double* transparent_share,
+                            std::vector<std::string>* warnings) {
   if (transparent_share) *transparent_share = 0;
-  const auto bytes = read_checked(file);
   if (!is_png(bytes)) return decode(bytes, file, false);
   // a PNG: its colour as OpenCV reads it, the share of fully transparent pixels said (all of
   // them: nothing to analyse), and libpng's warnings passed on instead of printed
@@ -116,10 +118,21 @@ cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transpare
   return png.image;
 }
 
-cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width) {
-  const auto bytes = read_checked(file);
+}  // namespace
+
+cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share, std::vector<std::string>* warnings) {
+  return colour_from_bytes(read_checked(file), file, transparent_share, warnings);
+}
+
+std::vector<unsigned char> read_image_bytes(const std::filesystem::path& file) { return read_checked(file); }
+
+cv::Mat3b decode_colour_preview(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, int min_width) {
   if (is_jpeg(bytes)) return decode_jpeg(bytes, false, file.string(), min_width);
-  return load_colour_image(file);
+  return colour_from_bytes(bytes, file, nullptr, nullptr);
+}
+
+cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width) {
+  return decode_colour_preview(read_checked(file), file, min_width);
 }
 
 cv::Mat1b load_grey_image(const std::filesystem::path& file) {

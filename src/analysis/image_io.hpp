@@ -20,6 +20,10 @@ cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transpare
 // decoded at the smallest of libjpeg's 1/2, 1/4 and 1/8 scales that keeps that width (a
 // 6000 px photo in a tenth of the time of the whole), any other image whole. Same checks.
 cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width);
+// The same in two steps, for a caller that needs the file's bytes as well: the bytes with
+// load_colour_image's checks (missing, empty, truncated, too large), then the preview.
+std::vector<unsigned char> read_image_bytes(const std::filesystem::path& file);
+cv::Mat3b decode_colour_preview(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, int min_width);
 // Reads an 8-bit single-channel image (a binary mask, say) with the same checks.
 cv::Mat1b load_grey_image(const std::filesystem::path& file);
 

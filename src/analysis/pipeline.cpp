@@ -86,15 +86,22 @@ void surface_and_repose(AnalysisResult& r) {
   const auto& cal = r.calibration;
   std::vector<double> xs, hs;
   double left = 1e300, right = -1e300;
-  for (int x = 0; x < r.heap.cols; ++x) {
-    int top_roi = -1, top_heap = -1;
-    for (int y = 0; y < r.heap.rows; ++y) {
-      if (top_roi < 0 && r.roi(y, x)) top_roi = y;
-      if (r.heap(y, x)) {
-        top_heap = y;
-        break;
-      }
+  // each column's first ROI row and first heap row, found row by row (a column at a time
+  // would stride across the whole image)
+  const int cols = r.heap.cols;
+  std::vector<int> first_roi(cols, -1), first_heap(cols, -1);
+  int open = cols;  // columns whose heap top is not found yet
+  for (int y = 0; y < r.heap.rows && open > 0; ++y) {
+    const auto* roi = r.roi.ptr<std::uint8_t>(y);
+    const auto* heap = r.heap.ptr<std::uint8_t>(y);
+    for (int x = 0; x < cols; ++x) {
+      if (first_heap[x] >= 0) continue;
+      if (first_roi[x] < 0 && roi[x]) first_roi[x] = y;
+      if (heap[x]) first_heap[x] = y, --open;
     }
+  }
+  for (int x = 0; x < cols; ++x) {
+    const int top_roi = first_roi[x], top_heap = first_heap[x];
     if (top_roi < 0) continue;
     const double x_mm = (x + 0.5 - cal.origin_px.x) * cal.mm_per_px;
     left = std::min(left, x_mm);
@@ -122,17 +129,26 @@ void refuse_grey_image_for_colours(const cv::Mat3b& image, const std::filesystem
 
 }  // namespace
 
-BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& bo) {
+namespace {
+
+BinGrid grid_at(const AnalysisResult& r, double bin_mm) {
   if (!(bin_mm > 0)) throw core::InputError("--bin-mm", "must be > 0");
+  BinGrid g;
+  g.bin_px = bin_mm / r.calibration.mm_per_px;
+  g.origin_px = r.calibration.origin_px;
+  if (g.bin_px < 2)
+    throw core::InputError("--bin-mm", "a " + core::number_text(bin_mm) + " mm bin is under 2 pixels at this scale");
+  return g;
+}
+
+BinSizeResult bins_from_counts(const AnalysisResult& r, double bin_mm, const BinGrid& grid, std::vector<BinCounts> counts,
+                               double min_coverage, const BaselineOptions& bo) {
   BinSizeResult b;
   b.bin_mm = bin_mm;
-  b.grid.bin_px = bin_mm / r.calibration.mm_per_px;
-  b.grid.origin_px = r.calibration.origin_px;
-  if (b.grid.bin_px < 2)
-    throw core::InputError("--bin-mm", "a " + core::number_text(bin_mm) + " mm bin is under 2 pixels at this scale");
+  b.grid = grid;
   std::vector<std::string> names;
   for (const auto& s : r.profile.species) names.push_back(s.name);
-  b.counts = count_bins(r.labels, r.heap, b.grid, names.size());
+  b.counts = std::move(counts);
   b.stats = bin_statistics(b.counts, names, min_coverage);
   b.particles = particles_per_bin(b, r.profile, r.calibration.mm_per_px);
   if (!b.particles.empty()) {
@@ -141,6 +157,13 @@ BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage
     b.baseline = random_mixture_baseline(b.particles, p, names, bo);
   }
   return b;
+}
+
+}  // namespace
+
+BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& bo) {
+  const BinGrid grid = grid_at(r, bin_mm);
+  return bins_from_counts(r, bin_mm, grid, count_bins(r.labels, r.heap, grid, r.profile.species.size()), min_coverage, bo);
 }
 
 AnalysisResult analyse(AnalyseOptions o) {
@@ -234,7 +257,11 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (r.heap_px == 0)
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
 
-  r.main = bin_at(r, o.bin_mm, o.min_coverage, o.baseline);
+  // one counting pass for the main bins and the grid offsets: the main grid is the unshifted
+  // union of cells of 1/steps of a bin (whole bins when the offsets are off)
+  const BinGrid main_grid = grid_at(r, o.bin_mm);
+  const FineCells fine = count_fine_cells(r.labels, r.heap, main_grid, r.profile.species.size(), std::max(1, o.grid_offset_steps));
+  r.main = bins_from_counts(r, o.bin_mm, main_grid, shifted_bins(fine, 0, 0, r.profile.species.size()), o.min_coverage, o.baseline);
   for (const auto& sp : r.main.stats.species)
     if (!(sp.mean > 0))
       r.warnings.push_back("species " + sp.name + " is in no bin: its CoV is undefined (written as null)");
@@ -252,7 +279,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (o.grid_offset_steps > 0) {
     std::vector<std::string> names;
     for (const auto& sp : r.profile.species) names.push_back(sp.name);
-    r.grid_offsets = image_grid_offsets(r.labels, r.heap, r.main.grid, r.main.bin_mm, names, o.min_coverage, o.grid_offset_steps);
+    r.grid_offsets = grid_offsets_from_cells(fine, r.main.bin_mm, names, o.min_coverage);
   }
   surface_and_repose(r);
   return r;

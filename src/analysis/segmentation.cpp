@@ -19,8 +19,8 @@ double lab_f(double t) { return t > 0.008856 ? std::cbrt(t) : 7.787 * t + 16.0 /
 
 }  // namespace
 
-// CIELAB of sRGB, D65, with OpenCV's matrix and white point (so as cv::cvtColor computes it,
-// to ~1e-3 of a unit: OpenCV's float path interpolates its gamma curve)
+// CIELAB of sRGB, D65: the CIE formulas with OpenCV's matrix and white point, in double
+// (OpenCV's own float converter is tabulated and up to half a unit off)
 cv::Vec3f srgb_to_lab(double r, double g, double b) {
   const double lr = linear(r), lg = linear(g), lb = linear(b);
   const double x = (0.412453 * lr + 0.357580 * lg + 0.180423 * lb) / 0.950456;

@@ -27,9 +27,12 @@ uniform vec2 viewport;
 flat out vec4 v_sphere;
 flat out uint v_species;
 void main() {
-  // a screen-aligned square one pixel larger than the sphere's silhouette
-  vec2 corner = vec2(float(gl_VertexID & 1), float(gl_VertexID >> 1)) * 2.0 - 1.0;
-  vec2 p = sphere.xy + corner * (sphere.w + 1.0);
+  // one triangle round the sphere's silhouette, its inscribed circle half a pixel wider than
+  // the disc (so every pixel centre the disc holds is inside): llvmpipe's cost is per
+  // triangle set up far more than per fragment, and a square took two (0.14 s against 0.09 s
+  // for the 54,000 spheres left of a 715,000-sphere heap)
+  const vec2 corners[3] = vec2[3](vec2(0.0, 2.0), vec2(-1.7320508, -1.0), vec2(1.7320508, -1.0));
+  vec2 p = sphere.xy + corners[gl_VertexID] * (sphere.w + 0.5);
   gl_Position = vec4(p / viewport * 2.0 - 1.0, 0.0, 1.0);
   v_sphere = sphere;
   v_species = species;
@@ -306,8 +309,8 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
     throw core::InputError("render", "at most " + std::to_string(kMaxSpecies) + " species can be drawn");
   DrawStats st;
   const int w = frame.camera.width(), h = frame.camera.height();
-  g.ready.wait();
-  // the GL thread sizes its buffers (page faults, ~0.1 s at 2000 x 2000) while this one culls
+  // the GL thread finishes making its context (the first frame), then sizes its buffers,
+  // while this one projects and culls
   auto sized = g.post([&g, w, h] {
     if (g.ctx) g.make_current(w, h);
   });
@@ -359,7 +362,7 @@ void OsmesaRenderer::draw_on_gl_thread(const SceneFrame& frame, const ScreenScen
   g.BindBuffer(GL_ARRAY_BUFFER, g.vbo);
   g.BufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(scene.spheres.size() * sizeof(ScreenSphere)),
                scene.spheres.data(), GL_STREAM_DRAW);
-  if (!scene.spheres.empty()) g.DrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, static_cast<GLsizei>(scene.spheres.size()));
+  if (!scene.spheres.empty()) g.DrawArraysInstanced(GL_TRIANGLES, 0, 3, static_cast<GLsizei>(scene.spheres.size()));
   g.Finish();
   if (const GLenum err = g.GetError(); err != GL_NO_ERROR)
     throw core::RunError("GL error " + std::to_string(err) + " while rendering");

@@ -39,7 +39,7 @@ class NullRenderer final : public Renderer {
   int frames = 0;
 };
 
-// One OSMesa GL 4.5 core context for the object's lifetime. Spheres are instanced quads
+// One OSMesa GL 4.5 core context for the object's lifetime. Spheres are instanced triangles
 // ray-cast in the fragment shader with exact depth (gl_FragDepth), so intersecting spheres
 // cut each other where they really intersect. The context lives on a thread of the
 // renderer's own, so making it, compiling and warming up the shaders (~0.3 s) overlaps the

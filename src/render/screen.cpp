@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <vector>
 #include <omp.h>
 
@@ -38,22 +39,33 @@ ScreenScene project(const SceneFrame& frame) {
 
 namespace {
 
-constexpr int kTile = 8;  // pixels per side of the tiles whose farthest depth pass 1 keeps
+constexpr int kTile = 4;  // pixels per side of the tiles whose farthest depth pass 1 keeps
+
+// floor and ceil to int inline (std::floor and std::ceil are library calls without SSE4.1,
+// and pass 1 takes four per sphere per thread); exact for |v| < 2^31
+inline int floor_int(float v) {
+  const int i = static_cast<int>(v);
+  return i - (v < static_cast<float>(i));
+}
+inline int ceil_int(float v) {
+  const int i = static_cast<int>(v);
+  return i + (v > static_cast<float>(i));
+}
 
 // Visits the pixel centres of rows [row_lo, row_hi) that a sphere covers, with its visible
 // depth there (front surface, or the cut plane where the sphere straddles it); stops when
 // visit returns true.
 template <class Visit>
 void for_pixels(const ScreenSphere& s, int w, int row_lo, int row_hi, float clip, Visit&& visit) {
-  const int y0 = std::max(row_lo, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
-  const int y1 = std::min(row_hi - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
+  const int y0 = std::max(row_lo, ceil_int((s.y - s.r - 0.5f)));
+  const int y1 = std::min(row_hi - 1, floor_int((s.y + s.r - 0.5f)));
   const float r2 = s.r * s.r;
   for (int j = y0; j <= y1; ++j) {
     const float dy = j + 0.5f - s.y, rem = r2 - dy * dy;
     if (rem < 0) continue;
     const float half = std::sqrt(rem);
-    const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - half - 0.5f)));
-    const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + half - 0.5f)));
+    const int x0 = std::max(0, ceil_int((s.x - half - 0.5f)));
+    const int x1 = std::min(w - 1, floor_int((s.x + half - 0.5f)));
     for (int i = x0; i <= x1; ++i) {
       const float dx = i + 0.5f - s.x, d2 = dx * dx + dy * dy;
       if (d2 > r2) continue;
@@ -64,20 +76,28 @@ void for_pixels(const ScreenSphere& s, int w, int row_lo, int row_hi, float clip
   }
 }
 
-// The spheres' order, nearest first by the nearest depth any of their pixels can have
-// (a counting sort on that depth: the order only makes pass 1 skip more, any order is right).
-std::vector<std::uint32_t> near_first(const std::vector<ScreenSphere>& sp, float clip, float lo, float hi) {
+struct Placed {
+  ScreenSphere sphere;
+  std::uint32_t index;  // in the scene
+};
+
+// A copy of the spheres, nearest first by the nearest depth any of their pixels can have (a
+// counting sort on that depth: the order only makes pass 1 skip more, any order is right).
+// A copy, not an index: pass 1 reads every sphere in this order, and 700,000 reads scattered
+// over the scene cost more than the whole pass otherwise.
+std::vector<Placed> near_first(const std::vector<ScreenSphere>& sp, float clip, float lo, float hi) {
   const std::size_t buckets = std::clamp<std::size_t>(sp.size() / 8, 1, 1 << 16);
   const float scale = hi > lo ? float(buckets) / (hi - lo) : 0.0f;
   auto bucket = [&](const ScreenSphere& s) {
     const float v = (std::max(clip, s.depth - s.r) - lo) * scale;
     return std::min(buckets - 1, static_cast<std::size_t>(std::max(0.0f, v)));
   };
-  std::vector<std::uint32_t> start(buckets + 1, 0), order(sp.size());
+  std::vector<std::uint32_t> start(buckets + 1, 0);
   for (const auto& s : sp) ++start[bucket(s) + 1];
   for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-  for (std::size_t k = 0; k < sp.size(); ++k) order[start[bucket(sp[k])]++] = static_cast<std::uint32_t>(k);
-  return order;
+  std::vector<Placed> out(sp.size());
+  for (std::size_t k = 0; k < sp.size(); ++k) out[start[bucket(sp[k])]++] = {sp[k], static_cast<std::uint32_t>(k)};
+  return out;
 }
 
 }  // namespace
@@ -92,23 +112,35 @@ CullStats cull_hidden(ScreenScene& scene) {
   // a sphere within eps of the nearest surface at a pixel centre is kept (the GL depth test
   // resolves 2^-24 of the range; CPU and GPU square roots differ by far less than eps)
   const float eps = 1e-5f * (scene.far - scene.near);
-  const std::vector<std::uint32_t> order = near_first(sp, clip, scene.near, scene.far);
+  const std::vector<Placed> order = near_first(sp, clip, scene.near, scene.far);
   // Pass 1: a CPU depth buffer of pixel centres, filled nearest sphere first; each thread
   // owns a band of rows. A sphere whose nearest possible depth lies beyond the farthest
   // depth already drawn in every tile it touches (by more than eps) can neither lower the
   // buffer nor be kept, so it is skipped without visiting its pixels: behind the first
   // layers that is nearly every sphere of a deep heap.
-  std::vector<float> zbuf(static_cast<std::size_t>(w) * h, std::numeric_limits<float>::infinity());
+  // each thread clears its own band below (first touches of 15 MB, shared out)
+  const std::unique_ptr<float[]> zbuf(new float[static_cast<std::size_t>(w) * h]);
   std::vector<unsigned char> candidate(sp.size(), 0);
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   std::vector<std::vector<std::uint32_t>> drawn;
+  // sphere rows per tile row, so that each thread's band of whole tile rows (no tile shared)
+  // holds as many spheres as the others': a heap fills the bottom of its picture
+  std::vector<std::size_t> below(tiles_y + 1, 0);
+  for (const auto& s : sp) ++below[std::clamp(floor_int(s.y / kTile), 0, tiles_y - 1) + 1];
+  for (int k = 0; k < tiles_y; ++k) below[k + 1] += below[k];
+  auto band_start = [&](int t, int threads) {  // first row of band t
+    if (t >= threads) return h;
+    const std::size_t share = sp.size() * std::size_t(t) / std::size_t(threads);
+    const int k = int(std::lower_bound(below.begin(), below.end(), share) - below.begin());
+    return std::min(h, std::max(0, k) * kTile);
+  };
 #pragma omp parallel
   {
     const int threads = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single
     drawn.resize(threads);
-    // whole tile rows per band, so no tile is shared between threads
-    const int row_lo = std::min(h, tiles_y * t / threads * kTile), row_hi = std::min(h, tiles_y * (t + 1) / threads * kTile);
+    const int row_lo = t == 0 ? 0 : band_start(t, threads), row_hi = band_start(t + 1, threads);
+    std::fill(zbuf.get() + std::size_t(row_lo) * w, zbuf.get() + std::size_t(row_hi) * w, std::numeric_limits<float>::infinity());
     const int band_tiles_y = (row_hi - row_lo + kTile - 1) / kTile;
     std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * band_tiles_y, std::numeric_limits<float>::infinity());
     std::vector<unsigned char> stale(tile_far.size(), 0);
@@ -125,12 +157,12 @@ CullStats cull_hidden(ScreenScene& scene) {
       return tile_far[k];
     };
     if (row_lo < row_hi)
-      for (const std::uint32_t k : order) {
-        const ScreenSphere& s = sp[k];
-        const int y0 = std::max(row_lo, static_cast<int>(std::ceil(s.y - s.r - 0.5f)));
-        const int y1 = std::min(row_hi - 1, static_cast<int>(std::floor(s.y + s.r - 0.5f)));
-        const int x0 = std::max(0, static_cast<int>(std::ceil(s.x - s.r - 0.5f)));
-        const int x1 = std::min(w - 1, static_cast<int>(std::floor(s.x + s.r - 0.5f)));
+      for (const Placed& placed : order) {
+        const ScreenSphere& s = placed.sphere;
+        const int y0 = std::max(row_lo, ceil_int((s.y - s.r - 0.5f)));
+        const int y1 = std::min(row_hi - 1, floor_int((s.y + s.r - 0.5f)));
+        const int x0 = std::max(0, ceil_int((s.x - s.r - 0.5f)));
+        const int x1 = std::min(w - 1, floor_int((s.x + s.r - 0.5f)));
         if (y0 > y1 || x0 > x1) continue;
         const float nearest = std::max(clip, s.depth - s.r) - eps;
         bool hidden = true;
@@ -147,7 +179,7 @@ CullStats cull_hidden(ScreenScene& scene) {
         if (lowered)
           for (int ty = (y0 - row_lo) / kTile; ty <= (y1 - row_lo) / kTile; ++ty)
             for (int tx = x0 / kTile; tx <= x1 / kTile; ++tx) stale[static_cast<std::size_t>(ty) * tiles_x + tx] = 1;
-        drawn[t].push_back(k);
+        drawn[t].push_back(placed.index);
       }
   }
   for (const auto& d : drawn)

@@ -1,6 +1,7 @@
 #include "report/analysis_report.hpp"
 
 #include <cstdio>
+#include <future>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -191,10 +192,12 @@ std::vector<std::filesystem::path> write_analysis(const analysis::AnalysisResult
   out.write("result.json", result_json(r));
   out.write("bins.csv", bins_csv(r));
   if (!r.sweep.empty()) out.write("sweep.csv", sweep_csv(r));
-  out.write("overlay.png", png(classification_overlay(r)));
+  // the overlay, the largest picture, is painted and encoded beside the others
+  auto overlay = std::async(std::launch::async, [&r] { return png(classification_overlay(r)); });
   if (r.found_box) out.write("corners.png", png(found_corners_picture(r)));
   for (std::size_t i = 0; i < r.profile.species.size(); ++i)
     out.write("map_" + core::file_safe(r.profile.species[i].name) + ".png", png(concentration_map(r, i)));
+  out.write("overlay.png", overlay.get());
   if (r.profile.name == "auto") out.write("profile.toml", r.profile.to_toml());
   return out.commit();
 }

@@ -109,29 +109,21 @@ json read_recorded(Page& page, const fs::path& file, const std::string& role) {
   return j;
 }
 
-std::string read_bytes(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // An image for the page: small PNGs as they are, anything larger downscaled to the page's
 // width (JPEG for photos, PNG for charts and maps). Empty when it cannot be decoded.
 std::string embedded_image(const fs::path& file, bool photo) {
-  std::error_code ec;
-  const auto size = fs::file_size(file, ec);
-  if (ec) return {};
   const auto ext = file.extension().string();
   // segheap's own readers: a damaged file is refused with its reason, libpng's warnings stay off the terminal
+  std::vector<unsigned char> bytes;
   cv::Mat3b img;
   try {
-    img = analysis::load_colour_preview(file, kPageImageWidth);
+    bytes = analysis::read_image_bytes(file);
+    img = analysis::decode_colour_preview(bytes, file, kPageImageWidth);
   } catch (const core::InputError&) {
     return {};
   }
-  if (!photo && size < (512u << 10) && (ext == ".png" || ext == ".PNG") && img.cols <= kPageImageWidth * 1.5)
-    return html::data_uri("image/png", read_bytes(file));
+  if (!photo && bytes.size() < (512u << 10) && (ext == ".png" || ext == ".PNG") && img.cols <= kPageImageWidth * 1.5)
+    return html::data_uri("image/png", std::string(bytes.begin(), bytes.end()));
   if (img.cols > kPageImageWidth) {
     const double f = double(kPageImageWidth) / img.cols;
     cv::resize(img, img, cv::Size(), f, f, cv::INTER_AREA);

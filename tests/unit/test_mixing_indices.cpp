@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "analysis/grid_offsets.hpp"
+#include "analysis/labels.hpp"
 #include "analysis/layer_bins.hpp"
 #include "analysis/mixing_indices.hpp"
 #include "core/error.hpp"
@@ -107,6 +108,38 @@ TEST(GridOffsets, StripesGiveTheirAnalyticCovAtEachShift) {
   EXPECT_NEAR(r.species[0].min, 0.0, 1e-12);     // shifted half a bin: every bin 50/50
   EXPECT_NEAR(r.species[0].max, 1.0, 1e-12);
   EXPECT_EQ(r.species[0].offsets, 16u);
+}
+
+// analyse takes its main bins from the offsets' cells: every count must be count_bins' own
+TEST(GridOffsets, ShiftedBinsAreTheCountsOfTheirGridBinByBin) {
+  cv::Mat1b labels(300, 420), heap(300, 420, std::uint8_t(0));
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      labels(y, x) = ((x * 5 + y * 17) % 13) < 5 ? 0 : (x + y) % 29 == 0 ? kUnclassified : 1;
+      heap(y, x) = (y > 300 - 0.7 * x && y > 0.5 * x - 40) ? 255 : 0;
+    }
+  BinGrid g;
+  g.bin_px = 41.7;
+  g.origin_px = {2.6, 298.1};
+  for (const int steps : {1, 4, 7}) {
+    const FineCells fine = count_fine_cells(labels, heap, g, 2, steps);
+    for (int j = 0; j < steps; j += 3)
+      for (int i = 0; i < steps; i += 2) {
+        BinGrid s = g;
+        s.origin_px.x += i * (g.bin_px / steps);
+        s.origin_px.y -= j * (g.bin_px / steps);
+        const auto expected = count_bins(labels, heap, s, 2), got = shifted_bins(fine, i, j, 2);
+        ASSERT_EQ(got.size(), expected.size()) << steps << " " << i << "," << j;
+        for (std::size_t k = 0; k < got.size(); ++k) {
+          EXPECT_EQ(got[k].col, expected[k].col);
+          EXPECT_EQ(got[k].row, expected[k].row);
+          EXPECT_EQ(got[k].bin_px, expected[k].bin_px);
+          EXPECT_EQ(got[k].heap_px, expected[k].heap_px);
+          EXPECT_EQ(got[k].unclassified_px, expected[k].unclassified_px);
+          EXPECT_EQ(got[k].species_px, expected[k].species_px);
+        }
+      }
+  }
 }
 
 TEST(GridOffsets, EachShiftEqualsCountingItsOwnGrid) {

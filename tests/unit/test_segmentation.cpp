@@ -92,3 +92,59 @@ TEST(Segmentation, AutoProfileRefusesARegionWithFewerColoursThanAskedFor) {
   one_species.species = 1;
   EXPECT_NO_THROW(auto_profile(two, all, one_species));
 }
+
+// The table is filled per colour as pixels meet it, from several threads at once: every
+// colour of a picture holding all 2^21 table cells, classified in parallel (in an order that
+// has both threads meet new cells together), must get the label a plain nearest-reference
+// search in CIELAB gives its cell's centre, and again on a second pass.
+TEST(Segmentation, EveryCellFilledInParallelIsTheNearestReference) {
+  ColourProfile p = two_species();
+  p.species[0].colours.push_back({170, 158, 128});
+  p.background.push_back({55, 55, 60});
+  p.lightness_weight = 0.5;
+  p.rejection_distance = 30;
+  const ColourClassifier c(p);
+  cv::Mat3b all(1 << 11, 1 << 10);  // one pixel per cell, rows interleaving distant colours
+  for (int i = 0; i < (1 << 21); ++i) {
+    const int cell = (i * 769) & ((1 << 21) - 1);  // 769 is odd: a permutation of the cells
+    all(i >> 10, i & 1023) = cv::Vec3b(static_cast<std::uint8_t>((cell & 127) << 1), static_cast<std::uint8_t>(((cell >> 7) & 127) << 1),
+                                       static_cast<std::uint8_t>((cell >> 14) << 1));
+  }
+  const cv::Mat1b first = c.classify(all, cv::Mat1b()), second = c.classify(all, cv::Mat1b());
+  std::vector<std::pair<cv::Vec3f, std::uint8_t>> refs;
+  for (std::size_t s = 0; s < p.species.size(); ++s)
+    for (const auto& col : p.species[s].colours) refs.push_back({rgb_to_lab(col), static_cast<std::uint8_t>(s)});
+  for (const auto& col : p.background) refs.push_back({rgb_to_lab(col), kBackground});
+  long wrong = 0;
+  for (int y = 0; y < all.rows; ++y)
+    for (int x = 0; x < all.cols; ++x) {
+      const cv::Vec3b px = all(y, x);
+      const cv::Vec3f lab = srgb_to_lab((px[2] + 1) / 255.0, (px[1] + 1) / 255.0, (px[0] + 1) / 255.0);  // the cell's centre
+      float best = 1e30f;
+      std::uint8_t label = kUnclassified;
+      for (const auto& [ref, l] : refs) {
+        const cv::Vec3f d = lab - ref;
+        const float d2 = 0.5f * d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (d2 < best) best = d2, label = l;
+      }
+      if (best > 900.0f) label = kUnclassified;
+      wrong += first(y, x) != label || second(y, x) != label;
+    }
+  EXPECT_EQ(wrong, 0);
+}
+
+// CIELAB against published values for the sRGB primaries (D65; the white point OpenCV
+// uses differs from the published one in the fifth digit). OpenCV's own float converter,
+// which the classifier used before, is tabulated and off by up to half a unit.
+TEST(Segmentation, CieLabOfTheSrgbPrimaries) {
+  struct Case {
+    double r, g, b;
+    cv::Vec3f lab;
+  };
+  for (const Case& c : {Case{1, 0, 0, {53.2408f, 80.0925f, 67.2032f}}, Case{0, 1, 0, {87.7347f, -86.1827f, 83.1793f}},
+                        Case{0, 0, 1, {32.2970f, 79.1875f, -107.8602f}}, Case{1, 1, 1, {100.0f, 0.0f, 0.0f}},
+                        Case{0, 0, 0, {0.0f, 0.0f, 0.0f}}}) {
+    const cv::Vec3f got = srgb_to_lab(c.r, c.g, c.b);
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(got[j], c.lab[j], 0.02) << c.r << "," << c.g << "," << c.b << " component " << j;
+  }
+}

@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "analysis/calibration.hpp"
+#include "analysis/image_io.hpp"
 #include "analysis/pipeline.hpp"
 #include "report/analysis_report.hpp"
 #include "synth/synthetic_heap.hpp"
@@ -53,6 +55,30 @@ void BM_Imread(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(cv::imread(p.image.string()));
 }
 
+// The photo decoded, then rectified through its corners
+void BM_DecodeThenRectify(benchmark::State& state) {
+  const auto& p = photo();
+  analysis::CalibrationRequest r;
+  r.corners = p.corners;
+  r.box_mm = p.box_mm;
+  for (auto _ : state) benchmark::DoNotOptimize(analysis::calibrate(analysis::load_colour_image(p.image), r));
+}
+
+// The same, rectified band by band behind the decoder (what analyse does)
+void BM_RectifyWhileDecoding(benchmark::State& state) {
+  const auto& p = photo();
+  for (auto _ : state) {
+    analysis::IncomingImage in(p.image);
+    analysis::CalibrationRequest r;
+    r.corners = p.corners;
+    r.box_mm = p.box_mm;
+    r.await_rows = [&in](int n) { return in.await_rows(n); };
+    auto c = analysis::calibrate(in.image(), r);
+    in.finish();
+    benchmark::DoNotOptimize(c);
+  }
+}
+
 void BM_AnalyseEndToEnd(benchmark::State& state) {
   const auto& p = photo();
   analysis::AnalyseOptions o;
@@ -69,5 +95,7 @@ void BM_AnalyseEndToEnd(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Imread)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_DecodeThenRectify)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_RectifyWhileDecoding)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_AnalyseEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4.0);
 BENCHMARK_MAIN();

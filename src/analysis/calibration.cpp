@@ -125,6 +125,42 @@ Roi parse_roi(const std::string& text) {
   return roi;
 }
 
+namespace {
+
+// The photo warped onto the box's rectangle, a band of rows at a time, each band as soon as
+// the input rows it reads are decoded (await_rows, when the input is still being decoded).
+// Always in the same bands, so that the result does not depend on whether it waited.
+cv::Mat3b rectify_in_bands(const cv::Mat3b& input, const cv::Matx33d& homography, cv::Size size,
+                           const std::function<bool(int)>& await_rows) {
+  constexpr int kBand = 128;
+  cv::Mat3b out(size);
+  const cv::Matx33d back = homography.inv();
+  for (int y0 = 0; y0 < size.height; y0 += kBand) {
+    const int y1 = std::min(size.height, y0 + kBand);
+    if (await_rows) {
+      // the band's outline maps onto a convex quadrilateral whose corners bound the input it
+      // reads (the box lies in front of the camera: w > 0); a bilinear sample reads one row on
+      int need = input.rows;
+      double y_max = 0;
+      bool in_front = true;
+      for (double x : {0.0, double(size.width)})
+        for (double y : {double(y0), double(y1)}) {
+          const cv::Vec3d p = back * cv::Vec3d(x, y, 1);
+          in_front = in_front && p[2] > 0;
+          if (p[2] > 0) y_max = std::max(y_max, p[1] / p[2]);
+        }
+      if (in_front) need = std::min(input.rows, int(std::ceil(y_max)) + 2);
+      if (!await_rows(need)) return out;  // the caller's finish() reports the damage
+    }
+    const cv::Matx33d shift(1, 0, 0, 0, 1, -y0, 0, 0, 1);  // output rows counted from the band's top
+    cv::Mat3b band = out.rowRange(y0, y1);
+    cv::warpPerspective(input, band, cv::Mat(shift * homography), band.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  }
+  return out;
+}
+
+}  // namespace
+
 Calibrated calibrate(const cv::Mat3b& input, const CalibrationRequest& req) {
   Calibrated out;
   Calibration& cal = out.calibration;
@@ -154,7 +190,7 @@ Calibrated calibrate(const cv::Mat3b& input, const CalibrationRequest& req) {
     const std::vector<cv::Point2f> dst = {{0.f, float(size.height)}, {float(size.width), float(size.height)},
                                           {float(size.width), 0.f}, {0.f, 0.f}};
     cal.homography = cv::Matx33d(cv::getPerspectiveTransform(quad, dst));
-    cv::warpPerspective(input, out.image, cv::Mat(*cal.homography), size, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    out.image = rectify_in_bands(input, *cal.homography, size, req.await_rows);
     cal.method = "corners";
     cal.mm_per_px = mmpp;
     cal.origin_px = {0.0, double(size.height)};

@@ -2,6 +2,7 @@
 // interest. After calibrate() the analysed image is metric and fronto-parallel: x right,
 // image rows down, `origin_px` the box interior's bottom-left corner.
 #pragma once
+#include <functional>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -40,6 +41,9 @@ struct CalibrationRequest {
   std::optional<cv::Size2d> box_mm;            // with corners
   std::optional<Roi> roi;
   const Sidecar* sidecar = nullptr;
+  // For an input still being decoded (IncomingImage::await_rows): returns once rows [0, n)
+  // are in, false if they never will be. The rectification waits on it band by band.
+  std::function<bool(int)> await_rows;
 };
 
 struct Calibration {

@@ -1,7 +1,11 @@
 #include "analysis/image_io.hpp"
 
+#include <condition_variable>
 #include <cstdlib>
+#include <exception>
 #include <fstream>
+#include <mutex>
+#include <thread>
 #include <iterator>
 #include <optional>
 #include <vector>
@@ -67,7 +71,12 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   if (std::filesystem::file_size(file, ec) > kMaxFileBytes) throw core::InputError(name, "is larger than 2 GiB: not an image segheap reads");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw core::InputError(name, "cannot be read (permissions?)");
-  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // one read of the file's size (a byte at a time through istreambuf_iterator took 70-140 ms
+  // for a 9 MB photo, as long as decoding it); what the file gained since is left unread
+  std::vector<unsigned char> bytes(std::filesystem::file_size(file, ec));
+  if (ec) throw core::InputError(name, "cannot be read (" + ec.message() + ")");
+  in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
   if (bytes.empty()) throw core::InputError(name, "is empty");
   const auto n = bytes.size();
   if (is_jpeg(bytes)) {
@@ -122,6 +131,91 @@ cv::Mat3b colour_from_bytes(const std::vector<unsigned char>& bytes, const std::
 
 cv::Mat3b load_colour_image(const std::filesystem::path& file, double* transparent_share, std::vector<std::string>* warnings) {
   return colour_from_bytes(read_checked(file), file, transparent_share, warnings);
+}
+
+struct IncomingImage::State {
+  std::vector<unsigned char> bytes;
+  std::filesystem::path file;
+  cv::Mat3b image;
+  double transparent_share = 0;
+  std::vector<std::string> warnings;
+  std::thread decoder;
+  std::mutex mutex;
+  std::condition_variable changed;
+  bool sized = false, done = false;
+  int rows = 0;
+  std::exception_ptr error;
+};
+
+IncomingImage::IncomingImage(const std::filesystem::path& file) : state_(std::make_shared<State>()) {
+  State& st = *state_;
+  st.bytes = read_checked(file);
+  st.file = file;
+  if (!is_jpeg(st.bytes)) {
+    st.image = colour_from_bytes(st.bytes, file, &st.transparent_share, &st.warnings);
+    st.sized = st.done = true;
+    st.rows = st.image.rows;
+    return;
+  }
+  st.decoder = std::thread([&st] {
+    std::exception_ptr error;
+    try {
+      const bool plain = decode_jpeg_rows(
+          st.bytes, st.file.string(), st.image,
+          [&st] {
+            std::lock_guard<std::mutex> lock(st.mutex);
+            st.sized = true;
+            st.changed.notify_all();
+          },
+          [&st](int n) {
+            std::lock_guard<std::mutex> lock(st.mutex);
+            st.rows = n;
+            st.changed.notify_all();
+          });
+      if (!plain) {
+        cv::Mat3b whole = decode(st.bytes, st.file, false);
+        std::lock_guard<std::mutex> lock(st.mutex);
+        st.image = whole;
+        st.sized = true;
+        st.rows = whole.rows;
+      }
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(st.mutex);
+    st.error = error;
+    st.done = true;
+    st.changed.notify_all();
+  });
+  std::unique_lock<std::mutex> lock(st.mutex);
+  st.changed.wait(lock, [&st] { return st.sized || st.done; });
+  if (!st.sized) {  // the header was refused: nothing to use
+    lock.unlock();
+    st.decoder.join();
+    std::rethrow_exception(st.error);
+  }
+}
+
+IncomingImage::~IncomingImage() {
+  if (state_->decoder.joinable()) state_->decoder.join();
+}
+
+const cv::Mat3b& IncomingImage::image() const { return state_->image; }
+
+bool IncomingImage::await_rows(int n) {
+  State& st = *state_;
+  std::unique_lock<std::mutex> lock(st.mutex);
+  st.changed.wait(lock, [&st, n] { return st.rows >= n || st.done; });
+  return st.rows >= n;
+}
+
+cv::Mat3b IncomingImage::finish(double* transparent_share, std::vector<std::string>* warnings) {
+  State& st = *state_;
+  if (st.decoder.joinable()) st.decoder.join();
+  if (st.error) std::rethrow_exception(st.error);
+  if (transparent_share) *transparent_share = st.transparent_share;
+  if (warnings) warnings->insert(warnings->end(), st.warnings.begin(), st.warnings.end());
+  return st.image;
 }
 
 std::vector<unsigned char> read_image_bytes(const std::filesystem::path& file) { return read_checked(file); }

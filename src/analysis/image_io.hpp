@@ -2,6 +2,7 @@
 // silently half-grey picture.
 #pragma once
 #include <filesystem>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,32 @@ cv::Mat3b load_colour_preview(const std::filesystem::path& file, int min_width);
 // load_colour_image's checks (missing, empty, truncated, too large), then the preview.
 std::vector<unsigned char> read_image_bytes(const std::filesystem::path& file);
 cv::Mat3b decode_colour_preview(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, int min_width);
+// A colour image being read, with load_colour_image's checks and result, where a plain JPEG
+// (not CMYK, upright) is decoded on a thread of its own while the caller uses the rows
+// decoded so far: analyse rectifies a photo in bands behind the decoder. Any other image is
+// decoded whole by the constructor. A file that cannot be read, or whose header is damaged,
+// throws from the constructor; damage further in throws from finish().
+class IncomingImage {
+ public:
+  explicit IncomingImage(const std::filesystem::path& file);
+  ~IncomingImage();  // waits for the decoding thread
+  IncomingImage(const IncomingImage&) = delete;
+  IncomingImage& operator=(const IncomingImage&) = delete;
+  // The image, allocated at its full size; only rows [0, n) of the last await_rows(n) that
+  // returned true are sure to be decoded.
+  const cv::Mat3b& image() const;
+  // Waits until rows [0, n) are decoded: true, or false once the decode has stopped short
+  // (finish() throws its error).
+  bool await_rows(int n);
+  // The whole image as load_colour_image gives it (the share of fully transparent pixels and
+  // a PNG's warnings, when asked for); throws the decode's error.
+  cv::Mat3b finish(double* transparent_share = nullptr, std::vector<std::string>* warnings = nullptr);
+
+ private:
+  struct State;
+  std::shared_ptr<State> state_;
+};
+
 // Reads an 8-bit single-channel image (a binary mask, say) with the same checks.
 cv::Mat1b load_grey_image(const std::filesystem::path& file);
 

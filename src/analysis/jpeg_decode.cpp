@@ -3,6 +3,7 @@
 #include <vector>
 
 #include <algorithm>
+#include <functional>
 #include <csetjmp>
 #include <cstdio>
 // jpeglib.h needs FILE and size_t declared first
@@ -80,6 +81,43 @@ void apply_orientation(cv::Mat& m, int orientation) {
 }
 
 }  // namespace
+
+bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
+                      const std::function<void()>& sized, const std::function<void(int)>& rows_done) {
+  if (exif_orientation(bytes) != 1) return false;
+  jpeg_decompress_struct info{};
+  ErrorManager err;
+  info.err = jpeg_std_error(&err.base);
+  err.base.error_exit = stop;
+  err.base.emit_message = on_message;
+  err.base.output_message = no_output;
+  volatile bool plain = false;  // (set between setjmp and a longjmp back to it)
+  unsigned char* rows[16];
+  if (setjmp(err.jump) == 0) {
+    jpeg_create_decompress(&info);
+    jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
+    jpeg_read_header(&info, TRUE);
+    plain = info.jpeg_color_space != JCS_CMYK && info.jpeg_color_space != JCS_YCCK;
+    if (plain) {
+      info.out_color_space = JCS_EXT_BGR;
+      jpeg_start_decompress(&info);
+      image.create(int(info.output_height), int(info.output_width));
+      sized();
+      // a group of rows at a time (libjpeg hands out up to rec_outbuf_height per call)
+      while (info.output_scanline < info.output_height) {
+        const int y = int(info.output_scanline), n = std::min(16, int(info.output_height) - y);
+        for (int k = 0; k < n; ++k) rows[k] = image.ptr<unsigned char>(y + k);
+        int got = 0;
+        while (got < n) got += int(jpeg_read_scanlines(&info, rows + got, JDIMENSION(n - got)));
+        rows_done(y + n);
+      }
+      jpeg_finish_decompress(&info);
+    }
+  }
+  jpeg_destroy_decompress(&info);
+  if (err.failed) throw core::InputError(where, std::string("damaged JPEG (") + err.message + ")");
+  return plain;
+}
 
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width) {
   const int orientation = exif_orientation(bytes);

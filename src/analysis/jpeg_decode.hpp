@@ -2,6 +2,7 @@
 // reader prints libjpeg's warnings ("Premature end of JPEG file") to stderr and returns
 // the picture with grey where the data ran out, which would be analysed as particles.
 #pragma once
+#include <functional>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -14,5 +15,13 @@ namespace analysis {
 // read as Adobe writes it (inverted CMYK). With min_width > 0 the picture is decoded at the
 // smallest DCT scale (1/2, 1/4, 1/8) whose upright width is still at least min_width px.
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width = 0);
+
+// Decodes a plain JPEG (not CMYK, upright: EXIF orientation 1) into `image`, 8-bit BGR, a group
+// of rows at a time, so that another thread can use the rows decoded so far: `sized` is
+// called once `image` is allocated, then rows_done(n) each time rows [0, n) are whole. Returns
+// false, decoding nothing, for any other JPEG (decode_jpeg reads those). Throws as decode_jpeg;
+// the rows not yet decoded are then left as they were.
+bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
+                      const std::function<void()>& sized, const std::function<void(int)>& rows_done);
 
 }  // namespace analysis

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <opencv2/imgproc.hpp>
 
 #include "analysis/auto_profile.hpp"
@@ -172,12 +173,24 @@ AnalysisResult analyse(AnalyseOptions o) {
   std::optional<Sidecar> sidecar;
   cv::Mat3b input;
   cv::Mat1b mask_labels;
-  if (o.species_masks.empty()) {
+  // a photo rectified through its corners is warped band by band behind its decoder
+  std::optional<IncomingImage> incoming;
+  auto finish_input = [&] {
+    if (!incoming) return;
     double transparent = 0;
-    input = load_colour_image(o.image, &transparent, &r.warnings);
+    input = incoming->finish(&transparent, &r.warnings);
+    incoming.reset();
     if (transparent > 0)
       r.warnings.push_back(core::number_text(100 * transparent) +
                            " % of the image's pixels are fully transparent and were analysed by their colour (exclude them with --roi)");
+  };
+  if (o.species_masks.empty()) {
+    incoming.emplace(o.image);
+    input = incoming->image();
+    if (o.calibration.corners && !o.calibration.auto_corners)
+      o.calibration.await_rows = [&incoming](int n) { return incoming->await_rows(n); };
+    else
+      finish_input();
     if (o.use_sidecar) sidecar = find_sidecar(o.image);
   } else {
     mask_labels = labels_from_masks(o, r.profile);
@@ -196,6 +209,8 @@ AnalysisResult analyse(AnalyseOptions o) {
     r.input_preview_scale = f;
   }
   Calibrated c = calibrate(input, o.calibration);
+  o.calibration.await_rows = nullptr;
+  finish_input();
   if (r.found_box) c.calibration.method = "corners found automatically";
   r.calibration = c.calibration;
   r.roi = c.roi;

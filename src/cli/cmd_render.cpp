@@ -79,9 +79,9 @@ Action add_render(CLI::App& app) {
       const auto& s = r.stats;
       std::printf("%s: %s view, %d x %d px at %g px/mm, %zu of %zu spheres drawn after culling\n", out.c_str(), a->view.c_str(),
                   r.pixels.cols, r.pixels.rows, a->px_per_mm, s.cull.kept, s.cull.before);
-      std::printf("time: read %.3f s, project %.3f s, cull %.3f s, draw %.3f s, read-back %.3f s, encode %.3f s; "
+      std::printf("time: read %.3f s, frame %.3f s, project %.3f s, cull %.3f s, waiting for GL %.3f s, draw %.3f s, read-back %.3f s, encode %.3f s; "
                   "%.3f s from the read to the files written\n",
-                  read_s, s.project_s, s.cull_s, s.draw_s, s.readback_s, r.encode_s, total_s);
+                  read_s, r.frame_s, s.project_s, s.cull_s, s.context_wait_s, s.draw_s, s.readback_s, r.encode_s, total_s);
       if (!r.sidecar.empty()) std::printf("sidecar: %s (segheap analyse %s reads it)\n", r.sidecar.c_str(), out.c_str());
       if (!truth.empty()) std::printf("truth: %s\n", truth.c_str());
     }

@@ -31,7 +31,9 @@ std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& fi
 
 RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& req, Renderer& renderer) {
   RenderedFile r;
+  const auto t0 = std::chrono::steady_clock::now();
   r.frame = frame_from_snapshot(snap, req.frame, req.source);
+  r.frame_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.pixels = renderer.draw(r.frame, req.draw, &r.stats);
   const auto o = r.frame.camera.origin_px();
   const cv::Rect2d box(o[0], 0, r.frame.camera.width(), o[1]);

@@ -22,6 +22,7 @@ struct RenderedFile {
   std::filesystem::path image, sidecar;  // sidecar empty for the photo style
   SceneFrame frame;
   DrawStats stats;
+  double frame_s = 0;   // the snapshot's bodies placed as spheres (frame_from_snapshot)
   double encode_s = 0;
   std::vector<cv::Point2d> corners;      // box interior BL, BR, TR, TL in the image
   cv::Mat3b pixels;

@@ -24,6 +24,7 @@ struct DrawOptions {
 struct DrawStats {
   CullStats cull;
   double project_s = 0, cull_s = 0, draw_s = 0, readback_s = 0;
+  double context_wait_s = 0;  // after the cull, still waiting for the GL context to be made
 };
 
 class Renderer {

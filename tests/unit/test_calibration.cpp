@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
@@ -79,4 +80,37 @@ TEST(Calibration, RoiParsing) {
   r.roi = parse_roi("circle:10,10,5");
   const auto cal = calibrate(cv::Mat3b(20, 20), r);
   EXPECT_NEAR(cv::countNonZero(cal.roi), M_PI * 25, 4);  // pixel centres inside: no boundary bias
+}
+
+// The rectification runs in bands, each once the input rows it reads are in: the same pixels
+// whether it waited for rows or had the whole image, and it asks for rows in order, never for
+// more than the image has.
+TEST(Calibration, RectifiedBandByBandAsRowsArriveGivesTheSameImage) {
+  cv::Mat3b photo(700, 500);
+  cv::randu(photo, cv::Scalar::all(0), cv::Scalar::all(255));
+  CalibrationRequest r;
+  r.corners = std::vector<cv::Point2d>{{40, 650}, {470, 600}, {430, 60}, {70, 30}};
+  r.box_mm = cv::Size2d(100, 130);
+  const cv::Mat3b whole = calibrate(photo, r).image;
+  std::vector<int> asked;
+  r.await_rows = [&](int n) {
+    asked.push_back(n);
+    return true;
+  };
+  const cv::Mat3b banded = calibrate(photo, r).image;
+  EXPECT_EQ(cv::norm(whole, banded, cv::NORM_INF), 0);
+  // and the bands are the one warp of the whole cut up: at most a grey level apart where a
+  // coordinate rounds the other way
+  r.await_rows = nullptr;
+  const auto c = calibrate(photo, r);
+  cv::Mat3b one;
+  cv::warpPerspective(photo, one, cv::Mat(*c.calibration.homography), banded.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+  cv::Mat diff;
+  cv::absdiff(one, banded, diff);
+  EXPECT_LE(cv::norm(diff, cv::NORM_INF), 1);
+  EXPECT_LT(cv::countNonZero(diff.reshape(1)), int(diff.total() * 3 / 1000));
+  ASSERT_GE(asked.size(), 2u);
+  EXPECT_TRUE(std::is_sorted(asked.begin(), asked.end()));
+  EXPECT_LT(asked.front(), photo.rows);  // the first band did not wait for the whole photo
+  EXPECT_LE(asked.back(), photo.rows);
 }

@@ -106,3 +106,43 @@ TEST(JpegDecode, APreviewIsTheCoarsestScaleWideEnoughAndTheSamePicture) {
   }
   EXPECT_EQ(cv::norm(analysis::load_colour_preview(file, 200), analysis::decode_jpeg(b, false, file.string(), 200), cv::NORM_INF), 0);
 }
+
+// A photo read as it is decoded: the rows handed out in order, the whole the same pixels as
+// decode_jpeg's, and damage part way through reported by finish() after the rows before it.
+TEST(IncomingImage, RowsComeInOrderAndTheWholeIsTheSameImage) {
+  const auto file = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg";
+  analysis::IncomingImage in(file);
+  const cv::Mat3b& img = in.image();
+  const cv::Mat whole = analysis::decode_jpeg(bytes_of(file), false, file.string());
+  ASSERT_EQ(img.size(), whole.size());
+  for (int n : {1, img.rows / 3, img.rows}) {
+    ASSERT_TRUE(in.await_rows(n));
+    EXPECT_EQ(cv::norm(img.rowRange(0, n), whole.rowRange(0, n), cv::NORM_INF), 0) << n;
+  }
+  EXPECT_EQ(cv::norm(in.finish(), whole, cv::NORM_INF), 0);
+}
+
+TEST(IncomingImage, DamageHalfWayIsReportedByFinish) {
+  auto b = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
+  b.resize(b.size() / 2);
+  b.push_back(0xFF), b.push_back(0xD9);
+  const auto file = testing_support::scratch("incoming-cut") / "cut.jpg";
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  analysis::IncomingImage in(file);
+  EXPECT_FALSE(in.await_rows(in.image().rows));  // stops short, does not hang
+  try {
+    in.finish();
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.jpg: damaged JPEG ("), std::string::npos) << e.what();
+  }
+}
+
+TEST(IncomingImage, APngIsWholeAtOnce) {
+  const auto file = testing_support::scratch("incoming-png") / "p.png";
+  cv::Mat3b img(30, 40, cv::Vec3b(10, 200, 30));
+  ASSERT_TRUE(cv::imwrite(file.string(), img));
+  analysis::IncomingImage in(file);
+  EXPECT_TRUE(in.await_rows(30));
+  EXPECT_EQ(cv::norm(in.finish(), img, cv::NORM_INF), 0);
+}

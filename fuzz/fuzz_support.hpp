@@ -5,6 +5,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <cstdlib>
 #include <fstream>
@@ -39,12 +40,15 @@ inline std::filesystem::path scratch_file(const std::string& name, const std::ui
   return path;
 }
 
-// Snapshots and checkpoints end in an FNV-1a checksum of everything before it. A fuzzer would
-// almost never match it, so the targets take the payload and append its checksum: every input
-// reaches the parser. (The corpora hold payloads: files with their last 8 bytes removed.)
+// Snapshots and checkpoints end in a checksum of everything before it, by format version
+// (core/hash.hpp). A fuzzer would almost never match it, so the targets take the payload and
+// append its checksum: every input reaches the parser. (The corpora hold payloads: files with
+// their last 8 bytes removed.)
 inline std::string with_checksum(const std::uint8_t* data, std::size_t size) {
   std::string bytes(reinterpret_cast<const char*>(data), size);
-  const std::uint64_t h = core::fnv1a(bytes.data(), bytes.size());
+  std::uint32_t version = 0;
+  if (bytes.size() >= 12) std::memcpy(&version, bytes.data() + 8, 4);
+  const std::uint64_t h = core::file_checksum(version, bytes.data(), bytes.size());
   bytes.append(reinterpret_cast<const char*>(&h), sizeof h);
   return bytes;
 }

@@ -104,7 +104,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     for (auto v : f.rng_state) o.put<std::uint64_t>(v);
   }
   fields(o, const_cast<dem::State&>(state));
-  o.put<std::uint64_t>(core::fnv1a(o.out.data(), o.out.size()));
+  o.put<std::uint64_t>(core::file_checksum(kCheckpointVersion, o.out.data(), o.out.size()));
   core::write_file_atomic(file, o.out);
 }
 
@@ -113,16 +113,21 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   if (!std::filesystem::exists(file)) throw core::InputError(where, "no checkpoint here (was the run started with output.checkpoint_every, or interrupted?)");
   if (!std::filesystem::is_regular_file(file)) throw core::InputError(where, "is not a regular file (a checkpoint is)");
   std::ifstream in(file, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string b = ss.str();
+  // one read of the file's size (not through a stringstream: two more copies of ~0.3 GB)
+  std::string b(std::filesystem::file_size(file), '\0');
+  if (!in.read(b.data(), static_cast<std::streamsize>(b.size()))) throw core::InputError(where, "cannot read the checkpoint");
   if (b.size() < 24 || std::memcmp(b.data(), kMagic, 8) != 0) throw core::InputError(where, "not a segheap checkpoint");
+  std::uint32_t version;
+  std::memcpy(&version, b.data() + 8, 4);
+  // 2 and 3 differ only in the checksum
+  if (version != 2 && version != kCheckpointVersion)
+    throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");
   std::uint64_t stored;
   std::memcpy(&stored, b.data() + b.size() - 8, 8);
-  if (stored != core::fnv1a(b.data(), b.size() - 8)) throw core::InputError(where, "corrupt or truncated checkpoint (checksum mismatch)");
+  if (stored != core::file_checksum(version, b.data(), b.size() - 8))
+    throw core::InputError(where, "corrupt or truncated checkpoint (checksum mismatch)");
   core::ByteReader i{b, 8, b.size() - 8, where, "checkpoint"};
-  const auto version = i.get<std::uint32_t>();
-  if (version != kCheckpointVersion) throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");
+  i.get<std::uint32_t>();  // the version, read above
   if (i.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "checkpoint written with another byte order");
   RunRecord rec;
   rec.scenario_path = i.str<std::uint64_t>();

@@ -17,7 +17,7 @@
 
 namespace snapshot {
 
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: contact history in two columns
+constexpr std::uint32_t kCheckpointVersion = 3;  // 3: the word-lane checksum (core/hash.hpp); 2: contact history in two columns
 
 struct RunRecord {
   std::string scenario_path, scenario_text;

@@ -70,7 +70,7 @@ std::string encode(const Snapshot& s) {
     for (double v : b.velocity) w.put<double>(v);
     for (double v : b.angular_velocity) w.put<double>(v);
   }
-  w.put<std::uint64_t>(core::fnv1a(w.out.data(), w.out.size()));
+  w.put<std::uint64_t>(core::file_checksum(kVersion, w.out.data(), w.out.size()));
   return w.out;
 }
 
@@ -80,7 +80,7 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
   if (bytes.size() < 8 + 8 + 8) throw core::InputError(where, "truncated snapshot");
   core::ByteReader r{bytes, 8, bytes.size() - 8, where, "snapshot"};
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion && version != 1)
+  if (version < 1 || version > kVersion)
     throw core::InputError(where, "snapshot format version " + std::to_string(version) + " is not supported (this segheap reads " +
                                       std::to_string(kVersion) + ")");
   if (r.get<std::uint32_t>() != 0x01020304u) throw core::InputError(where, "snapshot written with another byte order");
@@ -89,7 +89,7 @@ Snapshot decode(const std::string& bytes, const std::string& where) {
     std::memcpy(&h, bytes.data() + bytes.size() - 8, 8);
     return h;
   }();
-  if (stored != core::fnv1a(bytes.data(), bytes.size() - 8))
+  if (stored != core::file_checksum(version, bytes.data(), bytes.size() - 8))
     throw core::InputError(where, "corrupt or truncated snapshot (checksum mismatch)");
   Snapshot s;
   s.time = r.get<double>();

@@ -23,7 +23,7 @@
 
 namespace snapshot {
 
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;  // 3: the word-lane checksum (core/hash.hpp); 2: the box, colours
 
 struct MaterialInfo {
   std::string name;

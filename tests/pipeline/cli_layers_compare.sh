@@ -63,9 +63,19 @@ import struct, sys
 b = bytearray(open(sys.argv[1], "rb").read())
 b[32] = 1                                   # has_container, then min[3] and max[3] as f64
 b[33:81] = struct.pack("<6d", 0, 0, 0, 1e6, 0.016, 0.2)
-h = 1469598103934665603                     # core::fnv1a of every byte before the hash
-for c in b[:-8]:
-    h = ((h ^ c) * 0x100000001b3) & 0xffffffffffffffff
+# the format-3 checksum of every byte before it (core::fnv1a_lanes): FNV-1a on 8-byte words
+# in four interleaved lanes, then the lanes and the tail byte by byte
+assert struct.unpack("<I", b[8:12])[0] == 3
+P, M, B = 0x100000001b3, (1 << 64) - 1, 1469598103934665603
+body = b[:-8]
+lanes = [B, B ^ 1, B ^ 2, B ^ 3]
+n = len(body) // 32 * 32
+for i in range(0, n, 32):
+    for k in range(4):
+        lanes[k] = ((lanes[k] ^ int.from_bytes(body[i + 8 * k:i + 8 * k + 8], "little")) * P) & M
+h = B
+for c in b"".join(x.to_bytes(8, "little") for x in lanes) + bytes(body[n:]):
+    h = ((h ^ c) * P) & M
 b[-8:] = struct.pack("<Q", h)
 open(sys.argv[2], "wb").write(bytes(b))
 EOF

@@ -1,9 +1,11 @@
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <gtest/gtest.h>
 
 #include "core/error.hpp"
+#include "core/hash.hpp"
 #include "dem/simulation.hpp"
 #include "scenario/scenario.hpp"
 #include "snapshot/checkpoint.hpp"
@@ -40,6 +42,49 @@ TEST(Snapshot, RoundTripsExactly) {
   EXPECT_EQ(back.bodies[0].angular_velocity, s.bodies[0].angular_velocity);
   EXPECT_EQ(back.shapes[0].spheres, s.shapes[0].spheres);
   EXPECT_EQ(back.materials[0].name, "A");
+}
+
+// Format 2 (byte-wise FNV-1a) is still read; format 3 ends in the word-lane checksum, and a
+// change to any byte of it is caught.
+TEST(Snapshot, ReadsFormatTwoAndChecksFormatThreeByWordLanes) {
+  const auto s = sample();
+  std::string v3 = snapshot::encode(s);
+  std::uint32_t version;
+  std::memcpy(&version, v3.data() + 8, 4);
+  ASSERT_EQ(version, 3u);
+  std::uint64_t stored;
+  std::memcpy(&stored, v3.data() + v3.size() - 8, 8);
+  EXPECT_EQ(stored, core::fnv1a_lanes(v3.data(), v3.size() - 8));
+  std::string v2 = v3.substr(0, v3.size() - 8);
+  v2[8] = 2;
+  const std::uint64_t h2 = core::fnv1a(v2.data(), v2.size());
+  v2.append(reinterpret_cast<const char*>(&h2), 8);
+  EXPECT_EQ(snapshot::decode(v2, "v2.snap").bodies[0].position, s.bodies[0].position);
+  for (std::size_t at : {std::size_t(20), v3.size() / 2, v3.size() - 9}) {
+    std::string bad = v3;
+    bad[at] ^= 0x40;
+    EXPECT_NE(refusal(bad).find("checksum"), std::string::npos) << at << ": " << refusal(bad);
+  }
+}
+
+// The lanes by hand: FNV-1a of 8-byte words in four lanes, then the lanes and the tail bytewise.
+TEST(Snapshot, WordLaneChecksumAsDocumented) {
+  std::string data(70, '\0');
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = char(i * 37 + 11);
+  const std::uint64_t basis = 1469598103934665603ull, prime = 1099511628211ull;
+  std::uint64_t lanes[4] = {basis, basis ^ 1, basis ^ 2, basis ^ 3};
+  for (std::size_t i = 0; i + 32 <= data.size(); i += 32)
+    for (int k = 0; k < 4; ++k) {
+      std::uint64_t w = 0;
+      for (int b = 7; b >= 0; --b) w = w << 8 | static_cast<unsigned char>(data[i + 8 * k + b]);
+      lanes[k] = (lanes[k] ^ w) * prime;
+    }
+  std::string tail;
+  for (auto l : lanes)
+    for (int b = 0; b < 8; ++b) tail.push_back(char(l >> (8 * b)));
+  tail += data.substr(64);
+  EXPECT_EQ(core::fnv1a_lanes(data.data(), data.size()), core::fnv1a(tail.data(), tail.size()));
+  EXPECT_EQ(core::file_checksum(2, data.data(), data.size()), core::fnv1a(data.data(), data.size()));
 }
 
 TEST(Snapshot, RefusesForeignTruncatedAndCorruptData) {

@@ -14,4 +14,4 @@ target_include_directories(segheap_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 # segheap_core so that the DEM and the scenario reader need no image library
 add_library(segheap_image_encode image_encode.cpp)
 target_include_directories(segheap_image_encode PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(segheap_image_encode PUBLIC segheap_core opencv_core PRIVATE PNG::PNG JPEG::JPEG)
+target_link_libraries(segheap_image_encode PUBLIC segheap_core opencv_core PRIVATE ZLIB::ZLIB JPEG::JPEG OpenMP::OpenMP_CXX)

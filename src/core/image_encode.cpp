@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <csetjmp>
+#include <cstdint>
 #include <cstdio>
 #include <jpeglib.h>
-#include <png.h>
 #include <zlib.h>
 #include <vector>
 
@@ -13,18 +13,6 @@
 
 namespace core {
 namespace {
-
-void append_png(png_structp png, png_bytep data, png_size_t n) {
-  auto* out = static_cast<std::string*>(png_get_io_ptr(png));
-  out->append(reinterpret_cast<const char*>(data), n);
-}
-// libpng's errors end in a longjmp back to png_encode (no C++ exception through C frames)
-void png_fail(png_structp png, png_const_charp msg) {
-  auto* message = static_cast<std::string*>(png_get_error_ptr(png));
-  *message = msg;
-  png_longjmp(png, 1);
-}
-void png_quiet(png_structp, png_const_charp) {}
 
 struct JpegError {
   jpeg_error_mgr mgr;
@@ -39,32 +27,92 @@ void jpeg_fail(j_common_ptr c) {
 
 }  // namespace
 
+namespace {
+
+void put_be32(std::string& out, std::uint32_t v) {
+  for (int k = 3; k >= 0; --k) out.push_back(static_cast<char>(v >> (8 * k)));
+}
+void put_chunk(std::string& out, const char* type, const std::string& data) {
+  put_be32(out, static_cast<std::uint32_t>(data.size()));
+  const std::size_t at = out.size();
+  out.append(type, 4);
+  out += data;
+  put_be32(out, static_cast<std::uint32_t>(crc32_z(0, reinterpret_cast<const Bytef*>(out.data() + at), out.size() - at)));
+}
+
+// Rows [a, b) with PNG's "up" filter, channels in PNG's order, deflated as a raw stream that
+// ends in a sync flush (the image's last part: in the final block) so that parts join.
+struct DeflatedRows {
+  std::string bytes;
+  uLong adler = 1;
+  std::size_t raw_size = 0;
+  bool ok = false;
+};
+DeflatedRows deflate_rows(const cv::Mat& image, int a, int b, bool last) {
+  const int ch = image.channels();
+  const std::size_t stride = static_cast<std::size_t>(image.cols) * ch;
+  std::vector<unsigned char> raw(static_cast<std::size_t>(b - a) * (stride + 1));
+  int order[4] = {0, 1, 2, 3};
+  if (ch >= 3) order[0] = 2, order[2] = 0;  // OpenCV keeps blue first
+  for (int y = a; y < b; ++y) {
+    unsigned char* o = raw.data() + static_cast<std::size_t>(y - a) * (stride + 1);
+    const unsigned char* cur = image.ptr<unsigned char>(y);
+    const unsigned char* prev = y > 0 ? image.ptr<unsigned char>(y - 1) : nullptr;
+    *o++ = 2;  // up
+    for (std::size_t x = 0; x < stride; x += ch)
+      for (int c = 0; c < ch; ++c)
+        o[x + c] = static_cast<unsigned char>(cur[x + order[c]] - (prev ? prev[x + order[c]] : 0));
+  }
+  DeflatedRows d;
+  d.raw_size = raw.size();
+  d.adler = adler32_z(1, raw.data(), raw.size());
+  z_stream z{};
+  if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return d;
+  d.bytes.resize(deflateBound(&z, raw.size()) + 64);
+  z.next_in = raw.data();
+  z.avail_in = static_cast<uInt>(raw.size());
+  z.next_out = reinterpret_cast<Bytef*>(d.bytes.data());
+  z.avail_out = static_cast<uInt>(d.bytes.size());
+  const int r = deflate(&z, last ? Z_FINISH : Z_SYNC_FLUSH);
+  d.ok = (last ? r == Z_STREAM_END : r == Z_OK) && z.avail_in == 0;
+  d.bytes.resize(z.total_out);
+  deflateEnd(&z);
+  return d;
+}
+
+}  // namespace
+
 std::string encode_png(const cv::Mat& image) {
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3 && image.channels() != 4))
     throw RunError("PNG encoding: an 8-bit image of 1, 3 or 4 channels was expected");
-  std::string out, message;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &message, png_fail, png_quiet);
-  if (!png) throw RunError("PNG encoding: out of memory");
-  png_infop info = png_create_info_struct(png);
-  if (!info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw RunError("PNG encoding failed: " + (message.empty() ? std::string("out of memory") : message));
+  if (image.empty()) throw RunError("PNG encoding: the image is empty");
+  // the "up" filter and run-length deflate at level 1: on segheap's pictures (flat-colour
+  // renders and overlays, photo-style renders) 2-3x faster than libpng's adaptive filters, and
+  // the files no larger (bench/RESULTS.md, 2026-12-20). Written here rather than by libpng so
+  // that bands of rows deflate in parallel and join into one stream (as pigz does): a 1910 x
+  // 2000 render in half the time on two cores.
+  const int parts = std::clamp(image.rows / 128, 1, 8);
+  std::vector<DeflatedRows> d(static_cast<std::size_t>(parts));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int p = 0; p < parts; ++p)
+    d[std::size_t(p)] = deflate_rows(image, int(std::int64_t(image.rows) * p / parts), int(std::int64_t(image.rows) * (p + 1) / parts),
+                                     p == parts - 1);
+  std::string idat{'\x78', '\x01'};  // zlib: deflate, 32 KB window, fastest
+  uLong adler = d[0].adler;
+  for (std::size_t p = 0; p < d.size(); ++p) {
+    if (!d[p].ok) throw RunError("PNG encoding failed: zlib could not deflate the image");
+    idat += d[p].bytes;
+    if (p > 0) adler = adler32_combine(adler, d[p].adler, static_cast<z_off_t>(d[p].raw_size));
   }
-  png_set_write_fn(png, &out, append_png, nullptr);
-  const int type = image.channels() == 1 ? PNG_COLOR_TYPE_GRAY : image.channels() == 3 ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA;
-  png_set_IHDR(png, info, static_cast<png_uint_32>(image.cols), static_cast<png_uint_32>(image.rows), 8, type, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  // the "up" filter and run-length deflate: on segheap's pictures (flat-colour renders and
-  // overlays, photo-style renders) 2-3x faster than libpng's adaptive filters at level 1, and
-  // the files no larger (bench/RESULTS.md, 2026-12-20)
-  png_set_compression_level(png, 1);
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-  png_set_compression_strategy(png, Z_RLE);
-  png_write_info(png, info);
-  if (image.channels() >= 3) png_set_bgr(png);  // OpenCV keeps blue first
-  for (int y = 0; y < image.rows; ++y) png_write_row(png, const_cast<png_bytep>(image.ptr<png_byte>(y)));
-  png_write_end(png, info);
-  png_destroy_write_struct(&png, &info);
+  put_be32(idat, static_cast<std::uint32_t>(adler));
+  std::string out("\x89PNG\r\n\x1a\n", 8), ihdr;
+  put_be32(ihdr, static_cast<std::uint32_t>(image.cols));
+  put_be32(ihdr, static_cast<std::uint32_t>(image.rows));
+  const char type = image.channels() == 1 ? 0 : image.channels() == 3 ? 2 : 6;  // grey, RGB, RGBA
+  ihdr += std::string{'\x08', type, '\0', '\0', '\0'};  // 8 bits, deflate, adaptive filters, no interlace
+  put_chunk(out, "IHDR", ihdr);
+  put_chunk(out, "IDAT", idat);
+  put_chunk(out, "IEND", std::string());
   return out;
 }
 

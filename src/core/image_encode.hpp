@@ -1,4 +1,4 @@
-// PNG and JPEG files written by libpng and libjpeg directly: segheap's only image outputs
+// PNG files written by segheap (zlib) and JPEG files by libjpeg directly: segheap's only image outputs
 // (renders, overlays, maps, the report's pictures). OpenCV's codec module would load some
 // 140 shared libraries (GDAL, GDCM, ...) into every process for formats segheap never writes.
 #pragma once

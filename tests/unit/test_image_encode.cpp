@@ -3,6 +3,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "analysis/image_io.hpp"
 #include "core/atomic_file.hpp"
@@ -29,6 +30,25 @@ TEST(ImageEncode, PngRoundTripsExactlyInColourAndGrey) {
   for (int i = 0; i < g.rows * g.cols; ++i) g(i / g.cols, i % g.cols) = uchar(i);
   core::write_file_atomic(dir / "g.png", core::encode_png(g));
   EXPECT_EQ(cv::norm(analysis::load_grey_image(dir / "g.png"), g, cv::NORM_INF), 0);
+}
+
+// A large picture is deflated in bands of rows that join into one stream: exact in every
+// channel count, whatever the bands hold (noise, flat colour), and read by both decoders.
+TEST(ImageEncode, PngInParallelBandsRoundTripsExactly) {
+  const auto dir = testing_support::scratch("encode-bands");
+  cv::Mat noise(1500, 700, CV_8UC4);
+  cv::randu(noise, cv::Scalar::all(0), cv::Scalar::all(256));
+  noise.rowRange(300, 900).setTo(cv::Scalar(10, 200, 30, 255));  // long runs across bands
+  for (int ch : {1, 3, 4}) {
+    cv::Mat m;
+    if (ch == 4) m = noise;
+    else cv::cvtColor(noise, m, ch == 3 ? cv::COLOR_BGRA2BGR : cv::COLOR_BGRA2GRAY);
+    const auto file = dir / ("b" + std::to_string(ch) + ".png");
+    core::write_file_atomic(file, core::encode_png(m));
+    EXPECT_EQ(cv::norm(cv::imread(file.string(), cv::IMREAD_UNCHANGED), m, cv::NORM_INF), 0) << ch;
+    if (ch == 3) EXPECT_EQ(cv::norm(analysis::load_colour_image(file), m, cv::NORM_INF), 0);
+    if (ch == 1) EXPECT_EQ(cv::norm(analysis::load_grey_image(file), m, cv::NORM_INF), 0);
+  }
 }
 
 TEST(ImageEncode, JpegKeepsColoursWithinItsLoss) {

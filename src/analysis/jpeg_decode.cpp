@@ -35,6 +35,13 @@ void on_message(j_common_ptr info, int level) {
   if (level < 0) stop(info);  // a warning: corrupt data libjpeg would paper over
 }
 void no_output(j_common_ptr) {}
+// libjpeg's messages to `err`: any warning or error ends the decode
+void attach(jpeg_decompress_struct& info, ErrorManager& err) {
+  info.err = jpeg_std_error(&err.base);
+  err.base.error_exit = stop;
+  err.base.emit_message = on_message;
+  err.base.output_message = no_output;
+}
 
 // EXIF orientation (tag 0x0112 of IFD0 in the APP1 "Exif" segment), 1 when absent
 int exif_orientation(const std::vector<unsigned char>& b) {
@@ -87,10 +94,7 @@ bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string
   if (exif_orientation(bytes) != 1) return false;
   jpeg_decompress_struct info{};
   ErrorManager err;
-  info.err = jpeg_std_error(&err.base);
-  err.base.error_exit = stop;
-  err.base.emit_message = on_message;
-  err.base.output_message = no_output;
+  attach(info, err);
   volatile bool plain = false;  // (set between setjmp and a longjmp back to it)
   unsigned char* rows[16];
   if (setjmp(err.jump) == 0) {
@@ -123,10 +127,7 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const st
   const int orientation = exif_orientation(bytes);
   jpeg_decompress_struct info{};
   ErrorManager err;
-  info.err = jpeg_std_error(&err.base);
-  err.base.error_exit = stop;
-  err.base.emit_message = on_message;
-  err.base.output_message = no_output;
+  attach(info, err);
   cv::Mat image;
   unsigned char* row = nullptr;
   if (setjmp(err.jump) == 0) {

@@ -18,6 +18,15 @@ std::vector<unsigned char> bytes_of(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};
 }
+// heap-mixed.jpg cut off half way, its end marker put back: cut.jpg in a scratch folder
+std::filesystem::path cut_jpeg(const std::string& scratch) {
+  auto b = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
+  b.resize(b.size() / 2);
+  b.push_back(0xFF), b.push_back(0xD9);
+  const auto file = testing_support::scratch(scratch) / "cut.jpg";
+  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  return file;
+}
 std::vector<std::filesystem::path> jpegs() {
   std::vector<std::filesystem::path> out;
   std::vector<std::filesystem::path> dirs{std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images"};
@@ -49,12 +58,8 @@ TEST(JpegDecode, SamePixelsAsOpenCVOnEveryJpegAtHand) {
 
 TEST(JpegDecode, AJpegCutShortWithItsEndMarkerRestoredIsRefused) {
   // OpenCV decodes this with a libjpeg warning on stderr and grey where the data stopped
-  auto b = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
-  b.resize(b.size() / 2);
-  b.push_back(0xFF), b.push_back(0xD9);
-  const auto file = testing_support::scratch("jpeg-cut") / "cut.jpg";
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
-  ASSERT_FALSE(cv::imdecode(b, cv::IMREAD_COLOR).empty());  // what OpenCV would have analysed
+  const auto file = cut_jpeg("jpeg-cut");
+  ASSERT_FALSE(cv::imdecode(bytes_of(file), cv::IMREAD_COLOR).empty());  // what OpenCV would have analysed
   try {
     analysis::load_colour_image(file);
     FAIL() << "no error";
@@ -123,11 +128,7 @@ TEST(IncomingImage, RowsComeInOrderAndTheWholeIsTheSameImage) {
 }
 
 TEST(IncomingImage, DamageHalfWayIsReportedByFinish) {
-  auto b = bytes_of(std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images" / "heap-mixed.jpg");
-  b.resize(b.size() / 2);
-  b.push_back(0xFF), b.push_back(0xD9);
-  const auto file = testing_support::scratch("incoming-cut") / "cut.jpg";
-  std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+  const auto file = cut_jpeg("incoming-cut");
   analysis::IncomingImage in(file);
   EXPECT_FALSE(in.await_rows(in.image().rows));  // stops short, does not hang
   try {

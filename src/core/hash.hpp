@@ -8,7 +8,7 @@
 // lanes (word k of each 32 bytes into lane k), then the lanes' states and the tail of fewer
 // than 32 bytes through fnv1a. A byte-at-a-time FNV is one multiply chain, ~1.1 ns a byte here
 // (14.5 ms for a 12.7 MB snapshot of 110,000 clumps, 0.37 s for a 321 MB checkpoint); four
-// chains of words take a fraction of a millisecond for the snapshot. Each step is a bijection
+// chains of words take 1.4 ms for that snapshot and 40-70 ms for that checkpoint. Each step is a bijection
 // of the lane's state for a given word, so a change to any word is never undone by the
 // words after it. Tools that write segheap files must compute the same.
 #pragma once

@@ -69,6 +69,20 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
   return result;
 }
 
+std::string start_failure_text(int spawn_error, const std::string& program) {
+  std::string text = "cannot start " + program + " (" + std::strerror(spawn_error) + ")";
+  const std::string deleted = " (deleted)";
+  if (program.size() > deleted.size() && program.compare(program.size() - deleted.size(), deleted.size(), deleted) == 0)
+    text += ": segheap was replaced on disk while this command ran; run the same command again (finished work is kept)";
+  return text;
+}
+
+std::string failure_text(const ProcessResult& r, const std::string& program) {
+  if (!r.started) return start_failure_text(r.spawn_error, program);
+  if (r.signal > 0) return "killed by signal " + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";
+  return "exit " + std::to_string(r.exit_code);
+}
+
 std::filesystem::path self_executable() {
   std::error_code ec;
   auto p = std::filesystem::read_symlink("/proc/self/exe", ec);

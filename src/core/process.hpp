@@ -33,6 +33,13 @@ ProcessResult run_process(const std::vector<std::string>& argv, const ProcessOpt
 pid_t start_process(const std::vector<std::string>& argv, const ProcessOptions& options, int* spawn_error);
 bool poll_process(pid_t pid, ProcessResult& result, bool block = false);
 
+// How a child that did not succeed ended, for a message: "exit 3", "killed by signal 9
+// (Killed)", or "cannot start PROGRAM (No such file or directory)", with the likeliest cause
+// when PROGRAM is this executable replaced on disk since it started (a rebuild or an upgrade:
+// /proc/self/exe then names the old file "... (deleted)").
+std::string failure_text(const ProcessResult& r, const std::string& program);
+std::string start_failure_text(int spawn_error, const std::string& program);
+
 // This executable's own path (/proc/self/exe), to run its subcommands as children.
 std::filesystem::path self_executable();
 

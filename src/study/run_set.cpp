@@ -148,7 +148,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
                                std::to_string(options.checkpoint_every_s)});
       int err = 0;
       const pid_t pid = core::start_process(argv, {{}, r.dir / "simulate.log", r.dir / "progress.log"}, &err);
-      if (pid == 0) throw core::RunError("cannot start " + exe + ": " + std::strerror(err));
+      if (pid == 0) throw core::RunError(core::start_failure_text(err, exe));
       say(r.label + ": " + (resume ? "resumed from its checkpoint" : "started") + " in " + r.dir.string());
       active.push_back({i, pid, std::chrono::steady_clock::now()});
     }
@@ -175,7 +175,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
       } else {
         o.status = RunOutcome::Status::failed;
         o.message = last_line_of(r.dir / "progress.log");
-        if (o.message.empty()) o.message = "exit " + std::to_string(res.exit_code);
+        if (o.message.empty()) o.message = core::failure_text(res, exe);
         say(r.label + ": failed: " + o.message);
       }
       active.erase(active.begin() + std::ptrdiff_t(k));

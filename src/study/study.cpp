@@ -52,7 +52,7 @@ void segheap(const std::vector<std::string>& args, const fs::path& log, const st
   const auto r = core::run_process(argv, {{}, log, log});
   if (r.ok()) return;
   const std::string last = last_line_of(log);
-  throw core::RunError(step + " failed: " + (last.empty() ? "exit " + std::to_string(r.exit_code) : last) + " (log: " +
+  throw core::RunError(step + " failed: " + (last.empty() || !r.started ? core::failure_text(r, argv[0]) : last) + " (log: " +
                        log.string() + ")");
 }
 

@@ -1,6 +1,7 @@
 // core::run_process: arguments reach the child verbatim (no shell), working directory and
 // redirections, a missing program, exit codes; shell_display quotes what it shows.
 #include <csignal>
+#include <cstring>
 #include <fstream>
 #include <gtest/gtest.h>
 
@@ -51,6 +52,19 @@ TEST(Process, ReportsExitCodesSignalsAndMissingPrograms) {
   run = core::run_process({"segheap-no-such-program-anywhere"});
   EXPECT_FALSE(run.started);
   EXPECT_FALSE(run.ok());
+}
+
+// What a failed child's message says: the exit code, the signal by name, or that it could not
+// start, and why when it is this executable replaced on disk while a study ran.
+TEST(Process, FailureTextNamesHowAChildEnded) {
+  EXPECT_EQ(core::failure_text(core::run_process({"sh", "-c", "exit 7"}), "sh"), "exit 7");
+  EXPECT_EQ(core::failure_text(core::run_process({"sh", "-c", "kill -TERM $$"}), "sh"),
+            "killed by signal " + std::to_string(SIGTERM) + " (" + strsignal(SIGTERM) + ")");
+  const std::string gone = "/no/such/segheap (deleted)";
+  const std::string text = core::failure_text(core::run_process({gone}), gone);
+  EXPECT_EQ(text.rfind("cannot start " + gone + " (", 0), 0u) << text;
+  EXPECT_NE(text.find("replaced on disk"), std::string::npos) << text;
+  EXPECT_EQ(core::failure_text(core::run_process({"/no/such/program"}), "/no/such/program").find("replaced"), std::string::npos);
 }
 
 TEST(Process, ShellDisplayQuotesEveryWordThatNeedsIt) {

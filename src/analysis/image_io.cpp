@@ -68,13 +68,13 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file, ec)) throw core::InputError(name, "no such file");
   if (std::filesystem::is_directory(file, ec)) throw core::InputError(name, "is a folder, not an image");
   if (!std::filesystem::is_regular_file(file, ec)) throw core::InputError(name, "is not a regular file (a device or a pipe?)");
-  if (std::filesystem::file_size(file, ec) > kMaxFileBytes) throw core::InputError(name, "is larger than 2 GiB: not an image segheap reads");
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);  // (uintmax_t(-1) on an error)
+  if (size > kMaxFileBytes) throw core::InputError(name, "is larger than 2 GiB: not an image segheap reads");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw core::InputError(name, "cannot be read (permissions?)");
   // one read of the file's size (a byte at a time through istreambuf_iterator took 70-140 ms
   // for a 9 MB photo, as long as decoding it); what the file gained since is left unread
-  std::vector<unsigned char> bytes(std::filesystem::file_size(file, ec));
-  if (ec) throw core::InputError(name, "cannot be read (" + ec.message() + ")");
+  std::vector<unsigned char> bytes(size);
   in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
   bytes.resize(static_cast<std::size_t>(in.gcount()));
   if (bytes.empty()) throw core::InputError(name, "is empty");

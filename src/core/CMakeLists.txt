@@ -1,6 +1,7 @@
 add_library(segheap_core
   error.cpp
   atomic_file.cpp
+  read_file.cpp
   text.cpp
   assets.cpp
   process.cpp

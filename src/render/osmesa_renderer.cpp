@@ -167,7 +167,6 @@ struct OsmesaRenderer::Impl {
   X(PFNGLVERTEXATTRIBIPOINTERPROC, VertexAttribIPointer)                                                           \
   X(PFNGLENABLEVERTEXATTRIBARRAYPROC, EnableVertexAttribArray)                                                     \
   X(PFNGLVERTEXATTRIBDIVISORPROC, VertexAttribDivisor)                                                             \
-  X(PFNGLDRAWARRAYSINSTANCEDPROC, DrawArraysInstanced)                                                             \
   X(PFNGLDRAWARRAYSINSTANCEDBASEINSTANCEPROC, DrawArraysInstancedBaseInstance)                                     \
   X(decltype(&::glFlush), Flush)
   SEGHEAP_GL_FUNCTIONS(SEGHEAP_GL)

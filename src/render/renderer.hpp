@@ -43,7 +43,7 @@ class NullRenderer final : public Renderer {
 // One OSMesa GL 4.5 core context for the object's lifetime. Spheres are instanced triangles
 // ray-cast in the fragment shader with exact depth (gl_FragDepth), so intersecting spheres
 // cut each other where they really intersect. The context lives on a thread of the
-// renderer's own, so making it, compiling and warming up the shaders (~0.3 s) overlaps the
+// renderer's own, so making it, compiling and warming up the shaders (0.11-0.15 s) overlaps the
 // caller's work; a failure to make it (core::RunError) surfaces at the first draw().
 // draw() is not re-entrant: one caller at a time. Destroy it before main returns (not as
 // a static): Mesa tears llvmpipe down in its own exit handlers.

@@ -1,14 +1,13 @@
 #include "snapshot/checkpoint.hpp"
 
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <type_traits>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/bytes.hpp"
 #include "core/hash.hpp"
+#include "core/read_file.hpp"
 
 namespace snapshot {
 namespace {
@@ -112,10 +111,7 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   const std::string where = file.string();
   if (!std::filesystem::exists(file)) throw core::InputError(where, "no checkpoint here (was the run started with output.checkpoint_every, or interrupted?)");
   if (!std::filesystem::is_regular_file(file)) throw core::InputError(where, "is not a regular file (a checkpoint is)");
-  std::ifstream in(file, std::ios::binary);
-  // one read of the file's size (not through a stringstream: two more copies of ~0.3 GB)
-  std::string b(std::filesystem::file_size(file), '\0');
-  if (!in.read(b.data(), static_cast<std::streamsize>(b.size()))) throw core::InputError(where, "cannot read the checkpoint");
+  const std::string b = core::read_whole_file(file, "checkpoint");
   if (b.size() < 24 || std::memcmp(b.data(), kMagic, 8) != 0) throw core::InputError(where, "not a segheap checkpoint");
   std::uint32_t version;
   std::memcpy(&version, b.data() + 8, 4);

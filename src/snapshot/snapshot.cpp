@@ -2,13 +2,12 @@
 
 #include <cmath>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/bytes.hpp"
 #include "core/hash.hpp"
+#include "core/read_file.hpp"
 
 namespace snapshot {
 namespace {
@@ -148,11 +147,7 @@ Snapshot read_snapshot(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) throw core::InputError(file.string(), "no such snapshot");
   // a folder or a device (/dev/zero) has no size to read: refused, never read
   if (!std::filesystem::is_regular_file(file)) throw core::InputError(file.string(), "is not a regular file (a snapshot is)");
-  std::ifstream in(file, std::ios::binary);
-  std::string bytes(std::filesystem::file_size(file), '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
-    throw core::InputError(file.string(), "cannot read the snapshot");
-  return decode(bytes, file.string());
+  return decode(core::read_whole_file(file, "snapshot"), file.string());
 }
 
 }  // namespace snapshot

@@ -15,15 +15,25 @@ fail() { echo "FAIL: $*"; exit 1; }
 # build, under the sanitizers, takes seconds to compile the scenario first)
 started() { for _ in $(seq 1 1200); do [[ -s $1/snapshots/snap_000000.snap ]] && return; sleep 0.1; done; fail "the run in $1 never started"; }
 
+# kills the run PID in DIR with -9 once it has written its checkpoint more than K times: after
+# progress, not after a fixed sleep, so that a fast machine cannot finish a run before its kill
+kill_after_checkpoints() {  # PID DIR K
+  local last="" now seen=0
+  for _ in $(seq 1 12000); do
+    now=$(stat -c '%i %y' "$2/checkpoint.bin" 2>/dev/null)
+    if [[ -n $now && $now != "$last" ]]; then last=$now; seen=$((seen + 1)); fi
+    ((seen > $3)) && break
+    kill -0 "$1" 2>/dev/null || break
+    sleep 0.01
+  done
+  kill -9 "$1" 2>/dev/null || fail "the run in $2 ended before it was killed; nothing was tested"
+  wait "$1" 2>/dev/null
+}
 "$segheap" simulate "$scenario" --out "$work/whole" --quiet --threads 2 || fail "uninterrupted run exited $?"
 
 # kill -9 after at least one periodic checkpoint
 "$segheap" simulate "$scenario" --out "$work/killed" --quiet --threads 2 --checkpoint-every 0.3 &
-pid=$!
-for _ in $(seq 1 1200); do [[ -s $work/killed/checkpoint.bin ]] && break; sleep 0.1; done
-sleep 0.4
-kill -9 "$pid" 2>/dev/null
-wait "$pid" 2>/dev/null
+kill_after_checkpoints $! "$work/killed" 0
 [[ -s $work/killed/checkpoint.bin ]] || fail "no checkpoint was written before the kill"
 [[ ! -e $work/killed/final.csv ]] || fail "the run finished before it was killed; nothing was tested"
 "$segheap" simulate --resume "$work/killed" --quiet --threads 2 || fail "resume after kill -9 exited $?"
@@ -33,7 +43,7 @@ cmp -s "$work/whole/final.csv" "$work/killed/final.csv" || fail "final.csv after
 "$segheap" simulate "$scenario" --out "$work/int" --quiet --threads 2 2>"$work/err" &
 pid=$!
 started "$work/int"
-sleep 0.5
+sleep 0.25
 kill -INT "$pid"
 wait "$pid"
 rc=$?
@@ -57,7 +67,7 @@ python3 -c "import json,sys; s=json.load(open('$work/longer/summary.json')); sys
 "$segheap" simulate "$scenario" --out "$work/bad" --quiet --threads 2 2>/dev/null &
 pid=$!
 started "$work/bad"
-sleep 0.5
+sleep 0.25
 kill -TERM "$pid"
 wait "$pid"
 printf '\x00\x00\x00\x00' | dd of="$work/bad/checkpoint.bin" bs=1 seek=200 conv=notrunc 2>/dev/null
@@ -71,18 +81,12 @@ mkdir -p "$work/foreign" && cp "$work/foreign.bin" "$work/foreign/checkpoint.bin
 # kills while checkpoints are written all the time (every ms): the previous checkpoint survives
 # each, the next run clears the half-written temporary, and the end is the uninterrupted one's
 "$segheap" simulate "$scenario" --out "$work/busy" --quiet --threads 2 --checkpoint-every 0.001 2>/dev/null &
-pid=$!
-for _ in $(seq 1 1200); do [[ -s $work/busy/checkpoint.bin ]] && break; sleep 0.1; done
-sleep 0.3
-kill -9 "$pid"
-wait "$pid" 2>/dev/null
+kill_after_checkpoints $! "$work/busy" 3
 for k in 1 2 3; do
   "$segheap" simulate --resume "$work/busy" --quiet --threads 2 --checkpoint-every 0.001 2>/dev/null &
-  pid=$!
-  sleep "0.$((3 + 2 * k))"
-  kill -9 "$pid"
-  wait "$pid" 2>/dev/null
+  kill_after_checkpoints $! "$work/busy" $((1 + k))
 done
+[[ ! -e $work/busy/final.csv ]] || fail "the busy run finished before its last kill; nothing was tested"
 # (a kill lands mid-write only now and then: a temporary as one leaves it, to be cleared)
 head -c 5000 "$work/busy/checkpoint.bin" >"$work/busy/checkpoint.bin.tmp-4194301-12"
 "$segheap" simulate --resume "$work/busy" --quiet --threads 2 || fail "resume after kills mid-checkpoint exited $?"
@@ -95,7 +99,7 @@ interrupted() {
   "$segheap" simulate "$1" --out "$2" --quiet --threads 2 2>/dev/null &
   local pid=$!
   started "$2"
-  sleep 0.5
+  sleep 0.25
   kill -INT "$pid"
   wait "$pid"
   [[ -s $2/checkpoint.bin ]] || fail "no checkpoint of $1 after SIGINT"

@@ -68,6 +68,25 @@ int main(int argc, char** argv) {
   std::printf("truth \\ measured     species 1     species 2     other\n");
   for (int t = 0; t < 2; ++t)
     std::printf("species %d        %12ld  %12ld  %12ld\n", t + 1, confusion[t][0], confusion[t][1], confusion[t][2]);
+  // the same after the whole-pixel shift of the overlay that matches the truth best (the
+  // corners' pixel convention can move the analysed grid by a pixel, which swaps a strip
+  // along every boundary without changing any bin's fraction)
+  int best_dx = 0, best_dy = 0;
+  long best_swapped = -1, shifted[3][3] = {};
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      long c[3][3] = {};
+      for (int y = 2; y < truth.rows - 2; ++y)
+        for (int x = 2; x < truth.cols - 2; ++x) ++c[truth_class(truth(y, x))][measured(y + dy, x + dx)];
+      const long swapped = c[0][1] + c[1][0];
+      if (best_swapped < 0 || swapped < best_swapped) {
+        best_swapped = swapped, best_dx = dx, best_dy = dy;
+        for (int i = 0; i < 9; ++i) shifted[i / 3][i % 3] = c[i / 3][i % 3];
+      }
+    }
+  std::printf("the same with the overlay shifted by (%d, %d) px, where the fewest pixels swap species:\n", best_dx, best_dy);
+  for (int t = 0; t < 2; ++t)
+    std::printf("species %d        %12ld  %12ld  %12ld\n", t + 1, shifted[t][0], shifted[t][1], shifted[t][2]);
 
   // bins from the bottom-left corner, at least half covered by particles in the truth
   std::vector<double> tf, mf;

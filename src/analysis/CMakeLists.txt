@@ -10,6 +10,7 @@ add_library(segheap_analysis
   calibration.cpp
   box_corners.cpp
   heap_mask.cpp
+  colour_unmix.cpp
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp

@@ -170,6 +170,7 @@ BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage
 AnalysisResult analyse(AnalyseOptions o) {
   AnalysisResult r;
   r.input = o.species_masks.empty() ? o.image.string() : o.species_masks.front().second.string();
+  if (o.unmix && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
   std::optional<Sidecar> sidecar;
   cv::Mat3b input;
   cv::Mat1b mask_labels;
@@ -236,6 +237,7 @@ AnalysisResult analyse(AnalyseOptions o) {
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
+    if (o.unmix) check_unmixable(r.profile);
     r.labels = ColourClassifier::for_profile(r.profile)->classify(c.image, c.roi);
   } else {
     r.profile_source = "--species-masks";
@@ -271,6 +273,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   r.heap_px = cv::countNonZero(r.heap);
   if (r.heap_px == 0)
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
+  if (o.unmix) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile);
 
   // one counting pass for the main bins and the grid offsets: the main grid is the unshifted
   // union of cells of 1/steps of a bin (whole bins when the offsets are off)

@@ -11,6 +11,7 @@
 #include "analysis/box_corners.hpp"
 #include "analysis/calibration.hpp"
 #include "analysis/colour_profile.hpp"
+#include "analysis/colour_unmix.hpp"
 #include "analysis/grid_offsets.hpp"
 #include "analysis/random_mixture.hpp"
 #include "analysis/repose.hpp"
@@ -37,6 +38,7 @@ struct AnalyseOptions {
   double bin_mm = 10.0;
   double min_coverage = 0.9;
   std::vector<double> bin_sweep_mm;
+  bool unmix = false;              // boundary pixels split by colour shares (colour_unmix.hpp)
   int grid_offset_steps = 4;       // the CoV also on steps x steps shifted grids (0: not)
   BaselineOptions baseline;
 };
@@ -59,7 +61,8 @@ struct AnalysisResult {
   double input_preview_scale = 1;
   ColourProfile profile;
   std::string profile_source;
-  LabelCounts label_counts;            // inside the ROI
+  LabelCounts label_counts;            // inside the ROI, as classified (before --unmix)
+  std::optional<UnmixStats> unmix;     // when --unmix ran
   std::int64_t heap_px = 0;
   std::string baseline_note;           // why there is no baseline, when there is none
   // what the numbers cannot say (a species absent from every bin has no CoV to speak of)

@@ -18,7 +18,7 @@ struct AnalyseArgs {
   double mm_per_px = 0, bin_mm = 10, min_coverage = 0.9, diameter_mm = 0;
   int realisations = 100, auto_species = 2, grid_offsets = 4;
   unsigned long seed = 1;
-  bool white_balance = false, no_sidecar = false;
+  bool white_balance = false, no_sidecar = false, unmix = false;
   std::string mask_foreground = "white";
 };
 
@@ -59,6 +59,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   o.auto_species = a.auto_species;
   if (cmd.count("--diameter-mm")) o.diameter_mm = a.diameter_mm;
   o.white_balance = a.white_balance;
+  o.unmix = a.unmix;
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
   else if (!a.flat_field.empty()) o.flat_field = analysis::FlatField::Reference, o.flat_field_image = a.flat_field;
   o.bin_mm = a.bin_mm;
@@ -94,6 +95,9 @@ Action add_analyse(CLI::App& app) {
   cmd->add_option("--box-mm", args->box_mm, "W,H: box interior width and height in mm");
   cmd->add_option("--roi", args->roi, "circle:CX,CY,R or polygon:\"x,y;x,y;...\" in input pixels (default: the box interior)");
   cmd->add_flag("--no-sidecar", args->no_sidecar, "ignore IMAGE.json beside the image");
+  cmd->add_flag("--unmix", args->unmix,
+                "two species: give each heap pixel the species with the larger share of its colour (puts back the rims "
+                "lost where the species touch)");
   cmd->add_flag("--white-balance", args->white_balance, "grey-world white balance over the region of interest");
   cmd->add_option("--flat-field", args->flat_field, "FILE (empty box under the same light) or 'auto' (from the image itself)");
   cmd->add_option("--bin-mm", args->bin_mm, "square bin side in mm")->capture_default_str();

@@ -85,6 +85,12 @@ std::string result_json(const analysis::AnalysisResult& r) {
                  {"unclassified", lc.unclassified_px},
                  {"unclassified_fraction", lc.unclassified_px / roi}};
   for (std::size_t i = 0; i < lc.species_px.size(); ++i) j["pixels"]["species"][r.profile.species[i].name] = lc.species_px[i];
+  if (r.unmix)
+    j["unmix"] = {{"unmixed_px", r.unmix->unmixed_px},
+                  {"relabelled_px", r.unmix->relabelled_px},
+                  {"method", "each heap pixel v = s1 A + s2 B (A, B the species' first profile colours, least squares) "
+                             "goes to the species with the larger share; pixels with s1 + s2 < 0.2 or off the two "
+                             "colours' plane by more than a quarter of |v| keep their class"}};
   j["bin_mm"] = r.main.bin_mm;
   j["min_coverage"] = r.main.stats.min_coverage;
   j["bins_used"] = r.main.stats.used.size();
@@ -157,6 +163,11 @@ std::string summary_text(const analysis::AnalysisResult& r) {
   std::snprintf(line, sizeof line, "  profile      %s   unclassified %.1f %% of ROI\n", r.profile_source.c_str(),
                 100.0 * r.label_counts.unclassified_px / double(std::max<std::int64_t>(r.label_counts.roi_px, 1)));
   o << line;
+  if (r.unmix) {
+    std::snprintf(line, sizeof line, "  unmix        %.1f %% of the heap's pixels relabelled by their colour shares\n",
+                  100.0 * double(r.unmix->relabelled_px) / double(std::max<std::int64_t>(r.heap_px, 1)));
+    o << line;
+  }
   std::snprintf(line, sizeof line, "  bins         %g mm, %zu used of %zu touched (coverage >= %g)\n", m.bin_mm,
                 m.stats.used.size(), m.counts.size(), m.stats.min_coverage);
   o << line;

@@ -87,6 +87,12 @@ expect truncated   "truncated PNG"         "$work/truncated.png" --mm-per-px 0.1
 expect trunc-jpeg  "truncated JPEG"        "$work/truncated.jpg" --mm-per-px 0.1
 expect not-image   "not an image"          "$work/text.png" --mm-per-px 0.1
 expect bad-key     "badkey.toml:4: species\[0\].hue"    "$work/good.png" --mm-per-px 0.33 --profile "$work/badkey.toml"
+# --unmix: two species of two hues, from a photo
+printf 'name = "grey"\n[[species]]\nname = "A"\ncolours = [[220, 220, 220]]\n[[species]]\nname = "B"\ncolours = [[90, 90, 90]]\n' >"$work/greylevels.toml"
+printf 'name = "three"\n[[species]]\nname = "A"\ncolours = [[220, 200, 180]]\n[[species]]\nname = "B"\ncolours = [[50, 100, 200]]\n[[species]]\nname = "C"\ncolours = [[200, 40, 40]]\n' >"$work/three.toml"
+expect unmix-grey  "--unmix: the two species' first colours (A, B) differ in brightness only" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --unmix
+expect unmix-three "--unmix: splits pixels between two species; the profile (three) has 3" "$work/good.png" --mm-per-px 0.33 --profile "$work/three.toml" --unmix
+expect unmix-masks "--unmix: needs a photo's colours, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --unmix
 expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10
 expect origin-huge  "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px 1e300,5
 expect origin-int   "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px -2147483648,2147483647

@@ -85,6 +85,27 @@ TEST(RealPhotos, DrumSegregatedFrameHasTheHigherCov) {
   EXPECT_NEAR(mix.main.stats.species[b2].fraction, 0.5, 0.08);
 }
 
+// --unmix on real photos (blue and white discs, JPEG): the labelled blue discs stay blue and
+// the segregated frame keeps the higher CoV
+TEST(RealPhotos, DrumUnmixedKeepsTheDiscsAndTheOrder) {
+  REQUIRE_SHARED();
+  std::vector<double> cov;
+  for (const std::string frame : {"f0002", "f0097"}) {
+    AnalyseOptions o = drum(frame);
+    o.unmix = true;
+    const auto r = analyse(o);
+    ASSERT_TRUE(r.unmix);
+    EXPECT_GT(r.unmix->relabelled_px, 0) << frame;
+    const auto blue = static_cast<std::uint8_t>(species_index(r, "blue"));
+    int boxes = 0;
+    const double share = labelled_share(r, photos() / "labels" / ("drum_blue_white_" + frame + "_BLUE_yolo.txt"), blue, &boxes);
+    EXPECT_GE(share, 0.9) << frame;
+    EXPECT_NEAR(r.main.stats.species[blue].fraction, 0.5, 0.08) << frame;
+    cov.push_back(r.main.stats.species[blue].cov);
+  }
+  EXPECT_GT(cov[0], 1.3 * cov[1]);
+}
+
 TEST(RealPhotos, OatsRaisinsMasksGiveThePublishedAreaFraction) {
   REQUIRE_SHARED();
   AnalyseOptions o;

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <gtest/gtest.h>
 #include <map>
+#include <tuple>
 #include <nlohmann/json.hpp>
 
 #include "analysis/pipeline.hpp"
@@ -19,7 +20,7 @@ struct SampleCheck {
   double truth_angle = 0;
 };
 
-SampleCheck check(const std::string& name) {
+SampleCheck check(const std::string& name, bool unmix = false) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
   std::ifstream in(dir / (name + ".truth.json"));
   const auto truth = nlohmann::json::parse(in);
@@ -29,6 +30,8 @@ SampleCheck check(const std::string& name) {
   for (const auto& c : truth["corners_px"]) corners.emplace_back(c[0].get<double>(), c[1].get<double>());
   o.calibration.corners = corners;
   o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
+  o.bin_mm = truth["bin_mm"].get<double>();
+  o.unmix = unmix;
   const auto r = analyse(o);
   std::map<std::pair<int, int>, double> measured;
   for (std::size_t u = 0; u < r.main.stats.used.size(); ++u) {
@@ -44,12 +47,14 @@ SampleCheck check(const std::string& name) {
     c.worst_bin_error = std::max(c.worst_bin_error, std::abs(it->second - b["fractions"][1].get<double>()));
   }
   c.matched_share = double(matched) / double(truth["bins"].size());
+  // the truth lists its species in its own order
   for (std::size_t i = 0; i < 2; ++i) {
     c.cov.push_back(r.main.stats.species[i].cov);
-    c.truth_cov.push_back(truth["species"][i]["cov"].get<double>());
+    for (const auto& s : truth["species"])
+      if (s["name"] == r.profile.species[i].name) c.truth_cov.push_back(s["cov"].get<double>());
   }
   c.repose = r.repose;
-  c.truth_angle = truth["angle_of_repose_deg"].get<double>();
+  if (truth.contains("angle_of_repose_deg")) c.truth_angle = truth["angle_of_repose_deg"].get<double>();
   return c;
 }
 
@@ -71,3 +76,28 @@ TEST_P(Samples, BinsAndCovMatchTheTruth) {
 
 INSTANTIATE_TEST_SUITE_P(SampleImages, Samples,
                          ::testing::Values("heap-uneven-light", "heap-perspective", "heap-layered", "heap-mixed"));
+
+// --unmix on the same samples: every CoV at least as near the truth as without it, and within
+// 5 % (measured 1-3 %, against 2-10 % without)
+TEST_P(Samples, UnmixedCovIsNearerTheTruth) {
+  const auto plain = check(GetParam()), unmixed = check(GetParam(), true);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_LE(std::abs(unmixed.cov[i] - unmixed.truth_cov[i]), std::abs(plain.cov[i] - plain.truth_cov[i]) + 1e-4)
+        << "species " << i;
+    EXPECT_NEAR(unmixed.cov[i], unmixed.truth_cov[i], 0.05 * unmixed.truth_cov[i]) << "species " << i;
+  }
+}
+
+// The photo-style renders, whose particles' rims are lost where the species touch: the CoV
+// read without --unmix is 15-35 % above the truth, with it 3-13 % (measured: the demo heap
+// 0.222 / 0.222 against 0.213 / 0.215, the test heap 0.074 / 0.083 against 0.065 / 0.075)
+TEST(SamplePhotoRenders, UnmixBringsTheCovNearTheTruth) {
+  for (const auto& [name, plain_above, unmixed_within] :
+       {std::tuple{"render-demo-photo", 0.12, 0.06}, std::tuple{"render-heap-photo", 0.25, 0.15}}) {
+    const auto plain = check(name), unmixed = check(name, true);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_GT(plain.cov[i], (1 + plain_above) * plain.truth_cov[i]) << name << ", species " << i;
+      EXPECT_NEAR(unmixed.cov[i], unmixed.truth_cov[i], unmixed_within * unmixed.truth_cov[i]) << name << ", species " << i;
+    }
+  }
+}

@@ -101,6 +101,9 @@ target_link_libraries(make_heap_snapshot PRIVATE segheap_snapshot Eigen3::Eigen)
 add_test(NAME cli_layers_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_layers_compare.sh $<TARGET_FILE:segheap>
          $<TARGET_FILE:make_heap_snapshot>)
 set_tests_properties(cli_layers_compare PROPERTIES LABELS pipeline)
+add_test(NAME cli_photo_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_photo_faults.sh $<TARGET_FILE:segheap>
+         $<TARGET_FILE:make_heap_snapshot>)
+set_tests_properties(cli_photo_faults PROPERTIES LABELS pipeline)
 add_test(NAME cli_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/cli_report.sh $<TARGET_FILE:segheap>
          $<TARGET_FILE:make_heap_snapshot> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_report PROPERTIES LABELS pipeline SKIP_RETURN_CODE 77)

@@ -17,8 +17,8 @@ namespace {
 struct RenderArgs {
   std::string snapshot, view = "front", style = "analysis", out;
   double px_per_mm = 10;
-  bool no_cull = false, quiet = false;
-  double perspective = 0, noise = 4.0, light_gradient = 0.25, truth_bin_mm = 10, min_coverage = 0.9;
+  bool no_cull = false, quiet = false, grey = false;
+  double perspective = 0, noise = 4.0, light_gradient = 0.25, bloom = 0, glare = 0, truth_bin_mm = 10, min_coverage = 0.9;
   unsigned long seed = 1;
 };
 }  // namespace
@@ -38,6 +38,11 @@ Action add_render(CLI::App& app) {
   cmd->add_option("--perspective", a->perspective, "photo style: corner displacement, fraction of the size (0 = none)");
   cmd->add_option("--noise", a->noise, "photo style: sensor noise sigma, 8-bit units")->capture_default_str();
   cmd->add_option("--light-gradient", a->light_gradient, "photo style: right edge this much darker")->capture_default_str();
+  cmd->add_option("--bloom", a->bloom, "photo style: bright particles spill this share of their light over their neighbours")
+      ->capture_default_str();
+  cmd->add_option("--glare", a->glare, "photo style: a reflection of the lamp across the wall, this share of the way to white")
+      ->capture_default_str();
+  cmd->add_flag("--grey", a->grey, "photo style: a monochrome camera (grey levels)");
   cmd->add_option("--seed", a->seed, "photo style: noise seed")->capture_default_str();
   cmd->add_option("--truth-bin-mm", a->truth_bin_mm, "photo style: bin size of the truth file")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "print only errors");
@@ -51,6 +56,11 @@ Action add_render(CLI::App& app) {
     req.photo.noise_sigma = a->noise;
     req.photo.light_gradient = a->light_gradient;
     req.photo.seed = a->seed;
+    req.photo.bloom = a->bloom;
+    req.photo.glare = a->glare;
+    req.photo.grey = a->grey;
+    if (!(a->bloom >= 0 && a->bloom <= 4)) throw core::InputError("--bloom", "must be in [0, 4]");
+    if (!(a->glare >= 0 && a->glare <= 1)) throw core::InputError("--glare", "must be in [0, 1]");
     if (!(a->perspective >= 0 && a->perspective < 0.2)) throw core::InputError("--perspective", "must be in [0, 0.2)");
     if (!(a->noise >= 0)) throw core::InputError("--noise", "must be >= 0");
     if (!(a->light_gradient >= 0 && a->light_gradient < 1)) throw core::InputError("--light-gradient", "must be in [0, 1)");

@@ -1,5 +1,6 @@
 #include "render/photo_style.hpp"
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace render {
@@ -30,12 +31,38 @@ Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::a
     auto* row = img.ptr<cv::Vec3f>(y);
     for (int x = 0; x < img.cols; ++x) row[x] *= static_cast<float>(1.0 - o.light_gradient * x / std::max(1, img.cols - 1));
   }
+  if (o.bloom > 0) {
+    cv::Mat3f bright, glow;
+    cv::subtract(img, cv::Scalar::all(180), bright);
+    bright = cv::max(bright, 0.0f);
+    cv::GaussianBlur(bright, glow, cv::Size(), o.bloom_px);
+    img += glow * o.bloom;
+  }
+  if (o.glare > 0) {
+    // the band's middle runs at 30 degrees to the horizontal through the middle of the
+    // interior's width, a fifth of its height above the floor (across a heap)
+    const cv::Point2d c(box.x + box.width / 2, box.y + 0.8 * box.height);
+    const double nx = std::sin(CV_PI / 6), ny = std::cos(CV_PI / 6), half = 0.06 * std::max(img.cols, img.rows);
+    for (int y = 0; y < img.rows; ++y) {
+      auto* row = img.ptr<cv::Vec3f>(y);
+      for (int x = 0; x < img.cols; ++x) {
+        const double d = ((x - c.x) * nx + (y - c.y) * ny) / half;
+        const float w = static_cast<float>(o.glare * std::exp(-d * d));
+        row[x] += (cv::Vec3f::all(255.0f) - row[x]) * w;
+      }
+    }
+  }
   if (o.blur_px > 0) cv::GaussianBlur(img, img, cv::Size(), o.blur_px);
   if (o.noise_sigma > 0) {
     cv::RNG rng(o.seed);
     cv::Mat3f noise(img.size());
     rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(o.noise_sigma));
     img += noise;
+  }
+  if (o.grey) {
+    cv::Mat1f luma;
+    cv::transform(img, luma, cv::Matx13f(0.114f, 0.587f, 0.299f));
+    cv::merge(std::vector<cv::Mat>{luma, luma, luma}, img);
   }
   img.convertTo(p.image, CV_8UC3);  // saturates
   p.corners = box_corners(box);

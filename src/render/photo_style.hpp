@@ -1,7 +1,8 @@
 // The `photo` render style's camera faults, added to a shaded render on the CPU: an uneven
 // light, a little optical blur, sensor noise and an optional slight perspective (the JPEG
-// comes from the file name), and the box's walls and the room around it. Seeded, so the
-// same frame and seed give the same photo.
+// comes from the file name), and the box's walls and the room around it; optionally bloom
+// (bright particles spilling light over their neighbours), glare (the lamp reflected on the
+// front wall) and a monochrome camera. Seeded, so the same frame and seed give the same photo.
 #pragma once
 #include <array>
 #include <vector>
@@ -15,6 +16,12 @@ struct PhotoOptions {
   double blur_px = 0.7;          // Gaussian sigma
   double noise_sigma = 4.0;      // 8-bit units
   double perspective = 0.0;      // box corners moved inwards by up to this fraction of the image size
+  // bloom: the light above 8-bit 180 spread by a Gaussian of bloom_px, this share of it added
+  double bloom = 0.0, bloom_px = 3.0;
+  // glare: a soft band across the wall, rising to the upper right through the lower interior,
+  // pushed this share of the way to white at its middle (half-width 6 % of the larger side)
+  double glare = 0.0;
+  bool grey = false;             // a monochrome camera: every pixel its luma (BT.601)
   // the box as a camera sees it: the walls' edges and the floor as a grey frame around the
   // interior, the room beyond (a share of the interior's larger side each; 0: no frame)
   double frame = 0.03, margin = 0.03;

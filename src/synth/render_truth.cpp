@@ -74,7 +74,8 @@ std::string render_truth_json(const render::RenderRequest& request, const render
   j["perspective"] = request.photo.perspective > 0;
   j["photo"] = {{"light_gradient", request.photo.light_gradient}, {"blur_px", request.photo.blur_px},
                 {"noise_sigma", request.photo.noise_sigma}, {"perspective", request.photo.perspective},
-                {"seed", request.photo.seed}};
+                {"seed", request.photo.seed}, {"bloom", request.photo.bloom}, {"bloom_px", request.photo.bloom_px},
+                {"glare", request.photo.glare}, {"grey", request.photo.grey}};
   j["background"] = {frame.background[0], frame.background[1], frame.background[2]};
   j["species"] = nlohmann::json::array();
   for (std::size_t i = 0; i < names.size(); ++i) {

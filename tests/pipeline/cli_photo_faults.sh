@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# The photo style's camera faults and what the analysis makes of them, on the 110,000-clump
+# test heap against its truth: plain and bloomed photos read through --unmix within 10 % of
+# the true CoV (without it 13-19 % above); a grey camera's photo is grey and refused by a
+# colour profile; glare brightens its band; bad values are refused.
+set -u
+segheap=$1
+make_heap=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+"$make_heap" "$work/heap.snap" 110000 1 >/dev/null || { echo "FAIL make_heap_snapshot"; exit 1; }
+
+# cov_check NAME RENDER-ARGS...: the photo analysed with --unmix through its truth corners
+cov_check() {
+  local name=$1
+  shift
+  "$segheap" render "$work/heap.snap" --style photo --seed 4 "$@" --out "$work/$name.png" --quiet || { echo "FAIL render $name"; fail=1; return; }
+  local corners
+  corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "$work/$name.truth.json")
+  "$segheap" analyse "$work/$name.png" --corners "$corners" --box-mm 191,200 --unmix --grid-offsets 0 --realisations 10 \
+    --out "$work/an-$name" >/dev/null || { echo "FAIL analyse $name"; fail=1; return; }
+  python3 - "$work/$name.truth.json" "$work/an-$name/result.json" "$name" <<'PY' || fail=1
+import json, sys
+truth = {s["name"]: s["cov"] for s in json.load(open(sys.argv[1]))["species"]}
+got = {s["name"]: s["cov"] for s in json.load(open(sys.argv[2]))["species"]}
+bad = [n for n in truth if abs(got[n] / truth[n] - 1) > 0.10]
+print(("FAIL " if bad else "ok   ") + sys.argv[3] + " --unmix: " +
+      ", ".join("%s CoV %.4f (truth %.4f)" % (n, got[n], truth[n]) for n in truth))
+sys.exit(1 if bad else 0)
+PY
+}
+cov_check plain
+cov_check bloom --bloom 2
+
+# a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
+"$segheap" render "$work/heap.snap" --style photo --grey --out "$work/grey.png" --quiet
+python3 -c "import json,sys; sys.exit(not json.load(open(sys.argv[1]))['photo']['grey'])" "$work/grey.truth.json" ||
+  { echo "FAIL the grey photo's truth does not say grey"; fail=1; }
+"$segheap" analyse "$work/grey.png" --mm-per-px 0.1 --out "$work/an-grey" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "is a greyscale image (no colour)" "$work/err"; then echo "ok   a grey photo is grey"; else
+  echo "FAIL grey photo: $(cat "$work/err")"; fail=1; fi
+
+# glare: the band's middle (a fifth of the interior's height above the floor, across the
+# middle of its width) is brighter than the same pixel without it; the image's corners are not
+"$segheap" render "$work/heap.snap" --style photo --px-per-mm 2 --glare 0.6 --noise 0 --out "$work/glare.png" --quiet &&
+  "$segheap" render "$work/heap.snap" --style photo --px-per-mm 2 --noise 0 --out "$work/noglare.png" --quiet
+python3 - "$work/glare.png" "$work/noglare.png" "$work/glare.truth.json" <<'PY' || fail=1
+import json, struct, sys, zlib
+def rows(f):  # 8-bit RGB PNG -> list of rows of (r, g, b)
+    d = open(f, "rb").read()
+    w, h = struct.unpack(">II", d[16:24])
+    i, idat = 8, b""
+    while i < len(d):
+        n = struct.unpack(">I", d[i:i + 4])[0]
+        if d[i + 4:i + 8] == b"IDAT":
+            idat += d[i + 8:i + 8 + n]
+        i += 12 + n
+    raw, out, prev, k = zlib.decompress(idat), [], bytearray(3 * w), 0
+    for _ in range(h):
+        f, line = raw[k], bytearray(raw[k + 1:k + 1 + 3 * w])
+        k += 1 + 3 * w
+        for x in range(3 * w):
+            a = line[x - 3] if x >= 3 else 0
+            b, c = prev[x], prev[x - 3] if x >= 3 else 0
+            p = a + b - c
+            pr = a if abs(p - a) <= abs(p - b) and abs(p - a) <= abs(p - c) else b if abs(p - b) <= abs(p - c) else c
+            line[x] = (line[x] + [0, a, b, (a + b) // 2, pr][f]) & 255
+        out.append([tuple(line[3 * x:3 * x + 3]) for x in range(w)])
+        prev = line
+    return out
+g, n = rows(sys.argv[1]), rows(sys.argv[2])
+bl, br, tr, tl = json.load(open(sys.argv[3]))["corners_px"]
+x, y = int((bl[0] + br[0]) / 2), int(tl[1] + 0.8 * (bl[1] - tl[1]))
+lift = sum(g[y][x]) - sum(n[y][x])
+corner = sum(g[2][2]) - sum(n[2][2])
+print(("ok   " if lift > 100 and corner == 0 else "FAIL ") + "glare lifts its band's middle by %d (sum of RGB), the image's corner by %d" % (lift, corner))
+sys.exit(0 if lift > 100 and corner == 0 else 1)
+PY
+
+source "$(dirname "$0")/expect_refusal.sh"
+expect_refusal bloom "--bloom: must be in \[0, 4\]" "$work/x.png" render "$work/heap.snap" --style photo --bloom -1
+expect_refusal glare "--glare: must be in \[0, 1\]" "$work/x.png" render "$work/heap.snap" --style photo --glare 2
+exit $fail

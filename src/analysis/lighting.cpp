@@ -79,3 +79,35 @@ cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi) {
 }
 
 }  // namespace analysis
+
+namespace analysis {
+
+cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
+  cv::Mat1b dark(bgr.size());
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
+    std::uint8_t* d = dark.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) d[x] = std::min({p[x][0], p[x][1], p[x][2]});
+  }
+  const int k = std::max(3, 2 * static_cast<int>(std::lround(window_px / 2)) + 1);
+  cv::Mat1b lowest;
+  cv::erode(dark, lowest, cv::getStructuringElement(cv::MORPH_RECT, {k, k}), {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::Mat1f veil;
+  lowest.convertTo(veil, CV_32F);
+  cv::GaussianBlur(veil, veil, cv::Size(), k / 2.0, 0, cv::BORDER_REPLICATE);
+  cv::Mat3b out(bgr.size());
+  const float f = static_cast<float>(floor);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
+    const float* v = veil.ptr<float>(y);
+    cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      // the veil lifts the floor f to f (1 - w) + 255 w
+      const float w = std::clamp((v[x] - f) / (255.0f - f), 0.0f, 0.9f);
+      for (int c = 0; c < 3; ++c) o[x][c] = cv::saturate_cast<std::uint8_t>((p[x][c] - 255.0f * w) / (1 - w));
+    }
+  }
+  return out;
+}
+
+}  // namespace analysis

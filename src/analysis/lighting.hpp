@@ -16,3 +16,15 @@ cv::Mat3b flat_field(const cv::Mat3b& bgr, const cv::Mat3b& flat);
 cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi);
 
 }  // namespace analysis
+
+namespace analysis {
+
+// Glare (a lamp reflected on the front wall) removed as an added white veil: in
+// v = (1 - w) u + w 255 the veil's share w is read from the darkest channel of the darkest
+// pixels nearby (a dark backing or the gaps between particles, which without glare sit at
+// the background's darkest channel `floor`): the minimum over a window of `window_px`, then
+// a Gaussian of the same size; each pixel is then given u = (v - 255 w) / (1 - w). Needs a
+// dark pixel within every window (gaps between particles, or the backing).
+cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor);
+
+}  // namespace analysis

@@ -167,10 +167,26 @@ BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage
   return bins_from_counts(r, bin_mm, grid, count_bins(r.labels, r.heap, grid, r.profile.species.size()), min_coverage, bo);
 }
 
+namespace {
+
+// The mean particle diameter: `override` (--diameter-mm), else the profile's species' mean,
+// else 1 mm; it sizes the heap mask's closing and the glare window, not the baseline.
+double particle_mm(const ColourProfile& profile, const std::optional<double>& override) {
+  if (override && *override > 0) return *override;
+  double d_mm = 0;
+  int known = 0;
+  for (const auto& s : profile.species)
+    if (s.diameter_mm > 0) d_mm += s.diameter_mm, ++known;
+  return known ? d_mm / known : 1.0;
+}
+
+}  // namespace
+
 AnalysisResult analyse(AnalyseOptions o) {
   AnalysisResult r;
   r.input = o.species_masks.empty() ? o.image.string() : o.species_masks.front().second.string();
   if (o.unmix && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
+  if (o.deglare && !o.species_masks.empty()) throw core::InputError("--deglare", "needs a photo, not --species-masks");
   std::optional<Sidecar> sidecar;
   cv::Mat3b input;
   cv::Mat1b mask_labels;
@@ -236,6 +252,12 @@ AnalysisResult analyse(AnalyseOptions o) {
     }
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
+    if (o.deglare) {
+      // the veil is read over three particle diameters, against the background's darkest channel
+      double floor = r.profile.background.empty() ? 0 : 255;
+      for (const Rgb& b : r.profile.background) floor = std::min<double>(floor, *std::min_element(b.begin(), b.end()));
+      c.image = remove_glare(c.image, 3 * particle_mm(r.profile, o.diameter_mm) / c.calibration.mm_per_px, floor);
+    }
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
     if (o.unmix) check_unmixable(r.profile);
     r.labels = ColourClassifier::for_profile(r.profile)->classify(c.image, c.roi);
@@ -251,11 +273,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   r.image = c.image;
   r.label_counts = count_labels(r.labels, r.profile.species.size());
 
-  double d_mm = 0;
-  int known = 0;
-  for (const auto& s : r.profile.species)
-    if (s.diameter_mm > 0) d_mm += s.diameter_mm, ++known;
-  const double particle_mm = known ? d_mm / known : 1.0;  // closing radius only; 1 mm if unknown
+  const double particle_mm = analysis::particle_mm(r.profile, std::nullopt);  // closing radius only
   // an image, a scale or a particle size that leaves nothing to bin is said so, by name
   const std::string scale_from = o.calibration.corners ? "--box-mm" : o.calibration.mm_per_px ? "--mm-per-px" : o.image.string();
   const int side = std::min(r.labels.cols, r.labels.rows);

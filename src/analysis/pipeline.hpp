@@ -39,6 +39,7 @@ struct AnalyseOptions {
   double min_coverage = 0.9;
   std::vector<double> bin_sweep_mm;
   bool unmix = false;              // boundary pixels split by colour shares (colour_unmix.hpp)
+  bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
   int grid_offset_steps = 4;       // the CoV also on steps x steps shifted grids (0: not)
   BaselineOptions baseline;
 };

@@ -18,7 +18,7 @@ struct AnalyseArgs {
   double mm_per_px = 0, bin_mm = 10, min_coverage = 0.9, diameter_mm = 0;
   int realisations = 100, auto_species = 2, grid_offsets = 4;
   unsigned long seed = 1;
-  bool white_balance = false, no_sidecar = false, unmix = false;
+  bool white_balance = false, no_sidecar = false, unmix = false, deglare = false;
   std::string mask_foreground = "white";
 };
 
@@ -60,6 +60,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   if (cmd.count("--diameter-mm")) o.diameter_mm = a.diameter_mm;
   o.white_balance = a.white_balance;
   o.unmix = a.unmix;
+  o.deglare = a.deglare;
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
   else if (!a.flat_field.empty()) o.flat_field = analysis::FlatField::Reference, o.flat_field_image = a.flat_field;
   o.bin_mm = a.bin_mm;
@@ -98,6 +99,8 @@ Action add_analyse(CLI::App& app) {
   cmd->add_flag("--unmix", args->unmix,
                 "two species: give each heap pixel the species with the larger share of its colour (puts back the rims "
                 "lost where the species touch)");
+  cmd->add_flag("--deglare", args->deglare,
+                "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
   cmd->add_flag("--white-balance", args->white_balance, "grey-world white balance over the region of interest");
   cmd->add_option("--flat-field", args->flat_field, "FILE (empty box under the same light) or 'auto' (from the image itself)");
   cmd->add_option("--bin-mm", args->bin_mm, "square bin side in mm")->capture_default_str();

@@ -93,6 +93,7 @@ printf 'name = "three"\n[[species]]\nname = "A"\ncolours = [[220, 200, 180]]\n[[
 expect unmix-grey  "--unmix: the two species' first colours (A, B) differ in brightness only" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --unmix
 expect unmix-three "--unmix: splits pixels between two species; the profile (three) has 3" "$work/good.png" --mm-per-px 0.33 --profile "$work/three.toml" --unmix
 expect unmix-masks "--unmix: needs a photo's colours, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --unmix
+expect deglare-masks "--deglare: needs a photo, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --deglare
 expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10
 expect origin-huge  "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px 1e300,5
 expect origin-int   "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px -2147483648,2147483647

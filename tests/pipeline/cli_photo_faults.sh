@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The photo style's camera faults and what the analysis makes of them, on the 110,000-clump
 # test heap against its truth: plain and bloomed photos read through --unmix within 10 % of
-# the true CoV (without it 13-19 % above); a grey camera's photo is grey and refused by a
-# colour profile; glare brightens its band; bad values are refused.
+# the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
+# (without --deglare the reflection reads as BP: 3-7 times the true CoV); a grey camera's
+# photo is grey and refused by a colour profile; glare brightens its band; bad values are
+# refused.
 set -u
 segheap=$1
 make_heap=$2
@@ -11,14 +13,15 @@ trap 'rm -rf "$work"' EXIT
 fail=0
 "$make_heap" "$work/heap.snap" 110000 1 >/dev/null || { echo "FAIL make_heap_snapshot"; exit 1; }
 
-# cov_check NAME RENDER-ARGS...: the photo analysed with --unmix through its truth corners
+# cov_check NAME RENDER-ARGS...: the photo analysed with --unmix (and $ANALYSE) through its
+# truth corners
 cov_check() {
   local name=$1
   shift
   "$segheap" render "$work/heap.snap" --style photo --seed 4 "$@" --out "$work/$name.png" --quiet || { echo "FAIL render $name"; fail=1; return; }
   local corners
   corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "$work/$name.truth.json")
-  "$segheap" analyse "$work/$name.png" --corners "$corners" --box-mm 191,200 --unmix --grid-offsets 0 --realisations 10 \
+  "$segheap" analyse "$work/$name.png" --corners "$corners" --box-mm 191,200 --unmix ${ANALYSE:-} --grid-offsets 0 --realisations 10 \
     --out "$work/an-$name" >/dev/null || { echo "FAIL analyse $name"; fail=1; return; }
   python3 - "$work/$name.truth.json" "$work/an-$name/result.json" "$name" <<'PY' || fail=1
 import json, sys
@@ -32,6 +35,7 @@ PY
 }
 cov_check plain
 cov_check bloom --bloom 2
+ANALYSE=--deglare cov_check glare-deglare --glare 0.6
 
 # a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
 "$segheap" render "$work/heap.snap" --style photo --grey --out "$work/grey.png" --quiet

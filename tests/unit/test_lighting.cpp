@@ -46,3 +46,28 @@ TEST(Lighting, GreyWorldEqualisesChannelMeans) {
   EXPECT_NEAR(m[0], m[1], 1.0);
   EXPECT_NEAR(m[1], m[2], 1.0);
 }
+
+// Particles (two colours) on a grid with dark gaps at the floor level 20, under a veil whose
+// share rises smoothly from 0 at the left to 0.5 at the right: the veil is read from the gaps
+// and taken off, so each colour comes back within a few levels where the veil is smooth over
+// the window, and a veil-free image is left as it was.
+TEST(Lighting, RemoveGlareTakesOffAWhiteVeil) {
+  cv::Mat3b clean(120, 240), veiled(120, 240);
+  for (int y = 0; y < clean.rows; ++y)
+    for (int x = 0; x < clean.cols; ++x) {
+      const bool gap = x % 10 == 0 || y % 10 == 0;
+      const cv::Vec3b c = gap ? cv::Vec3b::all(20) : ((x / 10 + y / 10) % 2 ? cv::Vec3b(200, 100, 40) : cv::Vec3b(190, 220, 230));
+      clean(y, x) = c;
+      const double w = 0.5 * x / (clean.cols - 1.0);
+      for (int k = 0; k < 3; ++k) veiled(y, x)[k] = cv::saturate_cast<uchar>((1 - w) * c[k] + w * 255);
+    }
+  const cv::Mat3b back = remove_glare(veiled, 20, 20);
+  double worst = 0;
+  for (int y = 20; y < 100; ++y)
+    for (int x = 20; x < 220; ++x)
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(double(back(y, x)[k]) - clean(y, x)[k]));
+  EXPECT_LT(worst, 12) << "largest difference from the veil-free image";
+  const double before = cv::norm(veiled(cv::Rect(200, 20, 20, 80)), clean(cv::Rect(200, 20, 20, 80)), cv::NORM_INF);
+  EXPECT_GT(before, 100);
+  EXPECT_EQ(cv::norm(remove_glare(clean, 20, 20), clean, cv::NORM_INF), 0);
+}

@@ -2,6 +2,7 @@
 // with the sidecar `segheap analyse` reads.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -18,6 +19,7 @@ struct RenderArgs {
   std::string snapshot, view = "front", style = "analysis", out;
   double px_per_mm = 10;
   bool no_cull = false, quiet = false, grey = false;
+  std::string transparent;
   double perspective = 0, noise = 4.0, light_gradient = 0.25, bloom = 0, glare = 0, truth_bin_mm = 10, min_coverage = 0.9;
   unsigned long seed = 1;
 };
@@ -43,6 +45,8 @@ Action add_render(CLI::App& app) {
   cmd->add_option("--glare", a->glare, "photo style: a reflection of the lamp across the wall, this share of the way to white")
       ->capture_default_str();
   cmd->add_flag("--grey", a->grey, "photo style: a monochrome camera (grey levels)");
+  cmd->add_option("--transparent", a->transparent,
+                  "NAME=OPACITY: photo style: species NAME lets (1 - OPACITY) of the bed behind it show through");
   cmd->add_option("--seed", a->seed, "photo style: noise seed")->capture_default_str();
   cmd->add_option("--truth-bin-mm", a->truth_bin_mm, "photo style: bin size of the truth file")->capture_default_str();
   cmd->add_flag("--quiet", a->quiet, "print only errors");
@@ -59,6 +63,15 @@ Action add_render(CLI::App& app) {
     req.photo.bloom = a->bloom;
     req.photo.glare = a->glare;
     req.photo.grey = a->grey;
+    if (!a->transparent.empty()) {
+      const auto eq = a->transparent.find('=');
+      char* end = nullptr;
+      const double opacity = eq == std::string::npos ? -1 : std::strtod(a->transparent.c_str() + eq + 1, &end);
+      if (eq == std::string::npos || eq == 0 || end == a->transparent.c_str() + eq + 1 || *end != '\0' || !(opacity >= 0 && opacity <= 1))
+        throw core::InputError("--transparent", "expected NAME=OPACITY with OPACITY in [0, 1], got '" + a->transparent + "'");
+      req.photo.transparent = a->transparent.substr(0, eq);
+      req.photo.opacity = opacity;
+    }
     if (!(a->bloom >= 0 && a->bloom <= 4)) throw core::InputError("--bloom", "must be in [0, 4]");
     if (!(a->glare >= 0 && a->glare <= 1)) throw core::InputError("--glare", "must be in [0, 1]");
     if (!(a->perspective >= 0 && a->perspective < 0.2)) throw core::InputError("--perspective", "must be in [0, 0.2)");

@@ -9,9 +9,47 @@ std::vector<cv::Point2d> box_corners(const cv::Rect2d& b) {
   return {{b.x, b.y + b.height}, {b.x + b.width, b.y + b.height}, {b.x + b.width, b.y}, {b.x, b.y}};
 }
 
-Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
-                 const PhotoOptions& o) {
+namespace {
+
+// The transparent species' pixels let (1 - opacity) of the bed behind them through: the bed's
+// colour around them (a Gaussian of two diameters over the particles, background excluded)
+// at half its brightness.
+cv::Mat3b see_through(const cv::Mat3b& shaded, const cv::Mat1b& mask, const std::array<std::uint8_t, 3>& background,
+                      double opacity, double particle_px) {
+  const cv::Vec3b bg(background[2], background[1], background[0]);
+  cv::Mat1f bed(shaded.size());
+  cv::Mat3f colour;
+  shaded.convertTo(colour, CV_32FC3);
+  for (int y = 0; y < shaded.rows; ++y)
+    for (int x = 0; x < shaded.cols; ++x) bed(y, x) = shaded(y, x) == bg ? 0.0f : 1.0f;
+  cv::Mat3f masked;
+  cv::Mat3f bed3;
+  cv::merge(std::vector<cv::Mat>{bed, bed, bed}, bed3);
+  cv::multiply(colour, bed3, masked);
+  const double sigma = 2 * particle_px;
+  cv::GaussianBlur(masked, masked, cv::Size(), sigma);
+  cv::GaussianBlur(bed, bed, cv::Size(), sigma);
+  cv::Mat3b out = shaded.clone();
+  const float a = static_cast<float>(opacity);
+  for (int y = 0; y < shaded.rows; ++y)
+    for (int x = 0; x < shaded.cols; ++x) {
+      if (!mask(y, x)) continue;
+      const cv::Vec3f behind = bed(y, x) > 1e-3f ? masked(y, x) * (0.5f / bed(y, x)) : cv::Vec3f(bg[0], bg[1], bg[2]);
+      const cv::Vec3f mixed = colour(y, x) * a + behind * (1 - a);
+      out(y, x) = cv::Vec3b(cv::saturate_cast<std::uint8_t>(mixed[0]), cv::saturate_cast<std::uint8_t>(mixed[1]),
+                            cv::saturate_cast<std::uint8_t>(mixed[2]));
+    }
+  return out;
+}
+
+}  // namespace
+
+Photo make_photo(const cv::Mat3b& shaded_in, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
+                 const PhotoOptions& o, const cv::Mat1b& see_through_mask, double particle_px) {
   Photo p;
+  const cv::Mat3b shaded = see_through_mask.empty() || o.transparent.empty()
+                               ? shaded_in
+                               : see_through(shaded_in, see_through_mask, background, o.opacity, particle_px);
   // the walls and floor seen edge-on as a frame, the room beyond: the image grows by both
   const int side = std::max(shaded.cols, shaded.rows);
   const int fw = static_cast<int>(std::lround(o.frame * side)), mw = static_cast<int>(std::lround(o.margin * side));

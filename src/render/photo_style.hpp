@@ -5,6 +5,7 @@
 // front wall) and a monochrome camera. Seeded, so the same frame and seed give the same photo.
 #pragma once
 #include <array>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,6 +23,11 @@ struct PhotoOptions {
   // pushed this share of the way to white at its middle (half-width 6 % of the larger side)
   double glare = 0.0;
   bool grey = false;             // a monochrome camera: every pixel its luma (BT.601)
+  // transparent particles: the named species lets (1 - opacity) of what lies behind it
+  // through, taken as the bed's colour around it (a Gaussian of two particle diameters) at
+  // half its brightness; empty name: none
+  std::string transparent;
+  double opacity = 1.0;
   // the box as a camera sees it: the walls' edges and the floor as a grey frame around the
   // interior, the room beyond (a share of the interior's larger side each; 0: no frame)
   double frame = 0.03, margin = 0.03;
@@ -39,7 +45,9 @@ struct Photo {
 std::vector<cv::Point2d> box_corners(const cv::Rect2d& box_px);
 
 // `box_px`: the box interior in the render (x, y of its top-left, width, height; pixels).
+// `see_through` (with options.transparent): 255 where the shaded render shows the transparent
+// species, and `particle_px` its particles' diameter in pixels.
 Photo make_photo(const cv::Mat3b& shaded, const cv::Rect2d& box_px, const std::array<std::uint8_t, 3>& background,
-                 const PhotoOptions& options);
+                 const PhotoOptions& options, const cv::Mat1b& see_through = {}, double particle_px = 10);
 
 }  // namespace render

@@ -1,5 +1,6 @@
 #include "render/render_file.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/atomic_file.hpp"
@@ -39,7 +40,28 @@ RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& r
   const cv::Rect2d box(o[0], 0, r.frame.camera.width(), o[1]);
   r.corners = box_corners(box);
   if (req.draw.style == Style::Photo) {
-    Photo p = make_photo(r.pixels, box, r.frame.background, req.photo);
+    // a transparent species: where it shows, from the flat render of the same frame
+    cv::Mat1b see_through;
+    double particle_px = 10;
+    if (!req.photo.transparent.empty()) {
+      const auto it = std::find_if(r.frame.species.begin(), r.frame.species.end(),
+                                   [&](const Species& s) { return s.name == req.photo.transparent; });
+      if (it == r.frame.species.end()) {
+        std::string names;
+        for (const auto& s : r.frame.species) names += (names.empty() ? "" : ", ") + s.name;
+        throw core::InputError("--transparent", "no species '" + req.photo.transparent + "' in the snapshot (it has " + names + ")");
+      }
+      DrawOptions flat = req.draw;
+      flat.style = Style::Analysis;
+      const cv::Mat3b labels = renderer.draw(r.frame, flat, nullptr);
+      const cv::Vec3b c(it->colour[2], it->colour[1], it->colour[0]);
+      see_through = cv::Mat1b(labels.size(), 0);
+      for (int y = 0; y < labels.rows; ++y)
+        for (int x = 0; x < labels.cols; ++x)
+          if (labels(y, x) == c) see_through(y, x) = 255;
+      if (it->diameter_mm > 0) particle_px = it->diameter_mm * r.frame.camera.px_per_mm;
+    }
+    Photo p = make_photo(r.pixels, box, r.frame.background, req.photo, see_through, particle_px);
     r.pixels = p.image;
     r.corners = p.corners;
   }

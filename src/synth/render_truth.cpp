@@ -76,6 +76,8 @@ std::string render_truth_json(const render::RenderRequest& request, const render
                 {"noise_sigma", request.photo.noise_sigma}, {"perspective", request.photo.perspective},
                 {"seed", request.photo.seed}, {"bloom", request.photo.bloom}, {"bloom_px", request.photo.bloom_px},
                 {"glare", request.photo.glare}, {"grey", request.photo.grey}};
+  if (!request.photo.transparent.empty())
+    j["photo"]["transparent"] = {{"species", request.photo.transparent}, {"opacity", request.photo.opacity}};
   j["background"] = {frame.background[0], frame.background[1], frame.background[2]};
   j["species"] = nlohmann::json::array();
   for (std::size_t i = 0; i < names.size(); ++i) {

@@ -2,7 +2,8 @@
 # The photo style's camera faults and what the analysis makes of them, on the 110,000-clump
 # test heap against its truth: plain and bloomed photos read through --unmix within 10 % of
 # the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
-# (without --deglare the reflection reads as BP: 3-7 times the true CoV); a grey camera's
+# (without --deglare the reflection reads as BP: 3-7 times the true CoV), and transparent TAED
+# (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); a grey camera's
 # photo is grey and refused by a colour profile; glare brightens its band; bad values are
 # refused.
 set -u
@@ -23,11 +24,12 @@ cov_check() {
   corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "$work/$name.truth.json")
   "$segheap" analyse "$work/$name.png" --corners "$corners" --box-mm 191,200 --unmix ${ANALYSE:-} --grid-offsets 0 --realisations 10 \
     --out "$work/an-$name" >/dev/null || { echo "FAIL analyse $name"; fail=1; return; }
-  python3 - "$work/$name.truth.json" "$work/an-$name/result.json" "$name" <<'PY' || fail=1
+  python3 - "$work/$name.truth.json" "$work/an-$name/result.json" "$name" "${BOUND:-0.10}" <<'PY' || fail=1
 import json, sys
 truth = {s["name"]: s["cov"] for s in json.load(open(sys.argv[1]))["species"]}
 got = {s["name"]: s["cov"] for s in json.load(open(sys.argv[2]))["species"]}
-bad = [n for n in truth if abs(got[n] / truth[n] - 1) > 0.10]
+bound = float(sys.argv[4])
+bad = [n for n in truth if abs(got[n] / truth[n] - 1) > bound]
 print(("FAIL " if bad else "ok   ") + sys.argv[3] + " --unmix: " +
       ", ".join("%s CoV %.4f (truth %.4f)" % (n, got[n], truth[n]) for n in truth))
 sys.exit(1 if bad else 0)
@@ -36,6 +38,7 @@ PY
 cov_check plain
 cov_check bloom --bloom 2
 ANALYSE=--deglare cov_check glare-deglare --glare 0.6
+BOUND=0.15 cov_check transparent --transparent TAED=0.6
 
 # a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
 "$segheap" render "$work/heap.snap" --style photo --grey --out "$work/grey.png" --quiet
@@ -85,4 +88,7 @@ PY
 source "$(dirname "$0")/expect_refusal.sh"
 expect_refusal bloom "--bloom: must be in \[0, 4\]" "$work/x.png" render "$work/heap.snap" --style photo --bloom -1
 expect_refusal glare "--glare: must be in \[0, 1\]" "$work/x.png" render "$work/heap.snap" --style photo --glare 2
+expect_refusal transparent-form "--transparent: expected NAME=OPACITY with OPACITY in \[0, 1\], got 'TAED'" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED
+expect_refusal transparent-value "--transparent: expected NAME=OPACITY" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED=1.5
+expect_refusal transparent-name "--transparent: no species 'GLASS' in the snapshot (it has " "$work/x.png" render "$work/heap.snap" --style photo --transparent GLASS=0.5
 exit $fail

@@ -293,9 +293,12 @@ StudyResult run_study(const StudyOptions& o) {
   json experiment = nullptr;
   if (spec.experiment) {
     const auto& e = *spec.experiment;
-    segheap({"analyse", e.photo.string(), "--corners", e.corners, "--box-mm", fmt("%g", e.box_w_mm) + "," + fmt("%g", e.box_h_mm),
-             "--bin-mm", bin, "--min-coverage", cover, "--realisations", real, "--seed", seed, "--out", (out / "experiment").string()},
-            out / "logs" / "experiment.log", "experiment analyse");
+    std::vector<std::string> args{"analyse", e.photo.string(), "--corners", e.corners, "--box-mm",
+                                  fmt("%g", e.box_w_mm) + "," + fmt("%g", e.box_h_mm), "--bin-mm", bin, "--min-coverage", cover,
+                                  "--realisations", real, "--seed", seed, "--out", (out / "experiment").string()};
+    if (e.unmix) args.push_back("--unmix");
+    if (e.deglare) args.push_back("--deglare");
+    segheap(args, out / "logs" / "experiment.log", "experiment analyse");
     const json r = read_json(out / "experiment" / "result.json");
     experiment = aggregate({r});
   }

@@ -197,7 +197,7 @@ StudySpec read_study(const std::filesystem::path& file) {
   if (const toml::node* ex = root.get("experiment")) {
     const auto* t = ex->as_table();
     if (!t) throw core::InputError(at(ex, "experiment"), "expected an [experiment] table");
-    reject_unknown(*t, {"photo", "corners", "box_mm"}, at, "experiment.");
+    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare"}, at, "experiment.");
     StudyExperiment e;
     const std::string photo = text(*t, "photo", at, "experiment.");
     e.photo = scenario::resolve_path(photo, file.parent_path());
@@ -209,6 +209,12 @@ StudySpec read_study(const std::filesystem::path& file) {
     const auto b = numbers(box, "experiment.box_mm", at);
     if (b.size() != 2 || !(b[0] > 0 && b[1] > 0)) throw core::InputError(at(box, "experiment.box_mm"), "expected [width, height] > 0");
     e.box_w_mm = b[0], e.box_h_mm = b[1];
+    for (const auto& [key, flag] : {std::pair{"unmix", &e.unmix}, std::pair{"deglare", &e.deglare}}) {
+      const toml::node* n = t->get(key);
+      if (!n) continue;
+      if (!n->is_boolean()) throw core::InputError(at(n, std::string("experiment.") + key), "expected true or false");
+      *flag = n->as_boolean()->get();
+    }
     s.experiment = e;
   }
   return s;

@@ -39,6 +39,7 @@ struct StudyExperiment {
   std::filesystem::path photo;
   std::string corners;                      // "x,y;x,y;x,y;x,y" as analyse --corners
   double box_w_mm = 0, box_h_mm = 0;
+  bool unmix = false, deglare = false;      // analyse --unmix, --deglare
 };
 
 struct StudySpec {

@@ -2,7 +2,8 @@
 # `segheap study` end to end on the shipped tiny study (assets/studies/tiny.toml): two models,
 # the rolling one calibrated to the clumped heap's angle, views, layers, baselines, compare,
 # maps and findings; a re-run resumes without running a heap; a changed study is refused;
-# bad study files are one-line errors with nothing run.
+# heaps given as snapshots, and an experiment photo analysed with --unmix; bad study files
+# are one-line errors with nothing run.
 set -u
 segheap=$1 root=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -48,6 +49,17 @@ check "study of snapshots: the same CoVs and angles as the study that formed the
 check "study of snapshots: the reference gives the ratio findings; the cost read from summary.json" \
   'grep -q "ROLLING / CLUMPED front-view CoV" log2 && [[ $(json sh/study.json "all(m[\"wall_seconds\"] > 0 and m[\"scenario\"] is None for m in d[\"models\"])") == True ]]'
 
+# an experiment photo (a photo-style render of the clumped heap, through its truth corners),
+# analysed with --unmix as the study file asks: in study.json, compared, and in the findings
+"$segheap" render st/runs/CLUMPED/final.snap --style photo --px-per-mm 20 --out lab.png --quiet
+corners=$(json lab.truth.json "';'.join('%g,%g' % tuple(c) for c in d['corners_px'])")
+box=$(json lab.truth.json "', '.join('%g' % v for v in d['box_mm'])")
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "%s"\nbox_mm = [%s]\nunmix = true\n' "$corners" "$box"; } >exp.toml
+"$segheap" study exp.toml --out se >log3 2>&1
+check "study with an experiment photo: exit 0, analysed with --unmix, in the findings" \
+  '[[ $? -eq 0 && -s se/experiment/result.json ]] && [[ $(json se/experiment/result.json "\"unmix\" in d") == True ]] &&
+   [[ $(json se/study.json "d[\"experiment\"] is not None and any(\"experiment CoV\" in f[\"claim\"] for f in d[\"findings\"])") == True ]] || { tail -20 log3; false; }'
+
 source "$here/expect_refusal.sh"
 cp "$root"/assets/studies/tiny-*.toml .
 study() { printf 'name = "t"\n%s\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\n[[model]]\nname = "B"\nscenario = "%s"\n%s\n' "$1" "$2" "$3" >"$4"; }
@@ -63,10 +75,12 @@ printf 'name = "t"\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\nsnaps
 printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = ["st/runs/CLUMPED/final.snap", "gone.snap"]\n' >nosnap.toml
 printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = "st/runs/CLUMPED/final.snap"\ncalibrate = { target = 30 }\n' >snapcal.toml
 printf 'name = "t"\n[[model]]\nname = "A"\nsnapshot = "st/runs/CLUMPED/final.snap"\nreference = "Z"\n' >badref.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\nunmix = 1\n'; } >badunmix.toml
 expect_refusal study-scenario-and-snapshot "not both" "$work/o11" study both.toml
 expect_refusal study-missing-snapshot "no such snapshot file 'gone.snap'" "$work/o12" study nosnap.toml
 expect_refusal study-snapshot-calibrated "cannot be calibrated" "$work/o13" study snapcal.toml
 expect_refusal study-bad-reference "reference names no other model ('Z')" "$work/o14" study badref.toml
+expect_refusal study-bad-unmix "experiment.unmix: expected true or false" "$work/o15" study badunmix.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
 expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml

@@ -48,6 +48,7 @@ std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
   o.calibration.corners = corners;
   o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
   o.bin_sweep_mm = {5, 10, 15, 20};
+  o.unmix = true;  // as a user should analyse a photo of two coloured species
   const auto result = analysis::analyse(o);
   report::write_analysis(result, out);
   std::cout << report::summary_text(result);
@@ -108,7 +109,8 @@ Action add_demo(CLI::App& app) {
     }
     std::cout << "A photo-like synthetic heap (BP beige + TAED blue), taken at an angle,\n"
                  "with uneven light, noise and JPEG. segheap rectifies it from the box's four corners,\n"
-                 "classifies every pixel, bins it in 10 mm squares and compares with a random mixture.\n\n";
+                 "classifies every pixel (--unmix: a pixel on a boundary goes to the species with the larger\n"
+                 "share of its colour), bins it in 10 mm squares and compares with a random mixture.\n\n";
     const auto photo = analyse_sample_photo(*photo_only ? o : o / "photo");
     if (*photo_only) {
       demo_report(o);

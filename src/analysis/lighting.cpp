@@ -78,9 +78,6 @@ cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi) {
   return out;
 }
 
-}  // namespace analysis
-
-namespace analysis {
 
 cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
   cv::Mat1b dark(bgr.size());

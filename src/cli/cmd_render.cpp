@@ -2,12 +2,12 @@
 // with the sidecar `segheap analyse` reads.
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "render/render_file.hpp"
 #include "snapshot/snapshot.hpp"
 #include "synth/render_truth.hpp"
@@ -65,9 +65,12 @@ Action add_render(CLI::App& app) {
     req.photo.grey = a->grey;
     if (!a->transparent.empty()) {
       const auto eq = a->transparent.find('=');
-      char* end = nullptr;
-      const double opacity = eq == std::string::npos ? -1 : std::strtod(a->transparent.c_str() + eq + 1, &end);
-      if (eq == std::string::npos || eq == 0 || end == a->transparent.c_str() + eq + 1 || *end != '\0' || !(opacity >= 0 && opacity <= 1))
+      double opacity = -1;  // (not a number, or no NAME=: refused below with the form expected)
+      if (eq != std::string::npos && eq > 0) try {
+          opacity = core::parse_double(a->transparent.substr(eq + 1), "--transparent");
+        } catch (const core::InputError&) {
+        }
+      if (!(opacity >= 0 && opacity <= 1))
         throw core::InputError("--transparent", "expected NAME=OPACITY with OPACITY in [0, 1], got '" + a->transparent + "'");
       req.photo.transparent = a->transparent.substr(0, eq);
       req.photo.opacity = opacity;

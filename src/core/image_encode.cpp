@@ -25,10 +25,6 @@ void jpeg_fail(j_common_ptr c) {
   std::longjmp(e->jump, 1);
 }
 
-}  // namespace
-
-namespace {
-
 void put_be32(std::string& out, std::uint32_t v) {
   for (int k = 3; k >= 0; --k) out.push_back(static_cast<char>(v >> (8 * k)));
 }

@@ -17,15 +17,14 @@ namespace {
 cv::Mat3b see_through(const cv::Mat3b& shaded, const cv::Mat1b& mask, const std::array<std::uint8_t, 3>& background,
                       double opacity, double particle_px) {
   const cv::Vec3b bg(background[2], background[1], background[0]);
-  cv::Mat1f bed(shaded.size());
-  cv::Mat3f colour;
+  cv::Mat1b on_bed;  // 255 on the particles, 0 on the background
+  cv::inRange(shaded, bg, bg, on_bed);
+  on_bed = ~on_bed;
+  cv::Mat3f colour, masked(shaded.size(), cv::Vec3f::all(0));
   shaded.convertTo(colour, CV_32FC3);
-  for (int y = 0; y < shaded.rows; ++y)
-    for (int x = 0; x < shaded.cols; ++x) bed(y, x) = shaded(y, x) == bg ? 0.0f : 1.0f;
-  cv::Mat3f masked;
-  cv::Mat3f bed3;
-  cv::merge(std::vector<cv::Mat>{bed, bed, bed}, bed3);
-  cv::multiply(colour, bed3, masked);
+  colour.copyTo(masked, on_bed);
+  cv::Mat1f bed;
+  on_bed.convertTo(bed, CV_32F, 1.0 / 255);
   const double sigma = 2 * particle_px;
   cv::GaussianBlur(masked, masked, cv::Size(), sigma);
   cv::GaussianBlur(bed, bed, cv::Size(), sigma);

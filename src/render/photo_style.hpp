@@ -2,7 +2,8 @@
 // light, a little optical blur, sensor noise and an optional slight perspective (the JPEG
 // comes from the file name), and the box's walls and the room around it; optionally bloom
 // (bright particles spilling light over their neighbours), glare (the lamp reflected on the
-// front wall) and a monochrome camera. Seeded, so the same frame and seed give the same photo.
+// front wall), a transparent species and a monochrome camera. Seeded, so the same frame and
+// seed give the same photo.
 #pragma once
 #include <array>
 #include <string>

@@ -55,10 +55,7 @@ RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& r
       flat.style = Style::Analysis;
       const cv::Mat3b labels = renderer.draw(r.frame, flat, nullptr);
       const cv::Vec3b c(it->colour[2], it->colour[1], it->colour[0]);
-      see_through = cv::Mat1b(labels.size(), 0);
-      for (int y = 0; y < labels.rows; ++y)
-        for (int x = 0; x < labels.cols; ++x)
-          if (labels(y, x) == c) see_through(y, x) = 255;
+      cv::inRange(labels, c, c, see_through);
       if (it->diameter_mm > 0) particle_px = it->diameter_mm * r.frame.camera.px_per_mm;
     }
     Photo p = make_photo(r.pixels, box, r.frame.background, req.photo, see_through, particle_px);

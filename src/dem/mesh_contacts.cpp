@@ -20,6 +20,13 @@ struct Candidate {
   Vec3 point;
 };
 
+// Whether the point p is farther than d from the plane of triangle t: then so is every point
+// of t, and the closest-point search can be skipped. The margin keeps the test from deciding
+// a case that the search, rounding otherwise, would decide the other way.
+inline bool beyond_plane(const MeshTriangle& t, const Vec3& p, double d) {
+  return std::abs((p - t.a).dot(t.normal)) > d * (1 + 1e-9);
+}
+
 std::pair<int, int> edge_of(const MeshTriangle& t, int feature) {
   const int k = feature - 1;
   const int a = t.vertex[k], b = t.vertex[(k + 1) % 3];
@@ -75,6 +82,7 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
                   clampi(int((p.x() - origin.x()) / cell), nx);
     for (std::int32_t q = nl.tri_cell_start[c]; q < nl.tri_cell_start[c + 1]; ++q) {
       const auto& tr = model.mesh_triangles[nl.tri_cell_item[q]];
+      if (beyond_plane(tr, p, reach)) continue;
       if ((geometry::closest_on_triangle(p, tr.a, tr.b, tr.c).point - p).squaredNorm() <= reach * reach) push(nl.tri_cell_item[q]);
     }
   });
@@ -103,6 +111,7 @@ void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Ve
   int nc = 0;
   for (std::int32_t q = nl.mesh_start[i]; q < nl.mesh_start[i + 1] && nc < kMaxCandidates; ++q) {
     const auto& tr = model.mesh_triangles[nl.mesh_candidate[q]];
+    if (beyond_plane(tr, x, r)) continue;
     const auto cp = geometry::closest_on_triangle(x, tr.a, tr.b, tr.c);
     const double overlap = r - (x - cp.point).norm();
     if (overlap > 0) cand[nc++] = {nl.mesh_candidate[q], cp.feature, overlap, cp.point};

@@ -28,10 +28,6 @@ struct Grid {
   std::array<int, 3> coords(const Vec3& p) const {
     return {along(p.x() - origin.x(), cell, nx), along(p.y() - origin.y(), cell, ny), along(p.z() - origin.z(), cell, nz)};
   }
-  int index(const Vec3& p) const {
-    const auto c = coords(p);
-    return (c[2] * ny + c[1]) * nx + c[0];
-  }
 };
 
 Grid make_grid(const Model& model, const State& s) {
@@ -87,7 +83,8 @@ void permute(std::vector<T>& v, const std::vector<std::int32_t>& old_of_new) {
 // Puts bodies (and so their spheres) in cell order, dead ones last, so each thread's share
 // of the loops is a compact block of space and neighbours sit close in memory. Fills
 // nl.old_sphere (new sphere -> old index) for the history merge; empty if nothing moved.
-void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes) {
+// Returns the grid axes from the slowest to the fastest of the order.
+std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes) {
   auto& nl = s.neighbours;
   nl.old_sphere.clear();
   const std::size_t nb = s.n_bodies();
@@ -116,7 +113,7 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
   std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
   bool identity = true;
   for (std::size_t b = 0; b < nb && identity; ++b) identity = order[b] == std::int32_t(b);
-  if (identity) return;
+  if (identity) return axis;
   // spheres follow their bodies
   std::vector<std::int32_t>& old_sphere = nl.old_sphere;  // stays filled for the history merge
   for (std::int32_t b : order)
@@ -162,6 +159,7 @@ void sort_bodies_by_cell(State& s, const Grid& g, std::size_t walls, bool meshes
     permute_rows(nl.mesh_slot_key, kMeshSlots);
     permute_rows(nl.mesh_slot_history, kMeshSlots);
   }
+  return axis;
 }
 
 }  // namespace
@@ -179,8 +177,17 @@ void rebuild_neighbours(const Model& model, State& s) {
     nl.mesh_slot_key.resize(std::size_t(n) * kMeshSlots, -1);
     nl.mesh_slot_history.resize(std::size_t(n) * kMeshSlots);
   }
-  sort_bodies_by_cell(s, g, walls, meshes);
+  const std::array<int, 3> axis = sort_bodies_by_cell(s, g, walls, meshes);
   const std::size_t cells = std::size_t(g.nx) * g.ny * g.nz;
+
+  // Cells are numbered in the sort's axis order (u slowest, w fastest), so the spheres,
+  // sorted by the same key, visit the cell table in ascending order.
+  const std::array<int, 3> extent{g.nx, g.ny, g.nz};
+  const int nu = extent[axis[0]], nv = extent[axis[1]], nw = extent[axis[2]];
+  auto cell_of = [&](const Vec3& p) {
+    const std::array<int, 3> e = g.coords(p);
+    return (e[axis[0]] * nv + e[axis[1]]) * nw + e[axis[2]];
+  };
 
   // the live spheres by cell, in sphere order within a cell; only occupied cells are touched
   if (nl.cell_range.size() != cells || nl.cell_stamp == std::numeric_limits<std::uint32_t>::max()) {
@@ -191,10 +198,21 @@ void rebuild_neighbours(const Model& model, State& s) {
   NeighbourList::CellRange* const range = nl.cell_range.data();
   nl.occupied_cells.clear();
   nl.sphere_cell.resize(n);
-  for (std::int32_t i = 0; i < n; ++i) {
-    const int c = s.alive[s.sphere_body[i]] ? g.index(s.sphere_position[i]) : -1;
+  // Every body a single sphere, each sphere's cell no lower than the one before and dead
+  // spheres only after the live ones (a ball's sphere sits at its body's centre, so sorted
+  // balls always are): a cell's spheres are then one run of indices, and so are three cells
+  // in a row along w.
+  bool in_runs = s.n_spheres() == s.n_bodies();
+  bool dead_seen = false;
+  for (std::int32_t i = 0, last = -1; i < n; ++i) {
+    const int c = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1;
     nl.sphere_cell[i] = c;
-    if (c < 0) continue;
+    if (c < 0) {
+      dead_seen = true;
+      continue;
+    }
+    in_runs = in_runs && !dead_seen && last <= c;
+    last = c;
     if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.occupied_cells.push_back(c);
     ++range[c].count;
   }
@@ -204,21 +222,19 @@ void rebuild_neighbours(const Model& model, State& s) {
   for (std::int32_t i = 0; i < n; ++i)
     if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
 
-  // candidate partners j > i within r_i + r_j + skin, other bodies only; two passes
-  // (count, fill) so each sphere writes its own slice and the list is the same for any
-  // thread count
+  // candidate partners j > i within r_i + r_j + skin, other bodies only, from the 27 cells
+  // around i's
   auto for_each_partner = [&](std::int32_t i, auto&& emit) {
     if (nl.sphere_cell[i] < 0) return;
     const Vec3& p = s.sphere_position[i];
     const int c = nl.sphere_cell[i];
-    const int ci = c % g.nx, cj = (c / g.nx) % g.ny, ck = c / (g.nx * g.ny);
-    for (int dk = -1; dk <= 1; ++dk)
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const int x = ci + di, y = cj + dj, z = ck + dk;
-          if (x < 0 || y < 0 || z < 0 || x >= g.nx || y >= g.ny || z >= g.nz) continue;
-          const int cc = (z * g.ny + y) * g.nx + x;
-          const NeighbourList::CellRange& r = range[cc];
+    const int u = c / (nv * nw), v = (c / nw) % nv, w = c % nw;
+    for (int du = -1; du <= 1; ++du)
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int dw = -1; dw <= 1; ++dw) {
+          const int x = u + du, y = v + dv, z = w + dw;
+          if (x < 0 || y < 0 || z < 0 || x >= nu || y >= nv || z >= nw) continue;
+          const NeighbourList::CellRange& r = range[(x * nv + y) * nw + z];
           if (r.stamp != stamp) continue;  // empty
           // a cell's spheres are in ascending order: from its last down to the first j <= i
           for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
@@ -230,10 +246,59 @@ void rebuild_neighbours(const Model& model, State& s) {
           }
         }
   };
+  // The same in runs (in_runs): the partners j > i lie in five runs of indices, the rest of
+  // i's own row and the four rows after it, found with no per-candidate index lookup or
+  // same-body test; rows are sorted when they are placed, so the list is the same.
+  const Vec3* const position = s.sphere_position.data();
+  const double* const radius = s.sphere_radius.data();
+  // the run of sphere indices [lo, hi) of cells w0..w1 of row (u, v)
+  auto run_of = [&](int u, int v, int w0, int w1) {
+    std::int32_t lo = 0, hi = 0;
+    bool any = false;
+    const NeighbourList::CellRange* const row = range + (u * nv + v) * nw;
+    for (int w = w0; w <= w1; ++w) {
+      const NeighbourList::CellRange& r = row[w];
+      if (r.stamp != stamp) continue;
+      const std::int32_t first = nl.cell_sphere[std::size_t(r.first)];
+      if (!any) lo = first, any = true;
+      hi = first + r.count;
+    }
+    return std::pair{lo, hi};
+  };
+  auto for_each_partner_in_runs = [&](std::int32_t i, auto&& emit) {
+    const int c = nl.sphere_cell[i];
+    if (c < 0) return;
+    const int u = c / (nv * nw), v = (c / nw) % nv, w = c % nw;
+    const Vec3 p = position[i];
+    const double ri = radius[i], skin = model.skin;
+    auto scan = [&](std::int32_t lo, std::int32_t hi) {
+      for (std::int32_t j = lo; j < hi; ++j) {
+        const double reach = ri + radius[j] + skin;  // as for_each_partner, to the bit
+        if ((position[j] - p).squaredNorm() < reach * reach) emit(j);
+      }
+    };
+    const int w0 = std::max(w - 1, 0), w1 = std::min(w + 1, nw - 1);
+    scan(i + 1, run_of(u, v, w, w1).second);
+    if (v + 1 < nv) {
+      const auto [lo, hi] = run_of(u, v + 1, w0, w1);
+      scan(lo, hi);
+    }
+    if (u + 1 < nu)
+      for (int dv = -1; dv <= 1; ++dv)
+        if (v + dv >= 0 && v + dv < nv) {
+          const auto [lo, hi] = run_of(u + 1, v + dv, w0, w1);
+          scan(lo, hi);
+        }
+  };
   std::vector<std::int32_t>& count = nl.next_start;
-  find_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, [&](std::int64_t i, auto&& push) {
-    for_each_partner(std::int32_t(i), push);
-  });
+  if (in_runs)
+    find_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, [&](std::int64_t i, auto&& push) {
+      for_each_partner_in_runs(std::int32_t(i), push);
+    });
+  else
+    find_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, [&](std::int64_t i, auto&& push) {
+      for_each_partner(std::int32_t(i), push);
+    });
   std::vector<std::int32_t>& partner = nl.next_partner;
   HistoryColumns& history = nl.next_history;
   std::vector<char>& touching = nl.next_touching;

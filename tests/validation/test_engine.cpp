@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <set>
+
 #include "core/error.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/simulation.hpp"
@@ -110,6 +112,39 @@ TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
     return snapshot::final_csv(m, copy);
   };
   EXPECT_EQ(go_on(1), go_on(split)) << split << " threads";
+}
+
+// The neighbour list holds every pair of spheres of different bodies within r_i + r_j + skin,
+// each once (i < j), and no other: for a pile of balls, whose partners are found in runs of
+// cells, and for the same pile with one two-sphere clump, which takes the cell-by-cell search.
+TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
+  const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
+  for (const bool with_clump : {false, true}) {
+    SCOPED_TRACE(with_clump ? "with a clump" : "balls only");
+    const auto m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
+    dem::State s = dem::initial_state(m);
+    dem::RunOptions o;
+    o.duration = 0.05;  // fallen and packed: spheres have changed cells and been reordered
+    o.threads = 2;
+    dem::run(m, s, o);
+    dem::rebuild_neighbours(m, s);
+    const auto& nl = s.neighbours;
+    std::set<std::pair<std::int32_t, std::int32_t>> listed, expected;
+    for (std::size_t i = 0; i < s.n_spheres(); ++i)
+      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
+        EXPECT_LT(std::int32_t(i), nl.partner[p]);
+        EXPECT_TRUE(listed.insert({std::int32_t(i), nl.partner[p]}).second) << "pair listed twice";
+      }
+    for (std::size_t i = 0; i < s.n_spheres(); ++i)
+      for (std::size_t j = i + 1; j < s.n_spheres(); ++j) {
+        if (s.sphere_body[i] == s.sphere_body[j] || !s.alive[s.sphere_body[i]] || !s.alive[s.sphere_body[j]]) continue;
+        const double reach = s.sphere_radius[i] + s.sphere_radius[j] + m.skin;
+        if ((s.sphere_position[j] - s.sphere_position[i]).squaredNorm() < reach * reach)
+          expected.insert({std::int32_t(i), std::int32_t(j)});
+      }
+    EXPECT_GT(expected.size(), s.n_spheres());  // a packed pile: more pairs than spheres
+    EXPECT_EQ(listed, expected);
+  }
 }
 
 TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {

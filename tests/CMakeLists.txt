@@ -14,6 +14,7 @@ segheap_test(unit_analysis unit
   unit/test_colour_profile.cpp
   unit/test_segmentation.cpp
   unit/test_colour_unmix.cpp
+  unit/test_grey_levels.cpp
   unit/test_square_bins.cpp
   unit/test_calibration.cpp
   unit/test_random_mixture.cpp

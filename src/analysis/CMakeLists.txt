@@ -11,6 +11,7 @@ add_library(segheap_analysis
   box_corners.cpp
   heap_mask.cpp
   colour_unmix.cpp
+  grey_levels.cpp
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp

@@ -1,5 +1,6 @@
 #include "analysis/colour_unmix.hpp"
 
+#include "analysis/grey_levels.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -11,23 +12,17 @@ constexpr double kMaxOffPlane = 0.25;  // |v - s1 A - s2 B| / |v| above this: no
 
 cv::Vec3d lit_bgr(const SpeciesColours& s) { return {double(s.colours[0][2]), double(s.colours[0][1]), double(s.colours[0][0])}; }
 
-// det of the normal equations relative to |A|² |B|²: sin² of the angle between A and B
-double separation(const cv::Vec3d& a, const cv::Vec3d& b) {
-  const double aa = a.dot(a), bb = b.dot(b), ab = a.dot(b);
-  return aa > 0 && bb > 0 ? (aa * bb - ab * ab) / (aa * bb) : 0;
-}
-
 }  // namespace
 
 void check_unmixable(const ColourProfile& profile) {
   if (profile.species.size() != 2)
     throw core::InputError("--unmix", "splits pixels between two species; the profile (" + profile.name + ") has " +
                                           std::to_string(profile.species.size()));
-  // 0.01: the two lit colours at least ~6 degrees apart as vectors in RGB
-  if (separation(lit_bgr(profile.species[0]), lit_bgr(profile.species[1])) < 0.01)
+  if (differ_in_brightness_only(profile))
     throw core::InputError("--unmix", "the two species' first colours (" + profile.species[0].name + ", " +
                                           profile.species[1].name +
-                                          ") differ in brightness only: a pixel cannot be unmixed between grey levels");
+                                          ") differ in brightness only: a pixel cannot be unmixed between grey levels "
+                                          "(they are split at the photo's own grey level: --grey-threshold)");
 }
 
 UnmixStats unmix_two_species(const cv::Mat3b& image, cv::Mat1b& labels, const cv::Mat1b& heap, const ColourProfile& profile) {

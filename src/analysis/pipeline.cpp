@@ -186,6 +186,8 @@ AnalysisResult analyse(AnalyseOptions o) {
   AnalysisResult r;
   r.input = o.species_masks.empty() ? o.image.string() : o.species_masks.front().second.string();
   if (o.unmix && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
+  if (o.grey_threshold && !o.species_masks.empty())
+    throw core::InputError("--grey-threshold", "needs a photo's grey levels, not --species-masks");
   if (o.deglare && !o.species_masks.empty()) throw core::InputError("--deglare", "needs a photo, not --species-masks");
   std::optional<Sidecar> sidecar;
   cv::Mat3b input;
@@ -260,6 +262,9 @@ AnalysisResult analyse(AnalyseOptions o) {
     }
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
     if (o.unmix) check_unmixable(r.profile);
+    if (o.grey_threshold && !differ_in_brightness_only(r.profile))
+      throw core::InputError("--grey-threshold", "splits two species that differ in brightness only; the profile (" +
+                                                     r.profile_source + ") tells its species apart by colour");
     r.labels = ColourClassifier::for_profile(r.profile)->classify(c.image, c.roi);
   } else {
     r.profile_source = "--species-masks";
@@ -292,6 +297,10 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (r.heap_px == 0)
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
   if (o.unmix) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile);
+  if (o.species_masks.empty() && differ_in_brightness_only(r.profile)) {
+    const GreyThreshold how = o.grey_threshold.value_or(GreyThreshold{});
+    if (how.mode != GreyThreshold::Mode::Profile) r.grey_split = split_grey_levels(r.image, r.labels, r.heap, r.profile, how);
+  }
 
   // one counting pass for the main bins and the grid offsets: the main grid is the unshifted
   // union of cells of 1/steps of a bin (whole bins when the offsets are off)

@@ -12,6 +12,7 @@
 #include "analysis/calibration.hpp"
 #include "analysis/colour_profile.hpp"
 #include "analysis/colour_unmix.hpp"
+#include "analysis/grey_levels.hpp"
 #include "analysis/grid_offsets.hpp"
 #include "analysis/random_mixture.hpp"
 #include "analysis/repose.hpp"
@@ -40,6 +41,9 @@ struct AnalyseOptions {
   std::vector<double> bin_sweep_mm;
   bool unmix = false;              // boundary pixels split by colour shares (colour_unmix.hpp)
   bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
+  // two species that differ in brightness only: where their split comes from (grey_levels.hpp);
+  // unset: the photo's own threshold for such a profile, nothing for others
+  std::optional<GreyThreshold> grey_threshold;
   int grid_offset_steps = 4;       // the CoV also on steps x steps shifted grids (0: not)
   BaselineOptions baseline;
 };
@@ -64,6 +68,7 @@ struct AnalysisResult {
   std::string profile_source;
   LabelCounts label_counts;            // inside the ROI, as classified (before --unmix)
   std::optional<UnmixStats> unmix;     // when --unmix ran
+  std::optional<GreySplit> grey_split;  // when two species of one hue were split by grey level
   std::int64_t heap_px = 0;
   std::string baseline_note;           // why there is no baseline, when there is none
   // what the numbers cannot say (a species absent from every bin has no CoV to speak of)

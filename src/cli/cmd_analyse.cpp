@@ -20,6 +20,7 @@ struct AnalyseArgs {
   unsigned long seed = 1;
   bool white_balance = false, no_sidecar = false, unmix = false, deglare = false;
   std::string mask_foreground = "white";
+  std::string grey_threshold;
 };
 
 analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
@@ -61,6 +62,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   o.white_balance = a.white_balance;
   o.unmix = a.unmix;
   o.deglare = a.deglare;
+  if (cmd.count("--grey-threshold")) o.grey_threshold = analysis::GreyThreshold::parse(a.grey_threshold);
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
   else if (!a.flat_field.empty()) o.flat_field = analysis::FlatField::Reference, o.flat_field_image = a.flat_field;
   o.bin_mm = a.bin_mm;
@@ -101,6 +103,10 @@ Action add_analyse(CLI::App& app) {
                 "lost where the species touch)");
   cmd->add_flag("--deglare", args->deglare,
                 "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
+  cmd->add_option("--grey-threshold", args->grey_threshold,
+                  "two species that differ in brightness only (a grey camera): the grey level that splits them: auto "
+                  "(the photo's own minimum-error threshold, the default for such a profile), profile (the profile's "
+                  "nearest level) or N (0-254, the light species above it)");
   cmd->add_flag("--white-balance", args->white_balance, "grey-world white balance over the region of interest");
   cmd->add_option("--flat-field", args->flat_field, "FILE (empty box under the same light) or 'auto' (from the image itself)");
   cmd->add_option("--bin-mm", args->bin_mm, "square bin side in mm")->capture_default_str();

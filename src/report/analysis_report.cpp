@@ -91,6 +91,16 @@ std::string result_json(const analysis::AnalysisResult& r) {
                   {"method", "each heap pixel v = s1 A + s2 B (A, B the species' first profile colours, least squares) "
                              "goes to the species with the larger share; pixels with s1 + s2 < 0.2 or off the two "
                              "colours' plane by more than a quarter of |v| keep their class"}};
+  if (r.grey_split) {
+    const analysis::GreySplit& g = *r.grey_split;
+    j["grey_split"] = {{"threshold", g.threshold},
+                       {"light", r.profile.species[g.light].name},
+                       {"dark", r.profile.species[g.dark].name},
+                       {"method", g.method},
+                       {"split_px", g.split_px},
+                       {"relabelled_px", g.relabelled_px}};
+    if (g.gain > 0) j["grey_split"]["two_group_gain"] = g.gain;
+  }
   j["bin_mm"] = r.main.bin_mm;
   j["min_coverage"] = r.main.stats.min_coverage;
   j["bins_used"] = r.main.stats.used.size();
@@ -166,6 +176,14 @@ std::string summary_text(const analysis::AnalysisResult& r) {
   if (r.unmix) {
     std::snprintf(line, sizeof line, "  unmix        %.1f %% of the heap's pixels relabelled by their colour shares\n",
                   100.0 * double(r.unmix->relabelled_px) / double(std::max<std::int64_t>(r.heap_px, 1)));
+    o << line;
+  }
+  if (r.grey_split) {
+    const analysis::GreySplit& g = *r.grey_split;
+    std::snprintf(line, sizeof line, "  grey split   %s above grey level %d, %s at or below (%s); %.1f %% of the heap's pixels relabelled\n",
+                  r.profile.species[g.light].name.c_str(), g.threshold, r.profile.species[g.dark].name.c_str(),
+                  g.gain > 0 ? "the photo's minimum-error threshold" : "--grey-threshold",
+                  100.0 * double(g.relabelled_px) / double(std::max<std::int64_t>(r.heap_px, 1)));
     o << line;
   }
   std::snprintf(line, sizeof line, "  bins         %g mm, %zu used of %zu touched (coverage >= %g)\n", m.bin_mm,

@@ -4,8 +4,9 @@
 # the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
 # (without --deglare the reflection reads as BP: 3-7 times the true CoV), and transparent TAED
 # (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); a grey camera's
-# photo is grey and refused by a colour profile; glare brightens its band; bad values are
-# refused.
+# photo is grey and refused by a colour profile, and read with a grey-level profile within
+# 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
+# its band; bad values are refused.
 set -u
 segheap=$1
 make_heap=$2
@@ -47,6 +48,38 @@ python3 -c "import json,sys; sys.exit(not json.load(open(sys.argv[1]))['photo'][
 "$segheap" analyse "$work/grey.png" --mm-per-px 0.1 --out "$work/an-grey" 2>"$work/err"
 if [[ $? -eq 2 ]] && grep -q "is a greyscale image (no colour)" "$work/err"; then echo "ok   a grey photo is grey"; else
   echo "FAIL grey photo: $(cat "$work/err")"; fail=1; fi
+
+# the grey camera's photo with the grey-level profile: split at its own grey level, both
+# CoVs within 10 % of the truth; by the profile's nearest level (BP's shaded flanks read as
+# TAED) the BP fraction falls below 0.35 (true 0.52); a bad level and a colour profile refused
+grey_profile="$(cd "$(dirname "$0")/../.." && pwd)/assets/profiles/bp-taed-grey.toml"
+"$segheap" render "$work/heap.snap" --style photo --seed 4 --grey --out "$work/grey4.png" --quiet
+corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "$work/grey4.truth.json")
+for how in auto profile; do
+  "$segheap" analyse "$work/grey4.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" --grey-threshold $how \
+    --grid-offsets 0 --realisations 10 --out "$work/an-grey-$how" >/dev/null || { echo "FAIL analyse grey ($how)"; fail=1; }
+done
+python3 - "$work/grey4.truth.json" "$work/an-grey-auto/result.json" "$work/an-grey-profile/result.json" <<'PY' || fail=1
+import json, sys
+truth = {s["name"]: s["cov"] for s in json.load(open(sys.argv[1]))["species"]}
+auto, nearest = json.load(open(sys.argv[2])), json.load(open(sys.argv[3]))
+got = {s["name"]: s["cov"] for s in auto["species"]}
+bp_nearest = next(s["fraction"] for s in nearest["species"] if s["name"] == "BP")
+split = auto.get("grey_split", {})
+bad = [n for n in truth if abs(got[n] / truth[n] - 1) > 0.10] or ["no split"] * (split.get("light") != "BP") or \
+      ["nearest level"] * (bp_nearest > 0.35 or "grey_split" in nearest)
+print(("FAIL " if bad else "ok   ") + "grey photo split at level %s: " % split.get("threshold") +
+      ", ".join("%s CoV %.4f (truth %.4f)" % (n, got[n], truth[n]) for n in truth) + "; nearest level: BP fraction %.3f" % bp_nearest)
+sys.exit(1 if bad else 0)
+PY
+"$segheap" analyse "$work/grey4.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" --grey-threshold 300 \
+  --out "$work/an-bad" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "error: --grey-threshold: expected auto, profile or a grey level 0-254, got '300'" "$work/err"; then
+  echo "ok   --grey-threshold 300 refused"; else echo "FAIL --grey-threshold 300: $(cat "$work/err")"; fail=1; fi
+"$segheap" render "$work/heap.snap" --style photo --px-per-mm 2 --out "$work/colour.png" --quiet
+"$segheap" analyse "$work/colour.png" --mm-per-px 0.5 --grey-threshold 100 --out "$work/an-bad" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "grey-threshold: splits two species that differ in brightness only" "$work/err"; then
+  echo "ok   --grey-threshold with a colour profile refused"; else echo "FAIL --grey-threshold, colour: $(cat "$work/err")"; fail=1; fi
 
 # glare: the band's middle (a fifth of the interior's height above the floor, across the
 # middle of its width) is brighter than the same pixel without it; the image's corners are not

@@ -298,6 +298,8 @@ StudyResult run_study(const StudyOptions& o) {
                                   "--realisations", real, "--seed", seed, "--out", (out / "experiment").string()};
     if (e.unmix) args.push_back("--unmix");
     if (e.deglare) args.push_back("--deglare");
+    if (!e.profile.empty()) args.insert(args.end(), {"--profile", e.profile.string()});
+    if (!e.grey_threshold.empty()) args.insert(args.end(), {"--grey-threshold", e.grey_threshold});
     segheap(args, out / "logs" / "experiment.log", "experiment analyse");
     const json r = read_json(out / "experiment" / "result.json");
     experiment = aggregate({r});

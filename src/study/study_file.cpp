@@ -6,6 +6,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "analysis/grey_levels.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "scenario/scenario_files.hpp"
@@ -197,7 +198,7 @@ StudySpec read_study(const std::filesystem::path& file) {
   if (const toml::node* ex = root.get("experiment")) {
     const auto* t = ex->as_table();
     if (!t) throw core::InputError(at(ex, "experiment"), "expected an [experiment] table");
-    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare"}, at, "experiment.");
+    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "profile", "grey_threshold"}, at, "experiment.");
     StudyExperiment e;
     const std::string photo = text(*t, "photo", at, "experiment.");
     e.photo = scenario::resolve_path(photo, file.parent_path());
@@ -214,6 +215,23 @@ StudySpec read_study(const std::filesystem::path& file) {
       if (!n) continue;
       if (!n->is_boolean()) throw core::InputError(at(n, std::string("experiment.") + key), "expected true or false");
       *flag = n->as_boolean()->get();
+    }
+    if (t->get("profile")) {
+      const std::string profile = text(*t, "profile", at, "experiment.");
+      e.profile = scenario::resolve_path(profile, file.parent_path());
+      if (!std::filesystem::is_regular_file(e.profile))
+        throw core::InputError(at(t->get("profile"), "experiment.profile"), "no such profile '" + profile + "'");
+    }
+    if (const toml::node* g = t->get("grey_threshold")) {
+      const std::string where = at(g, "experiment.grey_threshold");
+      if (const auto level = g->value<std::int64_t>(); level && g->is_integer()) e.grey_threshold = std::to_string(*level);
+      else if (const auto word = g->value<std::string>()) e.grey_threshold = *word;
+      else throw core::InputError(where, "expected \"auto\", \"profile\" or a grey level 0-254");
+      try {
+        analysis::GreyThreshold::parse(e.grey_threshold);
+      } catch (const core::InputError& bad) {
+        throw core::InputError(where, std::string(bad.what()).substr(bad.where().size() + 2));
+      }
     }
     s.experiment = e;
   }

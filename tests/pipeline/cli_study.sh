@@ -2,8 +2,8 @@
 # `segheap study` end to end on the shipped tiny study (assets/studies/tiny.toml): two models,
 # the rolling one calibrated to the clumped heap's angle, views, layers, baselines, compare,
 # maps and findings; a re-run resumes without running a heap; a changed study is refused;
-# heaps given as snapshots, and an experiment photo analysed with --unmix; bad study files
-# are one-line errors with nothing run.
+# heaps given as snapshots, an experiment photo analysed with --unmix and a grey one with a
+# grey-level profile; bad study files are one-line errors with nothing run.
 set -u
 segheap=$1 root=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -60,6 +60,14 @@ check "study with an experiment photo: exit 0, analysed with --unmix, in the fin
   '[[ $? -eq 0 && -s se/experiment/result.json ]] && [[ $(json se/experiment/result.json "\"unmix\" in d") == True ]] &&
    [[ $(json se/study.json "d[\"experiment\"] is not None and any(\"experiment CoV\" in f[\"claim\"] for f in d[\"findings\"])") == True ]] || { tail -20 log3; false; }'
 
+# a grey camera's photo with the grey-level profile the study file names: split at its own level
+"$segheap" render st/runs/CLUMPED/final.snap --style photo --grey --px-per-mm 20 --out lab-grey.png --quiet
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab-grey.png"\ncorners = "%s"\nbox_mm = [%s]\nprofile = "%s"\ngrey_threshold = "auto"\n' \
+    "$corners" "$box" "$root/assets/profiles/bp-taed-grey.toml"; } >exp-grey.toml
+"$segheap" study exp-grey.toml --out sg >log4 2>&1
+check "study with a grey experiment photo: its profile, split at the photo's own grey level" \
+  '[[ $? -eq 0 ]] && [[ $(json sg/experiment/result.json "d[\"grey_split\"][\"light\"] == \"BP\" and \"grey\" in d[\"profile\"][\"name\"].lower()") == True ]] || { tail -20 log4; false; }'
+
 source "$here/expect_refusal.sh"
 cp "$root"/assets/studies/tiny-*.toml .
 study() { printf 'name = "t"\n%s\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\n[[model]]\nname = "B"\nscenario = "%s"\n%s\n' "$1" "$2" "$3" >"$4"; }
@@ -81,6 +89,10 @@ expect_refusal study-missing-snapshot "no such snapshot file 'gone.snap'" "$work
 expect_refusal study-snapshot-calibrated "cannot be calibrated" "$work/o13" study snapcal.toml
 expect_refusal study-bad-reference "reference names no other model ('Z')" "$work/o14" study badref.toml
 expect_refusal study-bad-unmix "experiment.unmix: expected true or false" "$work/o15" study badunmix.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\ngrey_threshold = 300\n'; } >badgrey.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\nprofile = "none.toml"\n'; } >badprofile.toml
+expect_refusal study-bad-grey "experiment.grey_threshold: expected auto, profile or a grey level 0-254, got '300'" "$work/o16" study badgrey.toml
+expect_refusal study-bad-profile "experiment.profile: no such profile 'none.toml'" "$work/o17" study badprofile.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
 expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml

@@ -94,6 +94,8 @@ expect unmix-grey  "--unmix: the two species' first colours (A, B) differ in bri
 expect unmix-three "--unmix: splits pixels between two species; the profile (three) has 3" "$work/good.png" --mm-per-px 0.33 --profile "$work/three.toml" --unmix
 expect unmix-masks "--unmix: needs a photo's colours, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --unmix
 expect deglare-masks "--deglare: needs a photo, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --deglare
+expect grey-masks "--grey-threshold: needs a photo's grey levels, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --grey-threshold 100
+expect grey-level  "--grey-threshold: expected auto, profile or a grey level 0-254, got 'dark'" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --grey-threshold dark
 expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10
 expect origin-huge  "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px 1e300,5
 expect origin-int   "--origin-px"           "$work/good.png" --mm-per-px 0.33 --origin-px -2147483648,2147483647

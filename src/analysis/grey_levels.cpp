@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "analysis/labels.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -93,9 +94,17 @@ GreySplit split_grey_levels(const cv::Mat3b& image, cv::Mat1b& labels, const cv:
     const std::uint8_t* hp = heap.ptr<std::uint8_t>(y);
     std::uint8_t* l = labels.ptr<std::uint8_t>(y);
     for (int x = 0; x < image.cols; ++x) {
-      if (!hp[x] || (l[x] != light && l[x] != dark)) continue;
+      if (!hp[x]) continue;
+      const bool above = grey_level(px[x]) > g.threshold;
+      // an unclassified heap pixel brighter than the split (beyond the light level's
+      // rejection distance: a highlight) is the light species too; a darker one stays out
+      if (l[x] == kUnclassified && above) {
+        l[x] = light, ++g.split_px, ++g.relabelled_px;
+        continue;
+      }
+      if (l[x] != light && l[x] != dark) continue;
       ++g.split_px;
-      const std::uint8_t want = grey_level(px[x]) > g.threshold ? light : dark;
+      const std::uint8_t want = above ? light : dark;
       if (l[x] != want) l[x] = want, ++g.relabelled_px;
     }
   }

@@ -107,6 +107,22 @@ TEST(GreyLevels, SplittingAtThePhotosOwnLevelGivesTheLightFlanksBack) {
   EXPECT_EQ(fixed.gain, 0);
 }
 
+// Unclassified heap pixels (beyond every level's rejection distance) brighter than the split
+// are the light species; darker ones, and pixels outside the heap, keep their label.
+TEST(GreyLevels, UnclassifiedPixelsBrighterThanTheSplitAreTheLightSpecies) {
+  cv::Mat3b image(1, 8);
+  const std::uint8_t level[8] = {90, 95, 100, 180, 190, 250, 40, 250};
+  const std::uint8_t label[8] = {0, 0, 0, 1, 1, kUnclassified, kUnclassified, kUnclassified};
+  cv::Mat1b labels(1, 8), heap(1, 8, 255);
+  for (int x = 0; x < 8; ++x) image(0, x) = cv::Vec3b::all(level[x]), labels(0, x) = label[x];
+  heap(0, 7) = 0;  // outside the heap
+  const GreySplit g = split_grey_levels(image, labels, heap, grey_pair(), GreyThreshold::parse("140"));
+  const std::uint8_t want[8] = {0, 0, 0, 1, 1, 1, kUnclassified, kUnclassified};
+  for (int x = 0; x < 8; ++x) EXPECT_EQ(labels(0, x), want[x]) << "pixel " << x;
+  EXPECT_EQ(g.split_px, 6);
+  EXPECT_EQ(g.relabelled_px, 1);
+}
+
 TEST(GreyLevels, AFlatGreyPhotoIsRefusedNamingTheOption) {
   cv::Mat3b image(20, 20, cv::Vec3b(120, 120, 120));
   for (int y = 0; y < 20; ++y)

@@ -91,12 +91,26 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   thread_local std::vector<std::int64_t> key;
   thread_local std::vector<std::int32_t> order, first;
   // cells slowest along the bodies' longest extent: the threads' shares (contiguous runs of
-  // this order) are then slabs across it, whose boundaries with each other are small
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (std::size_t b = 0; b < nb; ++b)
-    if (s.alive[b]) lo = lo.cwiseMin(s.position[b]), hi = hi.cwiseMax(s.position[b]);
+  // this order) are then slabs across it, whose boundaries with each other are small, and a
+  // sphere's partners in the next slab lie the fewest indices away. The extent is the span
+  // of the middle 90 % of the bodies along each axis: a heap's sparse stream, taller than the
+  // bed is wide, would otherwise make the height the slowest axis, and every bed sphere's
+  // partners a whole layer of the bed away in memory.
+  thread_local std::vector<double> kept_along;
+  std::vector<double>& along = kept_along;
+  Vec3 extent = Vec3::Zero();
+  for (int a = 0; a < 3; ++a) {
+    along.clear();
+    for (std::size_t b = 0; b < nb; ++b)
+      if (s.alive[b]) along.push_back(s.position[b][a]);
+    if (along.empty()) break;
+    const std::size_t k0 = along.size() / 20, k1 = along.size() - 1 - along.size() / 20;
+    std::nth_element(along.begin(), along.begin() + std::ptrdiff_t(k0), along.end());
+    const double lo = along[k0];
+    std::nth_element(along.begin(), along.begin() + std::ptrdiff_t(k1), along.end());
+    extent[a] = along[k1] - lo;
+  }
   std::array<int, 3> axis{0, 1, 2};
-  const Vec3 extent = hi - lo;
   std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return extent[a] > extent[b]; });
   const std::array<int, 3> cells{g.nx, g.ny, g.nz};
   key.resize(nb);

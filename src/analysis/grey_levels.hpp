@@ -60,9 +60,9 @@ inline int grey_level(const cv::Vec3b& bgr) { return (bgr[2] * 4899 + bgr[1] * 9
 
 // Relabels the heap pixels labelled as either of the two species by their grey level: above
 // the threshold the light species, else the dark one; an unclassified heap pixel above it is
-// the light species too. Mode::Auto throws
-// core::InputError("--grey-threshold") when the heap's grey levels show no two groups (a gain
-// below kMinTwoGroupGain) and says how to give a level instead.
+// the light species too. For a profile that differ_in_brightness_only accepts. Mode::Auto
+// throws core::InputError("--grey-threshold") when the heap's grey levels show no two groups
+// (a gain below kMinTwoGroupGain) and says how to give a level instead.
 GreySplit split_grey_levels(const cv::Mat3b& image, cv::Mat1b& labels, const cv::Mat1b& heap, const ColourProfile& profile,
                             const GreyThreshold& how);
 

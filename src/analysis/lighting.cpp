@@ -78,7 +78,6 @@ cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi) {
   return out;
 }
 
-
 cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
   cv::Mat1b dark(bgr.size());
   for (int y = 0; y < bgr.rows; ++y) {

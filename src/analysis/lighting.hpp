@@ -15,7 +15,6 @@ cv::Mat3b flat_field(const cv::Mat3b& bgr, const cv::Mat3b& flat);
 // keeping each pixel's chroma.
 cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi);
 
-
 // Glare (a lamp reflected on the front wall) removed as an added white veil: in
 // v = (1 - w) u + w 255 the veil's share w is read from the darkest channel of the darkest
 // pixels nearby (a dark backing or the gaps between particles, which without glare sit at

@@ -6,7 +6,7 @@
 # (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
-# its band; bad values are refused.
+# its band, and --deglare, which would lift the whole heap, is refused for it; bad values are refused.
 set -u
 segheap=$1
 make_heap=$2
@@ -72,6 +72,12 @@ print(("FAIL " if bad else "ok   ") + "grey photo split at level %s: " % split.g
       ", ".join("%s CoV %.4f (truth %.4f)" % (n, got[n], truth[n]) for n in truth) + "; nearest level: BP fraction %.3f" % bp_nearest)
 sys.exit(1 if bad else 0)
 PY
+# --deglare reads the veil from the darkest channel: in a grey photo that is TAED's shading,
+# and taking it off read BP fractions of 0.69-0.76 (true 0.52), with or without glare
+"$segheap" analyse "$work/grey4.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" --deglare \
+  --out "$work/an-bad" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "error: --deglare: reads the veil from the darkest channel nearby" "$work/err" && [[ ! -e "$work/an-bad" ]]; then
+  echo "ok   --deglare refused for a grey photo"; else echo "FAIL --deglare on a grey photo: $(cat "$work/err")"; fail=1; fi
 "$segheap" analyse "$work/grey4.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" --grey-threshold 300 \
   --out "$work/an-bad" 2>"$work/err"
 if [[ $? -eq 2 ]] && grep -q "error: --grey-threshold: expected auto, profile or a grey level 0-254, got '300'" "$work/err"; then

@@ -74,7 +74,7 @@ segheap_dem_test(unit_dem unit
   unit/test_rect_wall.cpp
   unit/test_team.cpp
   unit/test_thread_governor.cpp
-  unit/test_ball_rotation.cpp)
+  unit/test_ball_rotation.cpp unit/test_clump_rotation.cpp)
 # the thread team again with sleeping instead of spinning (read once per process)
 add_test(NAME unit_team_passive COMMAND unit_dem --gtest_filter=Team.*)
 set_tests_properties(unit_team_passive PROPERTIES LABELS unit ENVIRONMENT OMP_WAIT_POLICY=passive)

@@ -11,33 +11,14 @@
 #include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
 #include "dem/ball_rotation.hpp"
+#include "dem/clump_rotation.hpp"
+#include "dem/free_rotor.hpp"
 #include "dem/neighbours.hpp"
 #include "dem/rotation_lane.hpp"
 #include "dem/team.hpp"
 
 namespace dem {
 namespace {
-
-// cos(θ/2) and sin(θ/2)/θ of an angle given as a2 = θ²: the series below kSeriesLimit
-// (rotation_lane.hpp), the trigonometric form above.
-struct HalfAngle {
-  double c, k;
-};
-[[gnu::always_inline]] inline HalfAngle half_angle(double a2) {
-  if (a2 < kSeriesLimit) [[likely]]
-    return {half_cos_series(a2), half_sinc_series(a2)};
-  const double a = std::sqrt(a2);
-  return {std::cos(a / 2), std::sin(a / 2) / a};
-}
-
-// (w, x, y, z) scaled back to unit length (rotation_lane.hpp). Takes the components, not a
-// Quat: storing them into a Quat and loading them back in pairs for the norm stalls on store
-// forwarding (a third of the drift's time in perf).
-[[gnu::always_inline]] inline Quat unit(double w, double x, double y, double z) {
-  const double k = unit_scale(w, x, y, z);
-  return Quat(k * w, k * x, k * y, k * z);
-}
-[[gnu::always_inline]] inline Quat unit(const Quat& q) { return unit(q.w(), q.x(), q.y(), q.z()); }
 
 // The rotation by the rotation vector v (angle |v|).
 [[gnu::always_inline]] inline Quat rotation_by(const Vec3& v) {
@@ -77,41 +58,6 @@ struct BallColumns {
   return p[0] >= lo.x() && p[0] <= hi.x() && p[1] >= lo.y() && p[1] <= hi.y() && p[2] >= lo.z() && p[2] <= hi.z();
 }
 
-// Rotates a body (orientation q, world angular momentum L fixed) freely for dt by the
-// symmetric splitting X(h/2) Y(h/2) Z(h) Y(h/2) X(h/2) about its principal axes; returns
-// the body-frame angular momentum at the end. Each sub-rotation turns about one body axis,
-// so it is written out: a 2-D rotation of the momentum and a sparse quaternion product
-// (half the multiplications of the general ones, and no division in the chain).
-Vec3 free_rotor(const Vec3& inv_inertia, const Vec3& world_l, Quat& q, double dt) {
-  Vec3 pi = q.conjugate() * world_l;  // body-frame momentum
-  double w = q.w();
-  Vec3 x = q.vec();
-  auto rotate_about = [&](int a, double h) {
-    // r = (c, sn e_a), the rotation by theta about axis a; (u, v) the other two, cyclic
-    const double theta = h * pi[a] * inv_inertia[a];
-    const HalfAngle half = half_angle(theta * theta);
-    const double c = half.c, sn = theta * half.k;
-    const int u = (a + 1) % 3, v = (a + 2) % 3;
-    // π ← r⁻¹ π: by -theta about a
-    const double cos_t = c * c - sn * sn, sin_t = 2 * c * sn, pu = pi[u], pv = pi[v];
-    pi[u] = cos_t * pu + sin_t * pv;
-    pi[v] = cos_t * pv - sin_t * pu;
-    // q ← q r
-    const double xa = x[a], xu = x[u], xv = x[v];
-    x[a] = w * sn + c * xa;
-    x[u] = c * xu + sn * xv;
-    x[v] = c * xv - sn * xu;
-    w = w * c - sn * xa;
-  };
-  rotate_about(0, dt / 2);
-  rotate_about(1, dt / 2);
-  rotate_about(2, dt);
-  rotate_about(1, dt / 2);
-  rotate_about(0, dt / 2);
-  q = unit(w, x.x(), x.y(), x.z());
-  return pi;
-}
-
 // What the drift checks: the domain, and (moved2 ≥ 0) how far a sphere may move from where
 // the list was built (the square of half the skin) before the list is rebuilt.
 struct DriftLimits {
@@ -126,30 +72,12 @@ struct DriftNotes {
   }
 };
 
-// The drift of a body that is not a ball: the half kick, the move, the rotation (exact for
-// equal moments, the splitting rotor otherwise), and its spheres placed. drift_body is the
-// out-of-line copy for loops that also drift balls (which then keep their pointers in
-// registers); a run without balls inlines it.
-[[gnu::always_inline]] inline DriftNotes drift_body_here(const Model& model, State& s, std::int64_t b,
-                                                         const DriftLimits& lim, bool check_moves) {
-  const double dt = model.time_step, half = dt / 2;
+// A body's spheres placed from its position and rotation matrix r; notes whether one moved
+// beyond the list's reach (check_moves) and whether the body left the domain.
+[[gnu::always_inline]] inline DriftNotes place_spheres(const Model& model, State& s, std::int64_t b, const Eigen::Matrix3d& r,
+                                                       const DriftLimits& lim, bool check_moves) {
   const Shape& sh = model.shapes[s.body_shape[b]];
   const std::int32_t first = s.first_sphere[b], last = s.first_sphere[b + 1];
-  s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
-  s.angular_momentum[b] += s.torque[b] * half;
-  s.position[b] += s.velocity[b] * dt;
-  Eigen::Matrix3d r;
-  if (sh.isotropic) {
-    // ω is constant during the drift of a body with equal moments: one exact rotation
-    const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
-    s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
-    s.angular_velocity[b] = w;
-    r = s.orientation[b].toRotationMatrix();
-  } else {
-    const Vec3 body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);
-    r = s.orientation[b].toRotationMatrix();
-    s.angular_velocity[b] = r * body_l.cwiseProduct(sh.inv_inertia);
-  }
   DriftNotes notes;
   for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
   if (check_moves && lim.moved2 >= 0)
@@ -159,9 +87,58 @@ struct DriftNotes {
   return notes;
 }
 
-[[gnu::noinline]] DriftNotes drift_body(const Model& model, State& s, std::int64_t b, const DriftLimits& lim,
-                                        bool check_moves) {
-  return drift_body_here(model, s, b, lim, check_moves);
+// The drift of the bodies of [begin, end) that are not balls: the half kick, the move, the
+// rotation (exact for equal moments; otherwise free_rotor, in blocks of SIMD lanes,
+// clump_rotation.hpp), and their spheres placed.
+DriftNotes drift_clumps(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
+  const double dt = model.time_step, half = dt / 2;
+  DriftNotes notes;
+  ClumpRotationBlock block;  // (on the stack: 8.2 KB)
+  block.n = 0;
+  auto rotate_block = [&] {
+    rotate_clump_block(block, dt);
+    for (int k = 0; k < block.n; ++k) {
+      const std::int64_t b = block.body[k];
+      const Shape& sh = model.shapes[s.body_shape[b]];
+      Vec3 body_l;
+      if (block.beyond[k] != 0) {
+        body_l = free_rotor(sh.inv_inertia, s.angular_momentum[b], s.orientation[b], dt);
+      } else {
+        s.orientation[b] = Quat(block.qw[k], block.qx[k], block.qy[k], block.qz[k]);
+        body_l = Vec3(block.px[k], block.py[k], block.pz[k]);
+      }
+      const Eigen::Matrix3d r = s.orientation[b].toRotationMatrix();
+      s.angular_velocity[b] = r * body_l.cwiseProduct(sh.inv_inertia);
+      notes |= place_spheres(model, s, b, r, lim, !notes.moved_far);
+    }
+    block.n = 0;
+  };
+  for (std::int64_t b = begin; b < end; ++b) {
+    if (!s.alive[b]) continue;
+    const Shape& sh = model.shapes[s.body_shape[b]];
+    if (sh.ball) continue;
+    s.velocity[b] += (s.force[b] * sh.inv_mass + model.gravity) * half;
+    s.angular_momentum[b] += s.torque[b] * half;
+    s.position[b] += s.velocity[b] * dt;
+    if (sh.isotropic) {
+      // ω is constant during the drift of a body with equal moments: one exact rotation
+      const Vec3 w = s.angular_momentum[b] * sh.inv_inertia.x();
+      s.orientation[b] = unit(rotation_by(w * dt) * s.orientation[b]);
+      s.angular_velocity[b] = w;
+      notes |= place_spheres(model, s, b, s.orientation[b].toRotationMatrix(), lim, !notes.moved_far);
+      continue;
+    }
+    const int k = block.n++;
+    const Quat& q = s.orientation[b];
+    const Vec3& l = s.angular_momentum[b];
+    block.body[k] = b;
+    block.ix[k] = sh.inv_inertia.x(), block.iy[k] = sh.inv_inertia.y(), block.iz[k] = sh.inv_inertia.z();
+    block.lx[k] = l.x(), block.ly[k] = l.y(), block.lz[k] = l.z();
+    block.qw[k] = q.w(), block.qx[k] = q.x(), block.qy[k] = q.y(), block.qz[k] = q.z();
+    if (block.n == ClumpRotationBlock::kSize) rotate_block();
+  }
+  rotate_block();
+  return notes;
 }
 
 bool has_balls(const Model& model) {
@@ -178,18 +155,14 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   const Shape* const shapes = model.shapes.data();
   const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
   const Vec3 lo = lim.lo, hi = lim.hi;  // (copies: the double stores below may alias lim's)
+  if (!has_balls(model)) return drift_clumps(model, s, begin, end, lim);
   DriftNotes notes;
-  if (!has_balls(model)) {
-    for (std::int64_t b = begin; b < end; ++b)
-      if (alive[b]) notes |= drift_body_here(model, s, b, lim, !notes.moved_far);
-    return notes;
-  }
-  bool balls = false;
+  bool balls = false, others = false;
   for (std::int64_t b = begin; b < end; ++b) {
     if (!alive[b]) continue;
     const Shape& sh = shapes[body_shape[b]];
     if (!sh.ball) {
-      notes |= drift_body(model, s, b, lim, !notes.moved_far);
+      others = true;
       continue;
     }
     balls = true;
@@ -213,6 +186,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     }
     if (!inside(x, lo, hi)) notes.leaving = true;
   }
+  if (others) notes |= drift_clumps(model, s, begin, end, lim);
   if (!balls) return notes;
   // the balls' rotations, a block at a time in SIMD lanes (ball_rotation.hpp); a lane beyond
   // the series' range is left to rotate_ball
@@ -246,7 +220,8 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
 }
 
 // Body b that is not a ball: its spheres' forces summed, the torque about the centre of
-// mass, then (kick > 0, alive) the kick; out of line in finish_body, as drift_body.
+// mass, then (kick > 0, alive) the kick; out of line in finish_body for the loops that also
+// sum balls (which then keep their pointers in registers).
 [[gnu::always_inline]] inline void finish_body_here(const Model& model, State& s, std::int64_t b, double kick) {
   Vec3 f = Vec3::Zero(), t = Vec3::Zero();
   for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {

@@ -1,7 +1,10 @@
-// Clumps: union mass properties against exact integrals, torque-free rotation, coming to rest.
+// Clumps: union mass properties against exact integrals, torque-free rotation (and the step's
+// rotor against the scalar one, to the bit), coming to rest.
 #include <cmath>
+#include <cstring>
 #include <gtest/gtest.h>
 
+#include "dem/free_rotor.hpp"
 #include "geometry/clump_fit.hpp"
 #include "geometry/clump_mass.hpp"
 #include "support/dem_cases.hpp"
@@ -10,6 +13,8 @@ using namespace dem_cases;
 using geometry::Sphere;
 
 namespace {
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 // Exact mass properties (unit density) of coaxial spheres on the x axis: the union's cross
 // section at x is the largest of the discs there, so volume and inertia are 1-D integrals
@@ -111,6 +116,26 @@ TEST(ClumpDynamics, TorqueFreeRotationConservesMomentumAndEnergy) {
   EXPECT_LT(worst_e, 1e-4);
   EXPECT_LT(min_dot, 0.0) << "the body should have tumbled (Dzhanibekov effect)";
   EXPECT_LT(s.position[0].norm(), 1e-15);
+}
+
+// One step of an isolated, torque-free five-sphere clump turns it as free_rotor does, to the
+// bit, whether its spin is slow (the lanes) or fast enough to leave the series (free_rotor).
+TEST(ClumpDynamics, TheStepTurnsATorqueFreeClumpAsTheScalarRotor) {
+  for (const char* spin : {"[0.3, 30.0, 0.2]", "[300.0, 30000.0, 200.0]"}) {
+    const auto m = compile(simulation(1e-6) + material("M", 1000, 25e6, 0.25) + interaction("M", "M", 0.5, 0.5) + kClump5 +
+                           "[[particle]]\nshape = \"c5\"\nposition = [0.0, 0.0, 0.0]\norientation = [0.8, 0.3, 0.4, 0.1]\n"
+                           "angular_velocity = " + std::string(spin) + "\n");
+    dem::State s = dem::initial_state(m);
+    dem::compute_forces(m, s);
+    ASSERT_EQ(s.torque[0].norm(), 0.0);
+    dem::Quat want = s.orientation[0];
+    dem::free_rotor(m.shapes[0].inv_inertia, s.angular_momentum[0], want, m.time_step);
+    dem::step(m, s);
+    const dem::Quat& got = s.orientation[0];
+    EXPECT_TRUE(same_bits(got.w(), want.w()) && same_bits(got.x(), want.x()) && same_bits(got.y(), want.y()) &&
+                same_bits(got.z(), want.z()))
+        << "spin " << spin;
+  }
 }
 
 // A clump dropped onto a plane bounces, rocks and comes to rest on it.

@@ -322,6 +322,19 @@ class ShareClock {
 
 namespace {
 
+// How many spheres ahead of the pair loop their histories are fetched into the cache, and
+// from what size of the history on (a bench deck's fits in the cache, and its pair loop ran
+// ~2 % slower with the hints).
+constexpr std::int64_t kPrefetchAhead = 4;
+constexpr std::size_t kPrefetchFromBytes = std::size_t(2) << 20;
+
+// Asks for the cache lines of [first, last) to be loaded (a hint: no effect on results).
+inline void prefetch_range(const Vec3* first, const Vec3* last) {
+  const char* const end = reinterpret_cast<const char*>(last);
+  for (const char* p = reinterpret_cast<const char*>(first); p < end; p += 64) __builtin_prefetch(p, 1);
+  __builtin_prefetch(end - 1, 1);
+}
+
 // Forces of the current positions; with kick > 0 the bodies' velocities and momenta are
 // then advanced by kick seconds in the same pass (the second half kick of a step).
 StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) {
@@ -343,6 +356,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   // (columns not copied hold the one law's index, 0, and zero offsets)
   const bool one_law = model.pair_laws.size() == 1;
   const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return !sh.ball; });
+  const bool prefetch_history = nl.history.tangential.size() * sizeof(Vec3) >= kPrefetchFromBytes;
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, spheres taken backwards), then per sphere the gather of
   // its pairs in a fixed order and its walls, then per body the sum and the kick. The
@@ -459,6 +473,17 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       Vec3 *const tangential = nl.history.tangential.data(), *const rolling = nl.history.rolling.data();
       const bool has_rolling = !nl.history.rolling.empty();
       const bool copy_law = !one_law, copy_levers = levers;
+      // the pair history of the sphere kPrefetchAhead on in this loop (which runs backwards):
+      // a heap's history columns are far larger than the cache, and a touching pair's load of
+      // its history, the only scattered read here, waited for memory (half of a clump heap's
+      // pair loop in perf)
+      if (prefetch_history && i >= kPrefetchAhead) {
+        const std::int32_t a = start[i - kPrefetchAhead], e = start[i - kPrefetchAhead + 1];
+        if (e > a) {
+          prefetch_range(tangential + a, tangential + e);
+          if (has_rolling) prefetch_range(rolling + a, rolling + e);
+        }
+      }
       int contacts = 0;
       ContactBatch& b = batch;
       const std::int32_t bi = body[i];

@@ -93,7 +93,7 @@ struct DriftNotes {
 DriftNotes drift_clumps(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
   const double dt = model.time_step, half = dt / 2;
   DriftNotes notes;
-  ClumpRotationBlock block;  // (on the stack: 8.2 KB)
+  ClumpRotationBlock block;  // (on the stack: 7.7 KB)
   block.n = 0;
   auto rotate_block = [&] {
     rotate_clump_block(block, dt);

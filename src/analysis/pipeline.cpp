@@ -254,12 +254,12 @@ AnalysisResult analyse(AnalyseOptions o) {
     }
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
-    if (o.deglare && differ_in_brightness_only(r.profile))
-      throw core::InputError("--deglare", "reads the veil from the darkest channel nearby, which in a photo of species that differ in "
-                                          "brightness only (" + r.profile_source + ") is the dark species' shading, not the backing: "
-                                          "it would take a veil off the whole heap (leave --deglare out, and keep glare off the "
-                                          "heap when photographing, or --roi it out)");
     if (o.deglare) {
+      if (differ_in_brightness_only(r.profile))
+        throw core::InputError("--deglare", "reads the veil from the darkest channel nearby, which in a photo of species that differ in "
+                                            "brightness only (" + r.profile_source + ") is the dark species' shading, not the backing: "
+                                            "it would take a veil off the whole heap (leave --deglare out, and keep glare off the "
+                                            "heap when photographing, or --roi it out)");
       // the veil is read over three particle diameters, against the background's darkest channel
       double floor = r.profile.background.empty() ? 0 : 255;
       for (const Rgb& b : r.profile.background) floor = std::min<double>(floor, *std::min_element(b.begin(), b.end()));

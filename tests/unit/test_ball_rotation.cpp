@@ -4,16 +4,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstring>
 #include <random>
 
 #include "dem/ball_rotation.hpp"
 #include "dem/model.hpp"
 #include "dem/rotation_lane.hpp"
+#include "support/bits.hpp"
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test_bits::same_bits;
 
 TEST(BallRotation, LanesMatchTheScalarFormulaToTheBit) {
   std::mt19937 rng(7);

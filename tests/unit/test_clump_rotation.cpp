@@ -4,15 +4,15 @@
 // was (the step then turns that body with free_rotor: tests/validation/test_clumps.cpp).
 #include <gtest/gtest.h>
 
-#include <cstring>
 #include <random>
 
 #include "dem/clump_rotation.hpp"
 #include "dem/free_rotor.hpp"
+#include "support/bits.hpp"
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test_bits::same_bits;
 
 TEST(ClumpRotation, LanesMatchTheScalarRotorToTheBit) {
   std::mt19937 rng(11);

@@ -1,20 +1,20 @@
 // Clumps: union mass properties against exact integrals, torque-free rotation (and the step's
 // rotor against the scalar one, to the bit), coming to rest.
 #include <cmath>
-#include <cstring>
 #include <gtest/gtest.h>
 
 #include "dem/free_rotor.hpp"
 #include "geometry/clump_fit.hpp"
 #include "geometry/clump_mass.hpp"
 #include "support/dem_cases.hpp"
+#include "support/bits.hpp"
 
 using namespace dem_cases;
 using geometry::Sphere;
 
 namespace {
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using test_bits::same_bits;
 
 // Exact mass properties (unit density) of coaxial spheres on the x axis: the union's cross
 // section at x is the largest of the discs there, so volume and inertia are 1-D integrals

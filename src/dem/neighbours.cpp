@@ -88,40 +88,45 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   auto& nl = s.neighbours;
   nl.old_sphere.clear();
   const std::size_t nb = s.n_bodies();
-  thread_local std::vector<std::int64_t> key;
-  thread_local std::vector<std::int32_t> order, first;
+  // (kept from build to build; referenced, not named, in the team's tasks, which run on
+  // threads with thread_locals of their own)
+  thread_local std::vector<std::int64_t> kept_key;
+  thread_local std::vector<std::int32_t> kept_order, first;
+  std::vector<std::int64_t>& key = kept_key;
+  std::vector<std::int32_t>& order = kept_order;
   // cells slowest along the bodies' longest extent: the threads' shares (contiguous runs of
   // this order) are then slabs across it, whose boundaries with each other are small, and a
   // sphere's partners in the next slab lie the fewest indices away. The extent is the span
   // of the middle 90 % of the bodies along each axis: a heap's sparse stream, taller than the
   // bed is wide, would otherwise make the height the slowest axis, and every bed sphere's
   // partners a whole layer of the bed away in memory.
-  thread_local std::vector<double> kept_along;
-  std::vector<double>& along = kept_along;
   Vec3 extent = Vec3::Zero();
-  for (int a = 0; a < 3; ++a) {
+  const int nt = threads_for(nb);
+  Team::shared().parallel_for(nt, 3, 1, [&](std::int64_t a) {  // an axis a task
+    thread_local std::vector<double> kept_along;
+    std::vector<double>& along = kept_along;
     along.clear();
     for (std::size_t b = 0; b < nb; ++b)
       if (s.alive[b]) along.push_back(s.position[b][a]);
-    if (along.empty()) break;
+    if (along.empty()) return;
     const std::size_t k0 = along.size() / 20, k1 = along.size() - 1 - along.size() / 20;
     std::nth_element(along.begin(), along.begin() + std::ptrdiff_t(k0), along.end());
     const double lo = along[k0];
     std::nth_element(along.begin(), along.begin() + std::ptrdiff_t(k1), along.end());
     extent[a] = along[k1] - lo;
-  }
+  });
   std::array<int, 3> axis{0, 1, 2};
   std::stable_sort(axis.begin(), axis.end(), [&](int a, int b) { return extent[a] > extent[b]; });
   const std::array<int, 3> cells{g.nx, g.ny, g.nz};
   key.resize(nb);
-  for (std::size_t b = 0; b < nb; ++b) {
+  team_for(nb, [&](std::int64_t b) {
     if (!s.alive[b]) {
       key[b] = std::int64_t(1) << 40;
-      continue;
+      return;
     }
     const auto c = g.coords(s.position[b]);
     key[b] = (std::int64_t(c[axis[0]]) * cells[axis[1]] + c[axis[1]]) * cells[axis[2]] + c[axis[2]];
-  }
+  });
   order.resize(nb);
   for (std::size_t b = 0; b < nb; ++b) order[b] = std::int32_t(b);
   std::stable_sort(order.begin(), order.end(), [&](std::int32_t a, std::int32_t b) { return key[a] < key[b]; });
@@ -132,18 +137,23 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   std::vector<std::int32_t>& old_sphere = nl.old_sphere;  // stays filled for the history merge
   for (std::int32_t b : order)
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) old_sphere.push_back(i);
-  permute(s.body_id, order);
-  permute(s.body_shape, order);
-  permute(s.alive, order);
-  permute(s.position, order);
-  permute(s.velocity, order);
-  permute(s.orientation, order);
-  permute(s.angular_momentum, order);
-  permute(s.angular_velocity, order);
-  permute(s.force, order);
-  permute(s.torque, order);
-  permute(s.body_mass, order);
-  permute(s.body_inertia_min, order);
+  // the arrays reordered an array a task on the team (each task writes its own array only)
+  Team::shared().parallel_for(nt, 12, 1, [&](std::int64_t k) {
+    switch (k) {
+      case 0: permute(s.body_id, order); break;
+      case 1: permute(s.body_shape, order); break;
+      case 2: permute(s.alive, order); break;
+      case 3: permute(s.position, order); break;
+      case 4: permute(s.velocity, order); break;
+      case 5: permute(s.orientation, order); break;
+      case 6: permute(s.angular_momentum, order); break;
+      case 7: permute(s.angular_velocity, order); break;
+      case 8: permute(s.force, order); break;
+      case 9: permute(s.torque, order); break;
+      case 10: permute(s.body_mass, order); break;
+      default: permute(s.body_inertia_min, order); break;
+    }
+  });
   first.assign(nb + 1, 0);
   for (std::size_t k = 0; k < nb; ++k) {
     const std::int32_t b = order[k];
@@ -152,12 +162,6 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   s.first_sphere.swap(first);
   for (std::size_t k = 0; k < nb; ++k)
     for (std::int32_t i = s.first_sphere[k]; i < s.first_sphere[k + 1]; ++i) s.sphere_body[i] = std::int32_t(k);
-  permute(s.sphere_index, old_sphere);
-  permute(s.sphere_radius, old_sphere);
-  permute(s.sphere_material, old_sphere);
-  permute(s.sphere_position, old_sphere);
-  permute(s.sphere_force, old_sphere);
-  permute(s.sphere_torque, old_sphere);
   // per-sphere contact memory with walls and meshes moves with its sphere
   auto permute_rows = [&](auto& v, std::size_t width) {
     if (width == 0 || v.size() != old_sphere.size() * width) return;
@@ -167,12 +171,20 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
       for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[std::size_t(old_sphere[k]) * width + w];
     v.swap(out);
   };
-  permute_rows(nl.wall_history.tangential, walls);
-  permute_rows(nl.wall_history.rolling, walls);
-  if (meshes) {
-    permute_rows(nl.mesh_slot_key, kMeshSlots);
-    permute_rows(nl.mesh_slot_history, kMeshSlots);
-  }
+  Team::shared().parallel_for(nt, 10, 1, [&](std::int64_t k) {
+    switch (k) {
+      case 0: permute(s.sphere_index, old_sphere); break;
+      case 1: permute(s.sphere_radius, old_sphere); break;
+      case 2: permute(s.sphere_material, old_sphere); break;
+      case 3: permute(s.sphere_position, old_sphere); break;
+      case 4: permute(s.sphere_force, old_sphere); break;
+      case 5: permute(s.sphere_torque, old_sphere); break;
+      case 6: permute_rows(nl.wall_history.tangential, walls); break;
+      case 7: permute_rows(nl.wall_history.rolling, walls); break;
+      case 8: if (meshes) permute_rows(nl.mesh_slot_key, kMeshSlots); break;
+      default: if (meshes) permute_rows(nl.mesh_slot_history, kMeshSlots); break;
+    }
+  });
   return axis;
 }
 
@@ -218,9 +230,9 @@ void rebuild_neighbours(const Model& model, State& s) {
   // in a row along w.
   bool in_runs = s.n_spheres() == s.n_bodies();
   bool dead_seen = false;
+  team_for(std::size_t(n), [&](std::int64_t i) { nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1; });
   for (std::int32_t i = 0, last = -1; i < n; ++i) {
-    const int c = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1;
-    nl.sphere_cell[i] = c;
+    const int c = nl.sphere_cell[i];
     if (c < 0) {
       dead_seen = true;
       continue;
@@ -317,10 +329,14 @@ void rebuild_neighbours(const Model& model, State& s) {
   HistoryColumns& history = nl.next_history;
   std::vector<char>& touching = nl.next_touching;
   partner.resize(count[n]);
-  history.assign(count[n], rolling);
-  touching.assign(count[n], 0);
+  // (sized only: each row is cleared where it is placed, on the team)
+  history.resize(count[n], rolling);
+  touching.resize(count[n]);
   auto place = [&](std::int32_t i) {
     std::sort(partner.begin() + count[i], partner.begin() + count[i + 1]);
+    std::fill(history.tangential.begin() + count[i], history.tangential.begin() + count[i + 1], Vec3::Zero());
+    if (rolling) std::fill(history.rolling.begin() + count[i], history.rolling.begin() + count[i + 1], Vec3::Zero());
+    std::fill(touching.begin() + count[i], touching.begin() + count[i + 1], char(0));
     // carry over the history of pairs that were already listed; after a reorder, look the
     // pair up by its old indices (stored at the smaller one, so a swap flips the sign of
     // the history vectors, which are i's view of the contact)
@@ -361,10 +377,12 @@ void rebuild_neighbours(const Model& model, State& s) {
     for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) nl.gather[nl.fill[nl.partner[p]]++] = p;
 
   build_mesh_candidates(model, s, g.origin, g.cell, g.nx, g.ny, g.nz);
-  nl.position_at_build.assign(s.sphere_position.begin(), s.sphere_position.end());
-  // walls a sphere can reach before the next build (it moves at most half the skin)
+  // the positions the list was built at, and the walls a sphere can reach before the next
+  // build (it moves at most half the skin)
+  nl.position_at_build.resize(n);
   nl.wall_mask.resize(n);
   team_for(std::size_t(n), [&](std::int64_t i) {
+    nl.position_at_build[i] = s.sphere_position[i];
     std::uint64_t mask = 0;
     const Vec3& p = s.sphere_position[i];
     const double reach = s.sphere_radius[i] + model.skin;
@@ -395,18 +413,30 @@ void ensure_shares(State& s, int threads) {
                       nl.wall_mask.size() == s.n_spheres();
   // cost of a sphere, in units of a listed pair's distance check (~5 ns; fitted to per-thread
   // timings of the bench pours): its own drift, gather and kick, its listed pairs, a touching
-  // pair's force law, and the walls within reach
-  auto cost = [&](std::int32_t b) {
-    if (!s.alive[b]) return 0.0;
+  // pair's force law, and the walls within reach. Each body's cost, and each sphere's
+  // furthest partner body, in one pass over the list on the team (a heap rebuilds every ~20
+  // steps, and three serial passes over its pairs here took ~3 % of its run on the thread
+  // the other waited for); everything after it reads these in body order, as before.
+  std::vector<double>& body_cost = nl.share_body_cost;
+  std::vector<std::int32_t>& far_partner = nl.share_far_partner;  // per sphere; -1: no partner
+  body_cost.resize(std::size_t(nb));
+  far_partner.resize(s.n_spheres());
+  team_for(std::size_t(nb), [&](std::int64_t b) {
     double c = 0;
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
-      c += 20;
-      if (!listed) continue;
-      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) c += nl.touching[p] ? 9 : 1;
-      c += __builtin_popcountll(nl.wall_mask[i]);
+      std::int32_t far = -1;
+      if (s.alive[b]) c += 20;
+      if (listed) {
+        for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
+          if (s.alive[b]) c += nl.touching[p] ? 9 : 1;
+          far = std::max(far, s.sphere_body[nl.partner[p]]);
+        }
+        if (s.alive[b]) c += __builtin_popcountll(nl.wall_mask[i]);
+      }
+      far_partner[std::size_t(i)] = far;
     }
-    return c;
-  };
+    body_cost[std::size_t(b)] = c;
+  });
   // each share's fraction of the cost: equal at first, then in proportion to the speed its
   // thread showed (fraction per second), half way from the old fractions to damp the noise
   std::vector<double>& fraction = nl.share_fraction;
@@ -422,7 +452,7 @@ void ensure_shares(State& s, int threads) {
   }
   nl.share_seconds.assign(std::size_t(threads), 0.0);
   double total = 0, sum_fraction = 0;
-  for (std::int32_t b = 0; b < nb; ++b) total += cost(b);
+  for (std::int32_t b = 0; b < nb; ++b) total += body_cost[std::size_t(b)];
   for (double f : fraction) sum_fraction += f;
   nl.share_body.assign(std::size_t(threads) + 1, nb);
   nl.share_body[0] = 0;
@@ -433,7 +463,7 @@ void ensure_shares(State& s, int threads) {
       nl.share_body[t] = b;
       target += total * fraction[t++] / sum_fraction;
     }
-    done += cost(b);
+    done += body_cost[std::size_t(b)];
   }
   // the boundary of share t: up to the last of its spheres that a sphere of an earlier share
   // lists as a partner (partners j > i, so only later shares have a boundary)
@@ -446,15 +476,18 @@ void ensure_shares(State& s, int threads) {
     int owner = 0;
     for (std::int32_t b = 0; b < nb; ++b) {
       while (owner + 1 < threads && b >= nl.share_body[owner + 1]) ++owner;
-      for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i)
+      const std::int32_t own_end = nl.share_body[owner + 1];
+      for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
+        if (far_partner[std::size_t(i)] < own_end) continue;  // every partner in its own share
         for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
           const std::int32_t j = nl.partner[p];
           const std::int32_t bj = s.sphere_body[j];
-          if (bj < nl.share_body[owner + 1]) continue;  // own share
+          if (bj < own_end) continue;  // own share
           const int t = int(std::upper_bound(nl.share_body.begin(), nl.share_body.end() - 1, bj) - nl.share_body.begin()) - 1;
           last_partner[t] = std::max(last_partner[t], bj);
           nl.share_cross_sphere[owner] = std::min(nl.share_cross_sphere[owner], i);
         }
+      }
     }
     for (int t = 1; t < threads; ++t)
       if (last_partner[t] >= 0) nl.share_inner_body[t] = last_partner[t] + 1;

@@ -112,6 +112,8 @@ struct NeighbourList {
   // the fraction of the modelled cost each share was given, and the seconds each thread has
   // spent on its share's forces since: the next partition moves work towards the faster ones
   std::vector<double> share_fraction, share_seconds;
+  std::vector<double> share_body_cost;              // ensure_shares' scratch: each body's modelled cost
+  std::vector<std::int32_t> share_far_partner;      // and each sphere's furthest partner body (-1: none)
   // each thread's batch of touching pairs and wall contacts for the force law (contact_batch.hpp)
   std::vector<ContactBatch> batches;
 };

@@ -9,6 +9,8 @@
 #include <atomic>
 #include <limits>
 #include <cmath>
+#include <functional>
+#include <initializer_list>
 #include <omp.h>
 #include <type_traits>
 
@@ -50,6 +52,13 @@ Grid make_grid(const Model& model, const State& s) {
 template <class F>
 void team_for(std::size_t n, F&& f) {
   Team::shared().parallel_for(threads_for(n), std::int64_t(n), 256, std::forward<F>(f));
+}
+
+// Runs each task once on the team, as many at a time as it has threads (tasks that write
+// disjoint data, such as one array reordered each).
+void each_on_team(int threads, std::initializer_list<std::function<void()>> tasks) {
+  const std::function<void()>* const task = tasks.begin();
+  Team::shared().parallel_for(threads, std::int64_t(tasks.size()), 1, [&](std::int64_t k) { task[k](); });
 }
 
 }  // namespace
@@ -138,22 +147,12 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   for (std::int32_t b : order)
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) old_sphere.push_back(i);
   // the arrays reordered an array a task on the team (each task writes its own array only)
-  Team::shared().parallel_for(nt, 12, 1, [&](std::int64_t k) {
-    switch (k) {
-      case 0: permute(s.body_id, order); break;
-      case 1: permute(s.body_shape, order); break;
-      case 2: permute(s.alive, order); break;
-      case 3: permute(s.position, order); break;
-      case 4: permute(s.velocity, order); break;
-      case 5: permute(s.orientation, order); break;
-      case 6: permute(s.angular_momentum, order); break;
-      case 7: permute(s.angular_velocity, order); break;
-      case 8: permute(s.force, order); break;
-      case 9: permute(s.torque, order); break;
-      case 10: permute(s.body_mass, order); break;
-      default: permute(s.body_inertia_min, order); break;
-    }
-  });
+  each_on_team(nt, {[&] { permute(s.body_id, order); }, [&] { permute(s.body_shape, order); },
+                    [&] { permute(s.alive, order); }, [&] { permute(s.position, order); },
+                    [&] { permute(s.velocity, order); }, [&] { permute(s.orientation, order); },
+                    [&] { permute(s.angular_momentum, order); }, [&] { permute(s.angular_velocity, order); },
+                    [&] { permute(s.force, order); }, [&] { permute(s.torque, order); },
+                    [&] { permute(s.body_mass, order); }, [&] { permute(s.body_inertia_min, order); }});
   first.assign(nb + 1, 0);
   for (std::size_t k = 0; k < nb; ++k) {
     const std::int32_t b = order[k];
@@ -171,20 +170,13 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
       for (std::size_t w = 0; w < width; ++w) out[k * width + w] = v[std::size_t(old_sphere[k]) * width + w];
     v.swap(out);
   };
-  Team::shared().parallel_for(nt, 10, 1, [&](std::int64_t k) {
-    switch (k) {
-      case 0: permute(s.sphere_index, old_sphere); break;
-      case 1: permute(s.sphere_radius, old_sphere); break;
-      case 2: permute(s.sphere_material, old_sphere); break;
-      case 3: permute(s.sphere_position, old_sphere); break;
-      case 4: permute(s.sphere_force, old_sphere); break;
-      case 5: permute(s.sphere_torque, old_sphere); break;
-      case 6: permute_rows(nl.wall_history.tangential, walls); break;
-      case 7: permute_rows(nl.wall_history.rolling, walls); break;
-      case 8: if (meshes) permute_rows(nl.mesh_slot_key, kMeshSlots); break;
-      default: if (meshes) permute_rows(nl.mesh_slot_history, kMeshSlots); break;
-    }
-  });
+  each_on_team(nt, {[&] { permute(s.sphere_index, old_sphere); }, [&] { permute(s.sphere_radius, old_sphere); },
+                    [&] { permute(s.sphere_material, old_sphere); }, [&] { permute(s.sphere_position, old_sphere); },
+                    [&] { permute(s.sphere_force, old_sphere); }, [&] { permute(s.sphere_torque, old_sphere); },
+                    [&] { permute_rows(nl.wall_history.tangential, walls); },
+                    [&] { permute_rows(nl.wall_history.rolling, walls); },
+                    [&] { if (meshes) permute_rows(nl.mesh_slot_key, kMeshSlots); },
+                    [&] { if (meshes) permute_rows(nl.mesh_slot_history, kMeshSlots); }});
   return axis;
 }
 

@@ -155,9 +155,13 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   const Shape* const shapes = model.shapes.data();
   const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
   const Vec3 lo = lim.lo, hi = lim.hi;  // (copies: the double stores below may alias lim's)
+  const double moved2 = lim.moved2;
   if (!has_balls(model)) return drift_clumps(model, s, begin, end, lim);
   DriftNotes notes;
   bool balls = false, others = false;
+  // (accumulated without a branch: a store to notes and a test of it on every ball kept each
+  // iteration waiting for the last one's comparison)
+  bool moved_far = false, leaving = false;
   for (std::int64_t b = begin; b < end; ++b) {
     if (!alive[b]) continue;
     const Shape& sh = shapes[body_shape[b]];
@@ -180,12 +184,13 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
       c.omega[o + k] = l * inv_i;
       c.sphere_position[os + k] = x[k];
     }
-    if (lim.moved2 >= 0 && !notes.moved_far) {
+    if (moved2 >= 0) {
       const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
-      notes.moved_far = (dx * dx + dy * dy) + dz * dz > lim.moved2;
+      moved_far |= (dx * dx + dy * dy) + dz * dz > moved2;
     }
-    if (!inside(x, lo, hi)) notes.leaving = true;
+    leaving |= !inside(x, lo, hi);
   }
+  notes.moved_far = moved_far, notes.leaving = leaving;
   if (others) notes |= drift_clumps(model, s, begin, end, lim);
   if (!balls) return notes;
   // the balls' rotations, a block at a time in SIMD lanes (ball_rotation.hpp); a lane beyond

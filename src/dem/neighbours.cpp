@@ -414,16 +414,17 @@ void ensure_shares(State& s, int threads) {
   body_cost.resize(std::size_t(nb));
   far_partner.resize(s.n_spheres());
   team_for(std::size_t(nb), [&](std::int64_t b) {
+    const bool alive = s.alive[b] != 0;  // (a dead body costs nothing, but its spheres get a far partner)
     double c = 0;
     for (std::int32_t i = s.first_sphere[b]; i < s.first_sphere[b + 1]; ++i) {
       std::int32_t far = -1;
-      if (s.alive[b]) c += 20;
+      if (alive) c += 20;
       if (listed) {
         for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
-          if (s.alive[b]) c += nl.touching[p] ? 9 : 1;
+          if (alive) c += nl.touching[p] ? 9 : 1;
           far = std::max(far, s.sphere_body[nl.partner[p]]);
         }
-        if (s.alive[b]) c += __builtin_popcountll(nl.wall_mask[i]);
+        if (alive) c += __builtin_popcountll(nl.wall_mask[i]);
       }
       far_partner[std::size_t(i)] = far;
     }

@@ -17,7 +17,7 @@ GridOffset no_bins(double dx, double dy, std::size_t n) {
 }  // namespace
 
 FineCells count_fine_cells(const cv::Mat1b& labels, const cv::Mat1b& heap, const BinGrid& grid, std::size_t n_species,
-                           int steps) {
+                           int steps, const cv::Mat1w& shares) {
   check_offset_steps(steps);
   // Cells of bin/steps: pixel centre t = (x + 0.5 − ox) / q in cell floor(t); the bin of a grid
   // shifted by i cells is floor((t − i) / steps) = floor((floor(t) − i) / steps), so the
@@ -27,7 +27,7 @@ FineCells count_fine_cells(const cv::Mat1b& labels, const cv::Mat1b& heap, const
   f.steps = steps;
   BinGrid fine = grid;
   fine.bin_px = grid.bin_px / steps;
-  f.cells = count_bins(labels, heap, fine, n_species);
+  f.cells = count_bins(labels, heap, fine, n_species, shares);
   return f;
 }
 

@@ -17,8 +17,9 @@ struct FineCells {
   int steps = 1;
   std::vector<BinCounts> cells;
 };
+// shares: as for count_bins
 FineCells count_fine_cells(const cv::Mat1b& labels, const cv::Mat1b& heap, const BinGrid& grid, std::size_t n_species,
-                           int steps);
+                           int steps, const cv::Mat1w& shares = cv::Mat1w());
 // The bins of the grid shifted right by i cells and up by j (0 <= i, j < steps), summed from
 // the cells: the same counts as count_bins on that grid (a pixel is in the bin holding its
 // centre), in the same order.

@@ -164,7 +164,7 @@ BinSizeResult bins_from_counts(const AnalysisResult& r, double bin_mm, const Bin
 
 BinSizeResult bin_at(const AnalysisResult& r, double bin_mm, double min_coverage, const BaselineOptions& bo) {
   const BinGrid grid = grid_at(r, bin_mm);
-  return bins_from_counts(r, bin_mm, grid, count_bins(r.labels, r.heap, grid, r.profile.species.size()), min_coverage, bo);
+  return bins_from_counts(r, bin_mm, grid, count_bins(r.labels, r.heap, grid, r.profile.species.size(), r.shares), min_coverage, bo);
 }
 
 namespace {
@@ -185,7 +185,7 @@ double particle_mm(const ColourProfile& profile, const std::optional<double>& ov
 AnalysisResult analyse(AnalyseOptions o) {
   AnalysisResult r;
   r.input = o.species_masks.empty() ? o.image.string() : o.species_masks.front().second.string();
-  if (o.unmix && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
+  if (o.unmix != UnmixMode::Off && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
   if (o.grey_threshold && !o.species_masks.empty())
     throw core::InputError("--grey-threshold", "needs a photo's grey levels, not --species-masks");
   if (o.deglare && !o.species_masks.empty()) throw core::InputError("--deglare", "needs a photo, not --species-masks");
@@ -266,7 +266,7 @@ AnalysisResult analyse(AnalyseOptions o) {
       c.image = remove_glare(c.image, 3 * particle_mm(r.profile, o.diameter_mm) / c.calibration.mm_per_px, floor);
     }
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
-    if (o.unmix) check_unmixable(r.profile);
+    if (o.unmix != UnmixMode::Off) check_unmixable(r.profile);
     if (o.grey_threshold && !differ_in_brightness_only(r.profile))
       throw core::InputError("--grey-threshold", "splits two species that differ in brightness only; the profile (" +
                                                      r.profile_source + ") tells its species apart by colour");
@@ -301,7 +301,8 @@ AnalysisResult analyse(AnalyseOptions o) {
   r.heap_px = cv::countNonZero(r.heap);
   if (r.heap_px == 0)
     throw core::InputError(r.input, "no particle pixels found in the region of interest (wrong profile or ROI?)");
-  if (o.unmix) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile);
+  if (o.unmix != UnmixMode::Off)
+    r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, o.unmix == UnmixMode::Shares ? &r.shares : nullptr);
   if (o.species_masks.empty() && differ_in_brightness_only(r.profile)) {
     const GreyThreshold how = o.grey_threshold.value_or(GreyThreshold{});
     if (how.mode != GreyThreshold::Mode::Profile) r.grey_split = split_grey_levels(r.image, r.labels, r.heap, r.profile, how);
@@ -310,7 +311,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   // one counting pass for the main bins and the grid offsets: the main grid is the unshifted
   // union of cells of 1/steps of a bin (whole bins when the offsets are off)
   const BinGrid main_grid = grid_at(r, o.bin_mm);
-  const FineCells fine = count_fine_cells(r.labels, r.heap, main_grid, r.profile.species.size(), std::max(1, o.grid_offset_steps));
+  const FineCells fine = count_fine_cells(r.labels, r.heap, main_grid, r.profile.species.size(), std::max(1, o.grid_offset_steps), r.shares);
   r.main = bins_from_counts(r, o.bin_mm, main_grid, shifted_bins(fine, 0, 0, r.profile.species.size()), o.min_coverage, o.baseline);
   for (const auto& sp : r.main.stats.species)
     if (!(sp.mean > 0))

@@ -39,7 +39,7 @@ struct AnalyseOptions {
   double bin_mm = 10.0;
   double min_coverage = 0.9;
   std::vector<double> bin_sweep_mm;
-  bool unmix = false;              // boundary pixels split by colour shares (colour_unmix.hpp)
+  UnmixMode unmix = UnmixMode::Off;  // boundary pixels split by colour shares (colour_unmix.hpp)
   bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
   // two species that differ in brightness only: where their split comes from (grey_levels.hpp);
   // unset: the photo's own threshold for such a profile, nothing for others
@@ -80,6 +80,7 @@ struct AnalysisResult {
   // images, for the report
   cv::Mat3b image;                     // analysed (rectified, corrected) image
   cv::Mat1b labels, heap, roi;
+  cv::Mat1w shares;                    // --unmix shares: each pixel's share of species 0 (colour_unmix.hpp)
 };
 
 AnalysisResult analyse(AnalyseOptions options);

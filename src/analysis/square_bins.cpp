@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <omp.h>
+#include <stdexcept>
 
+#include "analysis/colour_unmix.hpp"
 #include "analysis/labels.hpp"
 #include "core/error.hpp"
 
@@ -25,8 +27,12 @@ cv::Rect2d BinGrid::rect_px(int col, int row) const {
 }
 
 std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap, const BinGrid& grid,
-                                  std::size_t n_species) {
+                                  std::size_t n_species, const cv::Mat1w& shares) {
   if (!(grid.bin_px > 0)) throw core::InputError("--bin-mm", "bin size must be > 0");
+  if (!shares.empty() && (shares.size() != labels.size() || n_species != 2))
+    throw std::logic_error("count_bins: a share image needs two species and the labels' size");
+  // species counters in units of 1/kShareOne of a pixel when shares split pixels
+  const std::int64_t one = shares.empty() ? 1 : kShareOne;
   std::vector<int> col(labels.cols), row(labels.rows);
   for (int x = 0; x < labels.cols; ++x) col[x] = grid.col_of(x);
   for (int y = 0; y < labels.rows; ++y) row[y] = grid.row_of(y);
@@ -44,13 +50,19 @@ std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap
     for (int y = 0; y < labels.rows; ++y) {
       const auto* l = labels.ptr<std::uint8_t>(y);
       const auto* h = heap.ptr<std::uint8_t>(y);
+      const std::uint16_t* sh = shares.empty() ? nullptr : shares.ptr<std::uint16_t>(y);
       std::int64_t* rowbase = local.data() + static_cast<std::size_t>(row[y] - r0) * ncols * stride;
       for (int x = 0; x < labels.cols; ++x) {
         if (!h[x]) continue;
         std::int64_t* cell = rowbase + static_cast<std::size_t>(col[x] - c0) * stride;
         ++cell[0];
+        if (sh && sh[x] != kNoShare) {
+          cell[2] += sh[x];
+          cell[3] += kShareOne - sh[x];
+          continue;
+        }
         const std::uint8_t lab = l[x];
-        if (lab < n_species) ++cell[2 + lab];
+        if (lab < n_species) cell[2 + lab] += one;
         else if (lab == kUnclassified) ++cell[1];
       }
     }
@@ -68,7 +80,7 @@ std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap
       b.bin_px = grid.pixels_in_bin(b.col, b.row);
       b.heap_px = cell[0];
       b.unclassified_px = cell[1];
-      b.species_px.assign(cell + 2, cell + 2 + n_species);
+      for (std::size_t i = 0; i < n_species; ++i) b.species_px.push_back(double(cell[2 + i]) / double(one));
       out.push_back(std::move(b));
     }
   return out;
@@ -85,15 +97,15 @@ BinStatistics bin_statistics(const std::vector<BinCounts>& counts, const std::ve
   double all_total = 0;
   for (std::size_t k = 0; k < counts.size(); ++k) {
     const auto& b = counts[k];
-    std::int64_t sum = 0;
+    double sum = 0;
     for (auto v : b.species_px) sum += v;
     if (b.coverage() + 1e-12 < min_coverage || sum == 0) continue;
     st.used.push_back(k);
     for (std::size_t i = 0; i < n; ++i) {
-      st.fraction[i].push_back(double(b.species_px[i]) / double(sum));
-      species_total[i] += double(b.species_px[i]);
+      st.fraction[i].push_back(b.species_px[i] / sum);
+      species_total[i] += b.species_px[i];
     }
-    all_total += double(sum);
+    all_total += sum;
   }
   if (st.used.empty())
     throw core::InputError("--min-coverage", "no bin is covered by the heap to " + std::to_string(min_coverage) +

@@ -26,14 +26,19 @@ struct BinCounts {
   int col = 0, row = 0;
   std::int64_t bin_px = 0;       // pixel centres in the whole square
   std::int64_t heap_px = 0;      // of those, inside the heap mask
-  std::vector<std::int64_t> species_px;  // (n_species) species pixels inside the heap mask
+  // (n_species) species pixels inside the heap mask; a pixel split by its colour shares
+  // (analyse --unmix shares) counts its share to each of the two
+  std::vector<double> species_px;
   std::int64_t unclassified_px = 0;      // inside the heap mask
   double coverage() const { return bin_px ? double(heap_px) / double(bin_px) : 0.0; }
 };
 
-// One pass over the image: every bin the heap touches, ordered by row then column.
+// One pass over the image: every bin the heap touches, ordered by row then column. shares
+// (optional, two species): each pixel's share of species 0 (colour_unmix.hpp), or kNoShare
+// where it counts whole to its label. The counts are summed in fixed point (1/kShareOne of a
+// pixel), so they do not depend on the thread count.
 std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap, const BinGrid& grid,
-                                  std::size_t n_species);
+                                  std::size_t n_species, const cv::Mat1w& shares = cv::Mat1w());
 
 struct BinStatistics {
   double min_coverage = 0;

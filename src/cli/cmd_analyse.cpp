@@ -18,7 +18,8 @@ struct AnalyseArgs {
   double mm_per_px = 0, bin_mm = 10, min_coverage = 0.9, diameter_mm = 0;
   int realisations = 100, auto_species = 2, grid_offsets = 4;
   unsigned long seed = 1;
-  bool white_balance = false, no_sidecar = false, unmix = false, deglare = false;
+  bool white_balance = false, no_sidecar = false, deglare = false;
+  std::string unmix;  // with --unmix: empty (labels), labels or shares
   std::string mask_foreground = "white";
   std::string grey_threshold;
 };
@@ -60,7 +61,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   o.auto_species = a.auto_species;
   if (cmd.count("--diameter-mm")) o.diameter_mm = a.diameter_mm;
   o.white_balance = a.white_balance;
-  o.unmix = a.unmix;
+  if (cmd.count("--unmix")) o.unmix = a.unmix.empty() ? analysis::UnmixMode::Labels : analysis::unmix_mode_from(a.unmix, "--unmix");
   o.deglare = a.deglare;
   if (cmd.count("--grey-threshold")) o.grey_threshold = analysis::GreyThreshold::parse(a.grey_threshold);
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
@@ -98,9 +99,13 @@ Action add_analyse(CLI::App& app) {
   cmd->add_option("--box-mm", args->box_mm, "W,H: box interior width and height in mm");
   cmd->add_option("--roi", args->roi, "circle:CX,CY,R or polygon:\"x,y;x,y;...\" in input pixels (default: the box interior)");
   cmd->add_flag("--no-sidecar", args->no_sidecar, "ignore IMAGE.json beside the image");
-  cmd->add_flag("--unmix", args->unmix,
-                "two species: give each heap pixel the species with the larger share of its colour (puts back the rims "
-                "lost where the species touch)");
+  cmd->add_option("--unmix", args->unmix,
+                  "two species: split the heap's pixels by the shares of their colour: labels (the default) gives each "
+                  "pixel the species with the larger share (puts back the rims lost where the species touch); shares "
+                  "counts each pixel's shares to both in every bin (keeps each species' area through blur and JPEG: "
+                  "opaque particles)")
+      ->expected(0, 1)
+      ->check(CLI::IsMember({"labels", "shares"}));
   cmd->add_flag("--deglare", args->deglare,
                 "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
   cmd->add_option("--grey-threshold", args->grey_threshold,

@@ -48,7 +48,7 @@ std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
   o.calibration.corners = corners;
   o.calibration.box_mm = cv::Size2d(truth["box_mm"][0].get<double>(), truth["box_mm"][1].get<double>());
   o.bin_sweep_mm = {5, 10, 15, 20};
-  o.unmix = true;  // as a user should analyse a photo of two coloured species
+  o.unmix = analysis::UnmixMode::Labels;  // as a user should analyse a photo of two coloured species
   const auto result = analysis::analyse(o);
   report::write_analysis(result, out);
   std::cout << report::summary_text(result);

@@ -1,5 +1,6 @@
 #include "report/analysis_report.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <future>
 #include <nlohmann/json.hpp>
@@ -85,12 +86,23 @@ std::string result_json(const analysis::AnalysisResult& r) {
                  {"unclassified", lc.unclassified_px},
                  {"unclassified_fraction", lc.unclassified_px / roi}};
   for (std::size_t i = 0; i < lc.species_px.size(); ++i) j["pixels"]["species"][r.profile.species[i].name] = lc.species_px[i];
-  if (r.unmix)
-    j["unmix"] = {{"unmixed_px", r.unmix->unmixed_px},
+  if (r.unmix) {
+    j["unmix"] = {{"mode", analysis::to_string(r.unmix->mode)},
+                  {"unmixed_px", r.unmix->unmixed_px},
                   {"relabelled_px", r.unmix->relabelled_px},
                   {"method", "each heap pixel v = s1 A + s2 B (A, B the species' first profile colours, least squares) "
                              "goes to the species with the larger share; pixels with s1 + s2 < 0.2 or off the two "
                              "colours' plane by more than a quarter of |v| keep their class"}};
+    if (r.unmix->mode == analysis::UnmixMode::Shares) {
+      j["unmix"]["shared_px"] = r.unmix->shared_px;
+      j["unmix"]["method"] = "each heap pixel v - K = s1 (A - K) + s2 (B - K) (A, B the species' first profile colours, K "
+                             "the first background colour, least squares) counts s1 / (s1 + s2) to the first species and "
+                             "the rest to the second in every bin, which keeps each species' area through blur, "
+                             "resampling and JPEG colour subsampling (opaque particles); pixels with s1 + s2 < 0.2 or "
+                             "off the two colours' plane by more than a quarter of |v - K| count whole to their class, "
+                             "given by the larger share of v = s1 A + s2 B (labels, overlay.png)";
+    }
+  }
   if (r.grey_split) {
     const analysis::GreySplit& g = *r.grey_split;
     j["grey_split"] = {{"threshold", g.threshold},
@@ -122,6 +134,18 @@ std::string result_json(const analysis::AnalysisResult& r) {
   return j.dump(2) + "\n";
 }
 
+namespace {
+
+// whole pixels as integers; pixels split by their colour shares to 1/100 of a pixel
+std::string pixel_count_text(double px) {
+  char text[32];
+  if (px == std::floor(px)) std::snprintf(text, sizeof text, "%.0f", px);
+  else std::snprintf(text, sizeof text, "%.2f", px);
+  return text;
+}
+
+}  // namespace
+
 std::string bins_csv(const analysis::AnalysisResult& r) {
   const auto& m = r.main;
   std::ostringstream o;
@@ -133,12 +157,12 @@ std::string bins_csv(const analysis::AnalysisResult& r) {
   for (std::size_t k = 0; k < m.counts.size(); ++k) {
     const auto& b = m.counts[k];
     const bool used = u < m.stats.used.size() && m.stats.used[u] == k;
-    std::int64_t sum = 0;
+    double sum = 0;
     for (auto v : b.species_px) sum += v;
     o << b.col << "," << b.row << "," << b.col * m.bin_mm << "," << b.row * m.bin_mm << "," << m.bin_mm << ","
       << b.coverage() << "," << (used ? 1 : 0) << "," << b.heap_px << "," << b.unclassified_px;
-    for (auto v : b.species_px) o << "," << v;
-    for (auto v : b.species_px) o << "," << (sum ? double(v) / double(sum) : 0.0);
+    for (auto v : b.species_px) o << "," << pixel_count_text(v);
+    for (auto v : b.species_px) o << "," << (sum ? v / sum : 0.0);
     o << ",";
     if (used && !m.particles.empty()) o << m.particles[u];
     o << "\n";
@@ -174,8 +198,13 @@ std::string summary_text(const analysis::AnalysisResult& r) {
                 100.0 * r.label_counts.unclassified_px / double(std::max<std::int64_t>(r.label_counts.roi_px, 1)));
   o << line;
   if (r.unmix) {
-    std::snprintf(line, sizeof line, "  unmix        %.1f %% of the heap's pixels relabelled by their colour shares\n",
-                  100.0 * double(r.unmix->relabelled_px) / double(std::max<std::int64_t>(r.heap_px, 1)));
+    const double heap = double(std::max<std::int64_t>(r.heap_px, 1));
+    if (r.unmix->mode == analysis::UnmixMode::Shares)
+      std::snprintf(line, sizeof line, "  unmix        shares: %.1f %% of the heap's pixels counted by their colour shares\n",
+                    100.0 * double(r.unmix->shared_px) / heap);
+    else
+      std::snprintf(line, sizeof line, "  unmix        %.1f %% of the heap's pixels relabelled by their colour shares\n",
+                    100.0 * double(r.unmix->relabelled_px) / heap);
     o << line;
   }
   if (r.grey_split) {

@@ -296,7 +296,7 @@ StudyResult run_study(const StudyOptions& o) {
     std::vector<std::string> args{"analyse", e.photo.string(), "--corners", e.corners, "--box-mm",
                                   fmt("%g", e.box_w_mm) + "," + fmt("%g", e.box_h_mm), "--bin-mm", bin, "--min-coverage", cover,
                                   "--realisations", real, "--seed", seed, "--out", (out / "experiment").string()};
-    if (e.unmix) args.push_back("--unmix");
+    if (!e.unmix.empty()) args.insert(args.end(), {"--unmix", e.unmix});
     if (e.deglare) args.push_back("--deglare");
     if (!e.profile.empty()) args.insert(args.end(), {"--profile", e.profile.string()});
     if (!e.grey_threshold.empty()) args.insert(args.end(), {"--grey-threshold", e.grey_threshold});

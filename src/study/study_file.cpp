@@ -210,11 +210,15 @@ StudySpec read_study(const std::filesystem::path& file) {
     const auto b = numbers(box, "experiment.box_mm", at);
     if (b.size() != 2 || !(b[0] > 0 && b[1] > 0)) throw core::InputError(at(box, "experiment.box_mm"), "expected [width, height] > 0");
     e.box_w_mm = b[0], e.box_h_mm = b[1];
-    for (const auto& [key, flag] : {std::pair{"unmix", &e.unmix}, std::pair{"deglare", &e.deglare}}) {
-      const toml::node* n = t->get(key);
-      if (!n) continue;
-      if (!n->is_boolean()) throw core::InputError(at(n, std::string("experiment.") + key), "expected true or false");
-      *flag = n->as_boolean()->get();
+    if (const toml::node* n = t->get("unmix")) {
+      const std::string where = at(n, "experiment.unmix");
+      if (n->is_boolean()) e.unmix = n->as_boolean()->get() ? "labels" : "";
+      else if (const auto mode = n->value<std::string>(); mode && (*mode == "labels" || *mode == "shares")) e.unmix = *mode;
+      else throw core::InputError(where, "expected true, false, \"labels\" or \"shares\"");
+    }
+    if (const toml::node* n = t->get("deglare")) {
+      if (!n->is_boolean()) throw core::InputError(at(n, "experiment.deglare"), "expected true or false");
+      e.deglare = n->as_boolean()->get();
     }
     if (t->get("profile")) {
       const std::string profile = text(*t, "profile", at, "experiment.");

@@ -39,7 +39,8 @@ struct StudyExperiment {
   std::filesystem::path photo;
   std::string corners;                      // "x,y;x,y;x,y;x,y" as analyse --corners
   double box_w_mm = 0, box_h_mm = 0;
-  bool unmix = false, deglare = false;      // analyse --unmix, --deglare
+  std::string unmix;                        // analyse --unmix MODE: labels, shares, or empty (off)
+  bool deglare = false;                     // analyse --deglare
   std::filesystem::path profile;            // analyse --profile (empty: analyse's default)
   std::string grey_threshold;               // analyse --grey-threshold (empty: its default)
 };

@@ -92,6 +92,8 @@ printf 'name = "grey"\n[[species]]\nname = "A"\ncolours = [[220, 220, 220]]\n[[s
 printf 'name = "three"\n[[species]]\nname = "A"\ncolours = [[220, 200, 180]]\n[[species]]\nname = "B"\ncolours = [[50, 100, 200]]\n[[species]]\nname = "C"\ncolours = [[200, 40, 40]]\n' >"$work/three.toml"
 expect unmix-grey  "--unmix: the two species' first colours (A, B) differ in brightness only" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --unmix
 expect unmix-three "--unmix: splits pixels between two species; the profile (three) has 3" "$work/good.png" --mm-per-px 0.33 --profile "$work/three.toml" --unmix
+expect unmix-mode  "--unmix: soft not in {labels,shares}" "$work/good.png" --mm-per-px 0.33 --unmix soft
+expect unmix-grey-shares "--unmix: the two species' first colours (A, B) differ in brightness only" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --unmix shares
 expect unmix-masks "--unmix: needs a photo's colours, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --unmix
 expect deglare-masks "--deglare: needs a photo, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --deglare
 expect grey-masks "--grey-threshold: needs a photo's grey levels, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --grey-threshold 100

@@ -3,7 +3,8 @@
 # test heap against its truth: plain and bloomed photos read through --unmix within 10 % of
 # the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
 # (without --deglare the reflection reads as BP: 3-7 times the true CoV), and transparent TAED
-# (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); a grey camera's
+# (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); the JPEG photo
+# through --unmix shares within 6 % (measured +4 % / -3 %; with --unmix labels +11 % / +8 %); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
 # its band, and --deglare, which would lift the whole heap, is refused for it; bad values are refused.
@@ -15,15 +16,15 @@ trap 'rm -rf "$work"' EXIT
 fail=0
 "$make_heap" "$work/heap.snap" 110000 1 >/dev/null || { echo "FAIL make_heap_snapshot"; exit 1; }
 
-# cov_check NAME RENDER-ARGS...: the photo analysed with --unmix (and $ANALYSE) through its
-# truth corners
+# cov_check NAME RENDER-ARGS...: the photo (PNG, or $EXT) analysed with --unmix (and $ANALYSE)
+# through its truth corners
 cov_check() {
   local name=$1
   shift
-  "$segheap" render "$work/heap.snap" --style photo --seed 4 "$@" --out "$work/$name.png" --quiet || { echo "FAIL render $name"; fail=1; return; }
+  "$segheap" render "$work/heap.snap" --style photo --seed 4 "$@" --out "$work/$name.${EXT:-png}" --quiet || { echo "FAIL render $name"; fail=1; return; }
   local corners
   corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "$work/$name.truth.json")
-  "$segheap" analyse "$work/$name.png" --corners "$corners" --box-mm 191,200 --unmix ${ANALYSE:-} --grid-offsets 0 --realisations 10 \
+  "$segheap" analyse "$work/$name.${EXT:-png}" --corners "$corners" --box-mm 191,200 --unmix ${ANALYSE:-} --grid-offsets 0 --realisations 10 \
     --out "$work/an-$name" >/dev/null || { echo "FAIL analyse $name"; fail=1; return; }
   python3 - "$work/$name.truth.json" "$work/an-$name/result.json" "$name" "${BOUND:-0.10}" <<'PY' || fail=1
 import json, sys
@@ -40,6 +41,7 @@ cov_check plain
 cov_check bloom --bloom 2
 ANALYSE=--deglare cov_check glare-deglare --glare 0.6
 BOUND=0.15 cov_check transparent --transparent TAED=0.6
+EXT=jpg ANALYSE=shares BOUND=0.06 cov_check jpeg-shares
 
 # a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
 "$segheap" render "$work/heap.snap" --style photo --grey --out "$work/grey.png" --quiet

@@ -50,14 +50,14 @@ check "study of snapshots: the reference gives the ratio findings; the cost read
   'grep -q "ROLLING / CLUMPED front-view CoV" log2 && [[ $(json sh/study.json "all(m[\"wall_seconds\"] > 0 and m[\"scenario\"] is None for m in d[\"models\"])") == True ]]'
 
 # an experiment photo (a photo-style render of the clumped heap, through its truth corners),
-# analysed with --unmix as the study file asks: in study.json, compared, and in the findings
+# analysed with --unmix shares as the study file asks: in study.json, compared, and in the findings
 "$segheap" render st/runs/CLUMPED/final.snap --style photo --px-per-mm 20 --out lab.png --quiet
 corners=$(json lab.truth.json "';'.join('%g,%g' % tuple(c) for c in d['corners_px'])")
 box=$(json lab.truth.json "', '.join('%g' % v for v in d['box_mm'])")
-{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "%s"\nbox_mm = [%s]\nunmix = true\n' "$corners" "$box"; } >exp.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "%s"\nbox_mm = [%s]\nunmix = "shares"\n' "$corners" "$box"; } >exp.toml
 "$segheap" study exp.toml --out se >log3 2>&1
-check "study with an experiment photo: exit 0, analysed with --unmix, in the findings" \
-  '[[ $? -eq 0 && -s se/experiment/result.json ]] && [[ $(json se/experiment/result.json "\"unmix\" in d") == True ]] &&
+check "study with an experiment photo: exit 0, analysed with --unmix shares, in the findings" \
+  '[[ $? -eq 0 && -s se/experiment/result.json ]] && [[ $(json se/experiment/result.json "d[\"unmix\"][\"mode\"]") == shares ]] &&
    [[ $(json se/study.json "d[\"experiment\"] is not None and any(\"experiment CoV\" in f[\"claim\"] for f in d[\"findings\"])") == True ]] || { tail -20 log3; false; }'
 
 # a grey camera's photo with the grey-level profile the study file names: split at its own level
@@ -88,7 +88,7 @@ expect_refusal study-scenario-and-snapshot "not both" "$work/o11" study both.tom
 expect_refusal study-missing-snapshot "no such snapshot file 'gone.snap'" "$work/o12" study nosnap.toml
 expect_refusal study-snapshot-calibrated "cannot be calibrated" "$work/o13" study snapcal.toml
 expect_refusal study-bad-reference "reference names no other model ('Z')" "$work/o14" study badref.toml
-expect_refusal study-bad-unmix "experiment.unmix: expected true or false" "$work/o15" study badunmix.toml
+expect_refusal study-bad-unmix 'experiment.unmix: expected true, false, "labels" or "shares"' "$work/o15" study badunmix.toml
 { cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\ngrey_threshold = 300\n'; } >badgrey.toml
 { cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\nprofile = "none.toml"\n'; } >badprofile.toml
 expect_refusal study-bad-grey "experiment.grey_threshold: expected auto, profile or a grey level 0-254, got '300'" "$work/o16" study badgrey.toml

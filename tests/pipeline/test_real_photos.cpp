@@ -92,7 +92,7 @@ TEST(RealPhotos, DrumUnmixedKeepsTheDiscsAndTheOrder) {
   std::vector<double> cov;
   for (const std::string frame : {"f0002", "f0097"}) {
     AnalyseOptions o = drum(frame);
-    o.unmix = true;
+    o.unmix = UnmixMode::Labels;
     const auto r = analyse(o);
     ASSERT_TRUE(r.unmix);
     EXPECT_GT(r.unmix->relabelled_px, 0) << frame;

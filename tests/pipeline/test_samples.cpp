@@ -20,7 +20,7 @@ struct SampleCheck {
   double truth_angle = 0;
 };
 
-SampleCheck check(const std::string& name, bool unmix = false) {
+SampleCheck check(const std::string& name, UnmixMode unmix = UnmixMode::Off) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "sample_images";
   std::ifstream in(dir / (name + ".truth.json"));
   const auto truth = nlohmann::json::parse(in);
@@ -80,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(SampleImages, Samples,
 // --unmix on the same samples: every CoV at least as near the truth as without it, and within
 // 5 % (measured 1-3 %, against 2-10 % without)
 TEST_P(Samples, UnmixedCovIsNearerTheTruth) {
-  const auto plain = check(GetParam()), unmixed = check(GetParam(), true);
+  const auto plain = check(GetParam()), unmixed = check(GetParam(), UnmixMode::Labels);
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_LE(std::abs(unmixed.cov[i] - unmixed.truth_cov[i]), std::abs(plain.cov[i] - plain.truth_cov[i]) + 1e-4)
         << "species " << i;
@@ -94,10 +94,21 @@ TEST_P(Samples, UnmixedCovIsNearerTheTruth) {
 TEST(SamplePhotoRenders, UnmixBringsTheCovNearTheTruth) {
   for (const auto& [name, plain_above, unmixed_within] :
        {std::tuple{"render-demo-photo", 0.12, 0.06}, std::tuple{"render-heap-photo", 0.25, 0.15}}) {
-    const auto plain = check(name), unmixed = check(name, true);
+    const auto plain = check(name), unmixed = check(name, UnmixMode::Labels);
     for (std::size_t i = 0; i < 2; ++i) {
       EXPECT_GT(plain.cov[i], (1 + plain_above) * plain.truth_cov[i]) << name << ", species " << i;
       EXPECT_NEAR(unmixed.cov[i], unmixed.truth_cov[i], unmixed_within * unmixed.truth_cov[i]) << name << ", species " << i;
     }
+  }
+}
+
+// --unmix shares on the same renders: the slivers that the labels lose count by their shares
+// (measured: the test heap 0.068 / 0.072 against 0.065 / 0.075, +3.5 % / -3.2 %; the demo heap
+// 0.216 / 0.210 against 0.213 / 0.215, +1.3 % / -2.5 %)
+TEST(SamplePhotoRenders, SharesBringTheCovWithinAFewPercentOfTheTruth) {
+  for (const auto& [name, within] : {std::pair{"render-demo-photo", 0.04}, std::pair{"render-heap-photo", 0.06}}) {
+    const auto shares = check(name, UnmixMode::Shares);
+    for (std::size_t i = 0; i < 2; ++i)
+      EXPECT_NEAR(shares.cov[i], shares.truth_cov[i], within * shares.truth_cov[i]) << name << ", species " << i;
   }
 }

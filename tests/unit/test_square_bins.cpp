@@ -1,8 +1,11 @@
 #include <cmath>
 #include <gtest/gtest.h>
+
 #include <map>
+#include <stdexcept>
 
 #include "analysis/concentration_stats.hpp"
+#include "analysis/colour_unmix.hpp"
 #include "analysis/labels.hpp"
 #include "analysis/square_bins.hpp"
 #include "core/error.hpp"
@@ -76,6 +79,30 @@ TEST(BinStatistics, CoverageRuleAndExactFractions) {
   EXPECT_NEAR(st.species[1].fraction, 0.5, 1e-15);
   // at 0.5 the half-covered bin counts too
   EXPECT_EQ(bin_statistics(counts, {"A", "B"}, 0.5).used.size(), 3u);
+}
+
+// pixels split by their colour shares count their share to each species, in fixed point;
+// those without a share count whole to their label, unclassified ones to neither
+TEST(CountBins, SharesSplitPixelsBetweenTheTwoSpecies) {
+  cv::Mat1b labels(10, 10, std::uint8_t(1)), heap(10, 10, std::uint8_t(255));
+  cv::Mat1w shares(10, 10, kNoShare);
+  for (int x = 0; x < 10; ++x) shares(0, x) = kShareOne / 4;  // a row a quarter species 0
+  shares(1, 0) = kShareOne;
+  shares(1, 1) = 0;
+  labels(2, 0) = kUnclassified;
+  labels(2, 1) = 0;
+  BinGrid g;
+  g.bin_px = 10;
+  g.origin_px = {0, 10};
+  const auto counts = count_bins(labels, heap, g, 2, shares);
+  ASSERT_EQ(counts.size(), 1u);
+  EXPECT_EQ(counts[0].heap_px, 100);
+  EXPECT_EQ(counts[0].unclassified_px, 1);
+  EXPECT_DOUBLE_EQ(counts[0].species_px[0], 2.5 + 1 + 1);
+  EXPECT_DOUBLE_EQ(counts[0].species_px[1], 7.5 + 1 + 86);
+  // no shares: whole pixels, as before
+  EXPECT_DOUBLE_EQ(count_bins(labels, heap, g, 2)[0].species_px[0], 1);
+  EXPECT_THROW(count_bins(labels, heap, g, 3, shares), std::logic_error);
 }
 
 TEST(BinStatistics, NoCoveredBinIsAnInputError) {

@@ -12,6 +12,7 @@ endfunction()
 
 segheap_test(unit_analysis unit
   unit/test_colour_profile.cpp
+  unit/test_heap_mask.cpp
   unit/test_segmentation.cpp
   unit/test_colour_unmix.cpp
   unit/test_grey_levels.cpp

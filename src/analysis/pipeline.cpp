@@ -88,17 +88,24 @@ void surface_and_repose(AnalysisResult& r) {
   std::vector<double> xs, hs;
   double left = 1e300, right = -1e300;
   // each column's first ROI row and first heap row, found row by row (a column at a time
-  // would stride across the whole image)
-  const int cols = r.heap.cols;
+  // would stride across the whole image) in strips of columns on the team, each strip until
+  // its columns' heap tops are all found; the row's update is branch-free (vectorised)
+  const int cols = r.heap.cols, strip = 256;
   std::vector<int> first_roi(cols, -1), first_heap(cols, -1);
-  int open = cols;  // columns whose heap top is not found yet
-  for (int y = 0; y < r.heap.rows && open > 0; ++y) {
-    const auto* roi = r.roi.ptr<std::uint8_t>(y);
-    const auto* heap = r.heap.ptr<std::uint8_t>(y);
-    for (int x = 0; x < cols; ++x) {
-      if (first_heap[x] >= 0) continue;
-      if (first_roi[x] < 0 && roi[x]) first_roi[x] = y;
-      if (heap[x]) first_heap[x] = y, --open;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int x0 = 0; x0 < cols; x0 += strip) {
+    const int x1 = std::min(cols, x0 + strip);
+    for (int y = 0; y < r.heap.rows; y += 8) {
+      for (int yy = y; yy < std::min(r.heap.rows, y + 8); ++yy) {
+        const auto* roi = r.roi.ptr<std::uint8_t>(yy);
+        const auto* heap = r.heap.ptr<std::uint8_t>(yy);
+        for (int x = x0; x < x1; ++x) {
+          const bool open = first_heap[x] < 0;
+          first_roi[x] = open && first_roi[x] < 0 && roi[x] ? yy : first_roi[x];
+          first_heap[x] = open && heap[x] ? yy : first_heap[x];
+        }
+      }
+      if (std::all_of(first_heap.begin() + x0, first_heap.begin() + x1, [](int v) { return v >= 0; })) break;
     }
   }
   for (int x = 0; x < cols; ++x) {

@@ -89,7 +89,35 @@ cv::Mat1b ColourClassifier::classify(const cv::Mat3b& bgr, const cv::Mat1b& roi)
   return labels;
 }
 
+namespace {
+
+// Two species: the five labels a pixel can have counted by comparisons the compiler
+// vectorises (a histogram's increments wait on each other through memory). False when some
+// pixel holds another label.
+bool count_two_species(const cv::Mat1b& labels, LabelCounts& c) {
+  std::int64_t first = 0, second = 0, outside = 0, background = 0, unclassified = 0;
+#pragma omp parallel for schedule(static) reduction(+ : first, second, outside, background, unclassified)
+  for (int y = 0; y < labels.rows; ++y) {
+    const std::uint8_t* p = labels.ptr<std::uint8_t>(y);
+    int n0 = 0, n1 = 0, no = 0, nb = 0, nu = 0;
+    for (int x = 0; x < labels.cols; ++x) {
+      const std::uint8_t l = p[x];
+      n0 += l == 0, n1 += l == 1, no += l == kOutsideRoi, nb += l == kBackground, nu += l == kUnclassified;
+    }
+    first += n0, second += n1, outside += no, background += nb, unclassified += nu;
+  }
+  if (first + second + outside + background + unclassified != static_cast<std::int64_t>(labels.total())) return false;
+  c.species_px = {first, second};
+  c.background_px = background;
+  c.unclassified_px = unclassified;
+  c.roi_px = static_cast<std::int64_t>(labels.total()) - outside;
+  return true;
+}
+
+}  // namespace
+
 LabelCounts count_labels(const cv::Mat1b& labels, std::size_t n_species) {
+  if (LabelCounts two; n_species == 2 && count_two_species(labels, two)) return two;
   std::vector<std::int64_t> hist(256, 0);
 #pragma omp parallel
   {

@@ -43,6 +43,17 @@ std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap
   const std::size_t stride = n_species + 2;
   const std::size_t cells = ncols * nrows * stride;
   std::vector<std::int64_t> total(cells, 0);
+  // the pixels of a row fall into runs of one bin column each (col_of rises with x)
+  struct Run {
+    int begin, end;
+    std::size_t offset;  // of its cell from the row's first
+  };
+  std::vector<Run> runs;
+  for (int x = 0; x < labels.cols; ++x)
+    if (runs.empty() || col[x] != col[x - 1]) runs.push_back({x, x + 1, static_cast<std::size_t>(col[x] - c0) * stride});
+    else runs.back().end = x + 1;
+  // two species, whole pixels (the usual case): each run counted in registers, vectorised
+  const bool by_runs = n_species == 2 && shares.empty();
 #pragma omp parallel
   {
     std::vector<std::int64_t> local(cells, 0);
@@ -52,6 +63,22 @@ std::vector<BinCounts> count_bins(const cv::Mat1b& labels, const cv::Mat1b& heap
       const auto* h = heap.ptr<std::uint8_t>(y);
       const std::uint16_t* sh = shares.empty() ? nullptr : shares.ptr<std::uint16_t>(y);
       std::int64_t* rowbase = local.data() + static_cast<std::size_t>(row[y] - r0) * ncols * stride;
+      if (by_runs) {
+        for (const Run& run : runs) {
+          int in_heap = 0, unclassified = 0, first = 0, second = 0;
+          for (int x = run.begin; x < run.end; ++x) {
+            const int m = h[x] != 0;
+            const std::uint8_t lab = l[x];
+            in_heap += m;
+            first += m & (lab == 0);
+            second += m & (lab == 1);
+            unclassified += m & (lab == kUnclassified);
+          }
+          std::int64_t* cell = rowbase + run.offset;
+          cell[0] += in_heap, cell[1] += unclassified, cell[2] += first, cell[3] += second;
+        }
+        continue;
+      }
       for (int x = 0; x < labels.cols; ++x) {
         if (!h[x]) continue;
         std::int64_t* cell = rowbase + static_cast<std::size_t>(col[x] - c0) * stride;

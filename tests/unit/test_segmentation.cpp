@@ -148,3 +148,21 @@ TEST(Segmentation, CieLabOfTheSrgbPrimaries) {
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(got[j], c.lab[j], 0.02) << c.r << "," << c.g << "," << c.b << " component " << j;
   }
 }
+
+// Two species: the labels are counted by comparisons; any other label falls back to the
+// histogram, with the same counts
+TEST(Segmentation, LabelCountsOfTwoSpeciesAndOfOthers) {
+  cv::Mat1b labels(3, 7, kBackground);
+  labels(0, 0) = 0, labels(0, 1) = 0, labels(1, 0) = 1, labels(1, 1) = kUnclassified, labels(2, 6) = kOutsideRoi;
+  const LabelCounts two = count_labels(labels, 2);
+  EXPECT_EQ(two.species_px, (std::vector<std::int64_t>{2, 1}));
+  EXPECT_EQ(two.unclassified_px, 1);
+  EXPECT_EQ(two.background_px, 21 - 5);
+  EXPECT_EQ(two.roi_px, 20);
+  labels(2, 0) = 2;  // a third species' label, with a two-species count
+  const LabelCounts other = count_labels(labels, 2);
+  EXPECT_EQ(other.species_px, (std::vector<std::int64_t>{2, 1}));
+  EXPECT_EQ(other.background_px, 21 - 6);
+  EXPECT_EQ(other.roi_px, 20);
+  EXPECT_EQ(count_labels(labels, 3).species_px, (std::vector<std::int64_t>{2, 1, 1}));
+}

@@ -105,6 +105,30 @@ TEST(CountBins, SharesSplitPixelsBetweenTheTwoSpecies) {
   EXPECT_THROW(count_bins(labels, heap, g, 3, shares), std::logic_error);
 }
 
+// two species are counted a run of one bin column at a time; any other number pixel by pixel:
+// the same counts
+TEST(CountBins, TwoSpeciesByRunsCountAsPixelByPixel) {
+  cv::RNG rng(3);
+  cv::Mat1b labels(37, 53), heap(37, 53);
+  for (int y = 0; y < labels.rows; ++y)
+    for (int x = 0; x < labels.cols; ++x) {
+      const int r = rng.uniform(0, 10);
+      labels(y, x) = r < 4 ? 0 : r < 8 ? 1 : r < 9 ? kUnclassified : kBackground;
+      heap(y, x) = rng.uniform(0, 5) ? 255 : 0;
+    }
+  BinGrid g;
+  g.bin_px = 6.4;
+  g.origin_px = {-1.7, 36.2};
+  const auto two = count_bins(labels, heap, g, 2), three = count_bins(labels, heap, g, 3);
+  ASSERT_EQ(two.size(), three.size());
+  for (std::size_t k = 0; k < two.size(); ++k) {
+    EXPECT_EQ(two[k].heap_px, three[k].heap_px) << k;
+    EXPECT_EQ(two[k].unclassified_px, three[k].unclassified_px) << k;
+    EXPECT_EQ(two[k].species_px[0], three[k].species_px[0]) << k;
+    EXPECT_EQ(two[k].species_px[1], three[k].species_px[1]) << k;
+  }
+}
+
 TEST(BinStatistics, NoCoveredBinIsAnInputError) {
   cv::Mat1b labels(10, 10, std::uint8_t(0)), heap(10, 10, std::uint8_t(0));
   heap(0, 0) = 255;

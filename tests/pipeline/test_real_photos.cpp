@@ -1,4 +1,5 @@
 // Real third-party photos from ../shared/data (see its README). Skipped where ../shared is absent.
+#include <cstdio>
 #include <fstream>
 #include <gtest/gtest.h>
 #include <sstream>
@@ -85,25 +86,32 @@ TEST(RealPhotos, DrumSegregatedFrameHasTheHigherCov) {
   EXPECT_NEAR(mix.main.stats.species[b2].fraction, 0.5, 0.08);
 }
 
-// --unmix on real photos (blue and white discs, JPEG): the labelled blue discs stay blue and
-// the segregated frame keeps the higher CoV
+// --unmix on real photos (blue and white discs, JPEG), by labels and by shares: the labelled
+// blue discs stay blue, about half the area is blue, and the segregated frame keeps the
+// higher CoV
 TEST(RealPhotos, DrumUnmixedKeepsTheDiscsAndTheOrder) {
   REQUIRE_SHARED();
-  std::vector<double> cov;
-  for (const std::string frame : {"f0002", "f0097"}) {
-    AnalyseOptions o = drum(frame);
-    o.unmix = UnmixMode::Labels;
-    const auto r = analyse(o);
-    ASSERT_TRUE(r.unmix);
-    EXPECT_GT(r.unmix->relabelled_px, 0) << frame;
-    const auto blue = static_cast<std::uint8_t>(species_index(r, "blue"));
-    int boxes = 0;
-    const double share = labelled_share(r, photos() / "labels" / ("drum_blue_white_" + frame + "_BLUE_yolo.txt"), blue, &boxes);
-    EXPECT_GE(share, 0.9) << frame;
-    EXPECT_NEAR(r.main.stats.species[blue].fraction, 0.5, 0.08) << frame;
-    cov.push_back(r.main.stats.species[blue].cov);
+  for (const UnmixMode mode : {UnmixMode::Labels, UnmixMode::Shares}) {
+    std::vector<double> cov;
+    for (const std::string frame : {"f0002", "f0097"}) {
+      AnalyseOptions o = drum(frame);
+      o.unmix = mode;
+      const auto r = analyse(o);
+      ASSERT_TRUE(r.unmix);
+      EXPECT_GT(r.unmix->relabelled_px, 0) << frame;
+      if (mode == UnmixMode::Shares) {
+        EXPECT_GT(r.unmix->shared_px, r.heap_px / 2) << frame;
+      }
+      const auto blue = static_cast<std::uint8_t>(species_index(r, "blue"));
+      int boxes = 0;
+      const double share = labelled_share(r, photos() / "labels" / ("drum_blue_white_" + frame + "_BLUE_yolo.txt"), blue, &boxes);
+      EXPECT_GE(share, 0.9) << frame;
+      EXPECT_NEAR(r.main.stats.species[blue].fraction, 0.5, 0.08) << frame << ", " << to_string(mode);
+      cov.push_back(r.main.stats.species[blue].cov);
+    }
+    std::printf("drum, --unmix %s: blue CoV %.4f (segregated) / %.4f (mixed)\n", to_string(mode), cov[0], cov[1]);
+    EXPECT_GT(cov[0], 1.3 * cov[1]) << to_string(mode);
   }
-  EXPECT_GT(cov[0], 1.3 * cov[1]);
 }
 
 TEST(RealPhotos, OatsRaisinsMasksGiveThePublishedAreaFraction) {

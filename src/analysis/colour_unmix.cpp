@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "analysis/grey_levels.hpp"
+#include "analysis/labels.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -80,7 +81,9 @@ UnmixStats unmix_two_species(const cv::Mat3b& image, cv::Mat1b& labels, const cv
       if (!h[x]) continue;
       const cv::Vec3d v(px[x][0], px[x][1], px[x][2]);
       double s1, s2;
-      if (sh && on_backing.solve(v - k, s1, s2)) {
+      // the classification says what is particle and what backing (at the half-way colour);
+      // the shares only split the particle pixels between the species
+      if (sh && l[x] != kBackground && on_backing.solve(v - k, s1, s2)) {
         const double f = std::clamp(s1 / (s1 + s2), 0.0, 1.0);
         sh[x] = static_cast<std::uint16_t>(std::lround(f * kShareOne));
         ++stats.shared_px;

@@ -20,9 +20,10 @@
 //   of a bin keep each species' area, slivers included (linear spectral unmixing; Keshava &
 //   Mustard, IEEE Signal Processing Magazine 19 (2002) 44). Here the backing is taken off
 //   first, v - K = s1 (A - K) + s2 (B - K) with K the profile's first background colour, so
-//   that a particle's edge blurred into the backing counts to that particle alone. It assumes
-//   opaque particles: a transparent one mixes its colour with what lies behind it, and counts
-//   partly to that.
+//   that a particle's edge blurred into the backing counts to that particle alone; which
+//   pixels are particle and which backing stays the classification's (a pixel given to the
+//   background keeps no share). A transparent particle mixes its colour with what lies
+//   behind it, and counts partly to that.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -59,7 +60,8 @@ void check_unmixable(const ColourProfile& profile);
 // the two colours' plane than a quarter of its own length (a highlight, a third colour) keeps
 // its label. With `shares` (UnmixMode::Shares), it is also given the image's size and every
 // heap pixel's share of species 0 by the backing-relative model above (kNoShare for those
-// that keep their label, by the same two tests); labels are set as for UnmixMode::Labels.
+// that keep their label: labelled background, or failing the same two tests); labels are set
+// as for UnmixMode::Labels.
 UnmixStats unmix_two_species(const cv::Mat3b& image, cv::Mat1b& labels, const cv::Mat1b& heap, const ColourProfile& profile,
                              cv::Mat1w* shares = nullptr);
 

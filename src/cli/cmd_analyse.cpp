@@ -102,8 +102,8 @@ Action add_analyse(CLI::App& app) {
   cmd->add_option("--unmix", args->unmix,
                   "two species: split the heap's pixels by the shares of their colour: labels (the default) gives each "
                   "pixel the species with the larger share (puts back the rims lost where the species touch); shares "
-                  "counts each pixel's shares to both in every bin (keeps each species' area through blur and JPEG: "
-                  "opaque particles)")
+                  "counts each particle pixel's shares to both in every bin (keeps each species' area through blur and "
+                  "JPEG)")
       ->expected(0, 1)
       ->check(CLI::IsMember({"labels", "shares"}));
   cmd->add_flag("--deglare", args->deglare,

@@ -4,7 +4,7 @@
 # the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
 # (without --deglare the reflection reads as BP: 3-7 times the true CoV), and transparent TAED
 # (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); the JPEG photo
-# through --unmix shares within 6 % (measured +4 % / -3 %; with --unmix labels +11 % / +8 %); a grey camera's
+# through --unmix shares within 6 % (measured +5 % / +0.3 %; with --unmix labels +11 % / +8 %); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
 # its band, and --deglare, which would lift the whole heap, is refused for it; bad values are refused.

@@ -103,8 +103,8 @@ TEST(SamplePhotoRenders, UnmixBringsTheCovNearTheTruth) {
 }
 
 // --unmix shares on the same renders: the slivers that the labels lose count by their shares
-// (measured: the test heap 0.068 / 0.072 against 0.065 / 0.075, +3.5 % / -3.2 %; the demo heap
-// 0.216 / 0.210 against 0.213 / 0.215, +1.3 % / -2.5 %)
+// (measured: the test heap 0.068 / 0.076 against 0.065 / 0.075, +4.7 % / +2.2 %; the demo heap
+// 0.215 / 0.214 against 0.213 / 0.215, +1.1 % / -0.6 %)
 TEST(SamplePhotoRenders, SharesBringTheCovWithinAFewPercentOfTheTruth) {
   for (const auto& [name, within] : {std::pair{"render-demo-photo", 0.04}, std::pair{"render-heap-photo", 0.06}}) {
     const auto shares = check(name, UnmixMode::Shares);

@@ -95,10 +95,10 @@ TEST(ColourUnmix, SharesKeepASliverThatTheBlurLeavesNowhereAtHalf) {
 }
 
 // An edge blurred into the backing counts to its particle alone; a shaded particle (its
-// colour scaled, not mixed with the backing) still counts whole; too dark, off the plane or
-// outside the heap: no share (the label counts)
+// colour scaled, not mixed with the backing) still counts whole; too dark, off the plane,
+// outside the heap or classified as backing: no share (the label counts)
 TEST(ColourUnmix, SharesOfEdgesOnTheBackingShadingAndPixelsThatKeepTheirLabel) {
-  cv::Mat3b image(1, 6);
+  cv::Mat3b image(1, 7);
   auto bgr = [](const cv::Vec3d& v) {
     return cv::Vec3b(cv::saturate_cast<std::uint8_t>(v[0]), cv::saturate_cast<std::uint8_t>(v[1]), cv::saturate_cast<std::uint8_t>(v[2]));
   };
@@ -108,14 +108,15 @@ TEST(ColourUnmix, SharesOfEdgesOnTheBackingShadingAndPixelsThatKeepTheirLabel) {
   image(0, 3) = bgr(on_backing(0.05, 0.05));  // the backing showing through a gap
   image(0, 4) = cv::Vec3b(0, 255, 0);         // pure green
   image(0, 5) = mix(1, 0);                    // A, outside the heap
-  cv::Mat1b labels = (cv::Mat1b(1, 6) << kUnclassified, kUnclassified, 0, kBackground, kUnclassified, 0);
-  const cv::Mat1b heap = (cv::Mat1b(1, 6) << 255, 255, 255, 255, 255, 0);
+  image(0, 6) = bgr(on_backing(0.3, 0));      // 30 % A on the backing, classified as backing
+  cv::Mat1b labels = (cv::Mat1b(1, 7) << kUnclassified, kUnclassified, 0, kBackground, kUnclassified, 0, kBackground);
+  const cv::Mat1b heap = (cv::Mat1b(1, 7) << 255, 255, 255, 255, 255, 0, 255);
   cv::Mat1w shares;
   const UnmixStats s = unmix_two_species(image, labels, heap, two_species(), &shares);
   EXPECT_NEAR(double(shares(0, 0)) / kShareOne, 1.0, 0.01);
   EXPECT_NEAR(double(shares(0, 1)) / kShareOne, 0.0, 0.01);
   EXPECT_NEAR(double(shares(0, 2)) / kShareOne, 1.0, 0.01);
-  for (int x = 3; x < 6; ++x) EXPECT_EQ(shares(0, x), kNoShare) << "pixel " << x;
+  for (int x = 3; x < 7; ++x) EXPECT_EQ(shares(0, x), kNoShare) << "pixel " << x;
   EXPECT_EQ(s.shared_px, 3);
 }
 

@@ -17,6 +17,7 @@ struct AreaWeights {
   std::vector<int> first;  // (m + 1) offsets into index/weight
   std::vector<int> index;
   std::vector<float> weight;
+  std::vector<double> width;  // (m) the cell's width inside the axis (the last may be cut)
   AreaWeights(int n, int m, double s) {
     first.push_back(0);
     for (int i = 0; i < m; ++i) {
@@ -26,6 +27,7 @@ struct AreaWeights {
         if (w > 1e-9) index.push_back(p), weight.push_back(static_cast<float>(w));
       }
       first.push_back(static_cast<int>(index.size()));
+      width.push_back(std::max(b - a, 1e-9));
     }
   }
 };
@@ -36,7 +38,6 @@ struct AreaWeights {
 // area resize cost 15 ms, this ~2.
 cv::Mat1b species_share(const cv::Mat1b& labels, cv::Size size, double scale) {
   const AreaWeights wx(labels.cols, size.width, 1 / scale), wy(labels.rows, size.height, 1 / scale);
-  const double cell_area = 1 / (scale * scale);
   cv::Mat1b out(size);
 #pragma omp parallel
   {
@@ -53,7 +54,8 @@ cv::Mat1b species_share(const cv::Mat1b& labels, cv::Size size, double scale) {
       for (int i = 0; i < size.width; ++i) {
         double n = 0;
         for (int k = wx.first[i]; k < wx.first[i + 1]; ++k) n += double(wx.weight[k]) * down[wx.index[k]];
-        o[i] = cv::saturate_cast<std::uint8_t>(255 * n / cell_area);
+        // of the cell's area inside the image, as INTER_AREA divides a cut cell
+        o[i] = cv::saturate_cast<std::uint8_t>(255 * n / (wx.width[i] * wy.width[j]));
       }
     }
   }

@@ -64,7 +64,7 @@ cv::Mat1b by_resizes(const cv::Mat1b& labels, const cv::Mat1b& roi, double parti
 }  // namespace
 
 // heap_mask computes its small mask and the way back in single passes of its own; the mask is
-// that of the resizes to within the rounding of a bilinear half (a pixel here and there), at
+// that of the resizes to within the rounding of a bilinear half (a few pixels of ~277,000), at
 // particle sizes that are and are not a whole number of cells, with a ROI that cuts it
 TEST(HeapMask, SinglePassesGiveTheMaskOfTheResizes) {
   for (const double particle_px : {19.8, 20.0, 27.3, 9.0}) {
@@ -75,7 +75,7 @@ TEST(HeapMask, SinglePassesGiveTheMaskOfTheResizes) {
     const cv::Mat1b got = heap_mask(labels, roi, particle_px), want = by_resizes(labels, roi, particle_px);
     const int inside = cv::countNonZero(want);
     EXPECT_GT(inside, size.area() / 4) << particle_px;
-    EXPECT_LE(cv::countNonZero(got != want), inside / 10000 + 2) << particle_px << " px particles";
+    EXPECT_LE(cv::countNonZero(got != want), 10) << particle_px << " px particles";  // measured 0-5
     EXPECT_EQ(cv::countNonZero(got(cv::Rect(0, 0, 40, size.height))), 0) << "outside the ROI";
   }
 }

@@ -324,7 +324,12 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   ScreenScene scene = project(frame);
   st.project_s = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  if (options.cull) st.cull = cull_hidden(scene);
+  // while the GL thread makes its context (a first frame) it takes a core, and a second
+  // culling thread in its way cost more than it gained: the cull then runs on this thread
+  // alone (the front view of a 715,000-sphere heap from read to PNG in a median 0.25 s
+  // against 0.34 s on 2 cores; bench/RESULTS.md)
+  const bool making_context = g.ready.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+  if (options.cull) st.cull = cull_hidden(scene, making_context ? 1 : 0);
   else st.cull.before = st.cull.kept = scene.spheres.size();
   st.cull_s = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();

@@ -102,7 +102,8 @@ std::vector<Placed> near_first(const std::vector<ScreenSphere>& sp, float clip, 
 
 }  // namespace
 
-CullStats cull_hidden(ScreenScene& scene) {
+CullStats cull_hidden(ScreenScene& scene, int threads) {
+  if (threads <= 0) threads = omp_get_max_threads();
   CullStats st;
   auto& sp = scene.spheres;
   st.before = sp.size();
@@ -128,18 +129,18 @@ CullStats cull_hidden(ScreenScene& scene) {
   std::vector<std::size_t> below(tiles_y + 1, 0);
   for (const auto& s : sp) ++below[std::clamp(floor_int(s.y / kTile), 0, tiles_y - 1) + 1];
   for (int k = 0; k < tiles_y; ++k) below[k + 1] += below[k];
-  auto band_start = [&](int t, int threads) {  // first row of band t
-    if (t >= threads) return h;
-    const std::size_t share = sp.size() * std::size_t(t) / std::size_t(threads);
+  auto band_start = [&](int t, int bands) {  // first row of band t
+    if (t >= bands) return h;
+    const std::size_t share = sp.size() * std::size_t(t) / std::size_t(bands);
     const int k = int(std::lower_bound(below.begin(), below.end(), share) - below.begin());
     return std::min(h, std::max(0, k) * kTile);
   };
-#pragma omp parallel
+#pragma omp parallel num_threads(threads)
   {
-    const int threads = omp_get_num_threads(), t = omp_get_thread_num();
+    const int team = omp_get_num_threads(), t = omp_get_thread_num();
 #pragma omp single
-    drawn.resize(threads);
-    const int row_lo = t == 0 ? 0 : band_start(t, threads), row_hi = band_start(t + 1, threads);
+    drawn.resize(team);
+    const int row_lo = t == 0 ? 0 : band_start(t, team), row_hi = band_start(t + 1, team);
     std::fill(zbuf.get() + std::size_t(row_lo) * w, zbuf.get() + std::size_t(row_hi) * w, std::numeric_limits<float>::infinity());
     const int band_tiles_y = (row_hi - row_lo + kTile - 1) / kTile;
     std::vector<float> tile_far(static_cast<std::size_t>(tiles_x) * band_tiles_y, std::numeric_limits<float>::infinity());
@@ -186,7 +187,7 @@ CullStats cull_hidden(ScreenScene& scene) {
     for (const std::uint32_t k : d) candidate[k] = 1;
   // Pass 2: keep the candidates that are nearest (within eps) at one pixel centre at least.
   std::vector<unsigned char> keep(sp.size(), 0);
-#pragma omp parallel for schedule(dynamic, 4096)
+#pragma omp parallel for schedule(dynamic, 4096) num_threads(threads)
   for (std::size_t k = 0; k < sp.size(); ++k)
     if (candidate[k]) for_pixels(sp[k], w, 0, h, clip, [&](std::size_t px, float z) { return keep[k] = z <= zbuf[px] + eps; });
   std::size_t n = 0;

@@ -32,7 +32,8 @@ struct CullStats {
 // keeps each sphere that is nearest, within eps = 1e-5 of the depth range, at one pixel
 // centre at least. So culling changes no pixel of the image: a dropped sphere loses every
 // pixel it covers by more than eps, i.e. by ~170 steps of the 24-bit depth buffer.
-// tests/render checks that bound by rendering with and without culling.
-CullStats cull_hidden(ScreenScene& scene);
+// tests/render checks that bound by rendering with and without culling. threads: how many
+// (0: OpenMP's count); the spheres kept are the same for any.
+CullStats cull_hidden(ScreenScene& scene, int threads = 0);
 
 }  // namespace render

@@ -156,14 +156,18 @@ TEST(Render, CullingKeepsExactlyTheSpheresAPlainDepthBufferKeeps) {
       visit(q, [&](std::size_t px, float d) { keep = keep || d <= z[px] + eps; });
       if (keep) expected.push_back(q);
     }
-    const auto st = render::cull_hidden(scene);
-    EXPECT_EQ(st.before, all.size());
-    ASSERT_EQ(scene.spheres.size(), expected.size()) << render::to_string(v);
-    ASSERT_LT(expected.size(), all.size() / 2);
-    for (std::size_t k = 0; k < expected.size(); ++k)
-      ASSERT_TRUE(scene.spheres[k].x == expected[k].x && scene.spheres[k].y == expected[k].y &&
-                  scene.spheres[k].depth == expected[k].depth && scene.spheres[k].r == expected[k].r)
-          << render::to_string(v) << " sphere " << k;
+    // on one thread (as while the GL context is made) and on OpenMP's: the same spheres
+    for (const int threads : {1, 0}) {
+      render::ScreenScene culled = scene;
+      const auto st = render::cull_hidden(culled, threads);
+      EXPECT_EQ(st.before, all.size());
+      ASSERT_EQ(culled.spheres.size(), expected.size()) << render::to_string(v) << ", threads " << threads;
+      ASSERT_LT(expected.size(), all.size() / 2);
+      for (std::size_t k = 0; k < expected.size(); ++k)
+        ASSERT_TRUE(culled.spheres[k].x == expected[k].x && culled.spheres[k].y == expected[k].y &&
+                    culled.spheres[k].depth == expected[k].depth && culled.spheres[k].r == expected[k].r)
+            << render::to_string(v) << " sphere " << k << ", threads " << threads;
+    }
   }
 }
 

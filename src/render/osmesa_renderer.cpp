@@ -327,7 +327,7 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   // while the GL thread makes its context (a first frame) it takes a core, and a second
   // culling thread in its way cost more than it gained: the cull then runs on this thread
   // alone (the front view of a 715,000-sphere heap from read to PNG in a median 0.25 s
-  // against 0.34 s on 2 cores; bench/RESULTS.md)
+  // against 0.29-0.34 s on 2 cores; bench/RESULTS.md)
   const bool making_context = g.ready.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
   if (options.cull) st.cull = cull_hidden(scene, making_context ? 1 : 0);
   else st.cull.before = st.cull.kept = scene.spheres.size();

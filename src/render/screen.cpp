@@ -88,15 +88,21 @@ struct Placed {
 std::vector<Placed> near_first(const std::vector<ScreenSphere>& sp, float clip, float lo, float hi) {
   const std::size_t buckets = std::clamp<std::size_t>(sp.size() / 8, 1, 1 << 16);
   const float scale = hi > lo ? float(buckets) / (hi - lo) : 0.0f;
+  // a sphere wholly in front of the clip plane (the mid view cuts the heap there) has no
+  // pixel: left out, with a margin for the rounding of its pixels' depths; half the heap's
+  // spheres in a mid view, whose pixels pass 1 visited for nothing
+  auto in_front = [clip](const ScreenSphere& s) { return s.depth + s.r * (1 + 1e-5f) < clip; };
   auto bucket = [&](const ScreenSphere& s) {
     const float v = (std::max(clip, s.depth - s.r) - lo) * scale;
     return std::min(buckets - 1, static_cast<std::size_t>(std::max(0.0f, v)));
   };
   std::vector<std::uint32_t> start(buckets + 1, 0);
-  for (const auto& s : sp) ++start[bucket(s) + 1];
+  for (const auto& s : sp)
+    if (!in_front(s)) ++start[bucket(s) + 1];
   for (std::size_t b = 0; b < buckets; ++b) start[b + 1] += start[b];
-  std::vector<Placed> out(sp.size());
-  for (std::size_t k = 0; k < sp.size(); ++k) out[start[bucket(sp[k])]++] = {sp[k], static_cast<std::uint32_t>(k)};
+  std::vector<Placed> out(start[buckets]);
+  for (std::size_t k = 0; k < sp.size(); ++k)
+    if (!in_front(sp[k])) out[start[bucket(sp[k])]++] = {sp[k], static_cast<std::uint32_t>(k)};
   return out;
 }
 

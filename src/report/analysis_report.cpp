@@ -87,21 +87,21 @@ std::string result_json(const analysis::AnalysisResult& r) {
                  {"unclassified_fraction", lc.unclassified_px / roi}};
   for (std::size_t i = 0; i < lc.species_px.size(); ++i) j["pixels"]["species"][r.profile.species[i].name] = lc.species_px[i];
   if (r.unmix) {
+    const bool shares = r.unmix->mode == analysis::UnmixMode::Shares;
     j["unmix"] = {{"mode", analysis::to_string(r.unmix->mode)},
                   {"unmixed_px", r.unmix->unmixed_px},
                   {"relabelled_px", r.unmix->relabelled_px},
-                  {"method", "each heap pixel v = s1 A + s2 B (A, B the species' first profile colours, least squares) "
-                             "goes to the species with the larger share; pixels with s1 + s2 < 0.2 or off the two "
-                             "colours' plane by more than a quarter of |v| keep their class"}};
-    if (r.unmix->mode == analysis::UnmixMode::Shares) {
-      j["unmix"]["shared_px"] = r.unmix->shared_px;
-      j["unmix"]["method"] = "each heap pixel v - K = s1 (A - K) + s2 (B - K) (A, B the species' first profile colours, K "
-                             "the first background colour, least squares) counts s1 / (s1 + s2) to the first species and "
-                             "the rest to the second in every bin, which keeps each species' area through blur, "
-                             "resampling and JPEG colour subsampling (opaque particles); pixels with s1 + s2 < 0.2 or "
-                             "off the two colours' plane by more than a quarter of |v - K| count whole to their class, "
-                             "given by the larger share of v = s1 A + s2 B (labels, overlay.png)";
-    }
+                  {"method", shares ? "each heap pixel not classified as backing, v - K = s1 (A - K) + s2 (B - K) (A, B the "
+                                      "species' first profile colours, K the first background colour, least squares), "
+                                      "counts s1 / (s1 + s2) to the first species and the rest to the second in every bin, "
+                                      "which keeps each species' area through blur, resampling and JPEG colour subsampling; "
+                                      "pixels with s1 + s2 < 0.2 or off the two colours' plane by more than a quarter of "
+                                      "|v - K| count whole to their class, given by the larger share of v = s1 A + s2 B "
+                                      "(labels, overlay.png)"
+                                    : "each heap pixel v = s1 A + s2 B (A, B the species' first profile colours, least squares) "
+                                      "goes to the species with the larger share; pixels with s1 + s2 < 0.2 or off the two "
+                                      "colours' plane by more than a quarter of |v| keep their class"}};
+    if (shares) j["unmix"]["shared_px"] = r.unmix->shared_px;
   }
   if (r.grey_split) {
     const analysis::GreySplit& g = *r.grey_split;

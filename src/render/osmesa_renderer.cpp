@@ -269,6 +269,7 @@ void OsmesaRenderer::init() {
   f.camera.x_max = f.camera.y_max = f.camera.z_max = 1e-3;
   for (auto style : {Style::Analysis, Style::Photo}) {
     ScreenScene scene = project(f);
+    clear_on_gl_thread(*impl_, f.camera.width(), f.camera.height(), f.background);
     draw_on_gl_thread(f, scene, style);
   }
 }
@@ -317,8 +318,10 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   const int w = frame.camera.width(), h = frame.camera.height();
   // the GL thread finishes making its context (the first frame), then sizes its buffers,
   // while this one projects and culls
-  auto sized = g.post([&g, w, h] {
-    if (g.ctx) g.make_current(w, h);
+  // ... and clears them, so that their first touches (30 MB of fresh pages at 1910 x 2000 px)
+  // fall on the GL thread's core rather than in the draw
+  auto sized = g.post([&g, w, h, bg = frame.background] {
+    if (g.ctx) clear_on_gl_thread(g, w, h, bg);
   });
   auto t0 = std::chrono::steady_clock::now();
   ScreenScene scene = project(frame);
@@ -333,6 +336,9 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   else st.cull.before = st.cull.kept = scene.spheres.size();
   st.cull_s = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
+  // the image read back into, first touched here while the GL thread still makes its
+  // context (10 ms longer than the cull of a 715,000-sphere heap)
+  cv::Mat3b out(h, w, cv::Vec3b(0, 0, 0));
   sized.get();
   g.ready.get();  // rethrows a failure to make the context
   st.context_wait_s = seconds_since(t0);
@@ -340,24 +346,29 @@ cv::Mat3b OsmesaRenderer::draw(const SceneFrame& frame, const DrawOptions& optio
   g.post([&] { draw_on_gl_thread(frame, scene, options.style); }).get();
   st.draw_s = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  cv::Mat3b out;
-  cv::cvtColor(cv::Mat(h, w, CV_8UC4, g.buffer.get()), out, cv::COLOR_RGBA2BGR);
+  cv::cvtColor(cv::Mat(h, w, CV_8UC4, g.buffer.get()), out, cv::COLOR_RGBA2BGR);  // into out, as sized
   st.readback_s = seconds_since(t0);
   if (stats) *stats = st;
   return out;
 }
 
+// Sizes the buffers to the frame and clears them to its background, finished: llvmpipe
+// writes every pixel of both buffers here, so the draw that follows (without a clear of
+// its own) touches no fresh page.
+void OsmesaRenderer::clear_on_gl_thread(Impl& g, int w, int h, const Rgb& bg) {
+  g.make_current(w, h);
+  g.Viewport(0, 0, w, h);
+  g.ClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
+  g.ClearDepth(1.0);
+  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  g.Finish();
+}
+
 void OsmesaRenderer::draw_on_gl_thread(const SceneFrame& frame, const ScreenScene& scene, Style style) {
   auto& g = *impl_;
   const int w = scene.width, h = scene.height;
-  g.make_current(w, h);
-  g.Viewport(0, 0, w, h);
-  const auto& bg = frame.background;
-  g.ClearColor(bg[0] / 255.0f, bg[1] / 255.0f, bg[2] / 255.0f, 1.0f);
-  g.ClearDepth(1.0);
   g.Enable(GL_DEPTH_TEST);
   g.DepthFunc(GL_LESS);
-  g.Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   g.UseProgram(g.program);
   std::vector<float> colours(3 * kMaxSpecies, 0.0f);
   for (std::size_t i = 0; i < frame.species.size(); ++i)

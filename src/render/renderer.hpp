@@ -60,6 +60,8 @@ class OsmesaRenderer final : public Renderer {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   void init();
+  static void clear_on_gl_thread(Impl& g, int w, int h, const Rgb& background);
+  // draws into the buffers clear_on_gl_thread made ready, which must come first
   void draw_on_gl_thread(const SceneFrame& frame, const ScreenScene& scene, Style style);
 };
 

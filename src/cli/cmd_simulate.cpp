@@ -223,6 +223,8 @@ Action add_simulate(CLI::App& app) {
                         {"bodies", summary.bodies},
                         {"spheres", summary.spheres},
                         {"sphere_steps_per_second", summary.sphere_steps_per_s},
+                        {"contacts_per_sphere", summary.contacts_per_sphere},
+                        {"listed_pairs_per_sphere", summary.listed_pairs_per_sphere},
                         {"bodies_inserted", inserted},
                         {"bodies_lost", summary.bodies_lost},
                         {"neighbour_builds", summary.neighbour_builds},
@@ -237,8 +239,9 @@ Action add_simulate(CLI::App& app) {
       std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres, stopped by %s\n",
                   record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
-      std::printf("  %.2f s wall on %s, %.3g sphere-steps/s; %lld bodies left the domain\n", summary.wall_s,
-                  threads_text(summary).c_str(), summary.sphere_steps_per_s, static_cast<long long>(summary.bodies_lost));
+      std::printf("  %.2f s wall on %s, %.3g sphere-steps/s (a sphere's listed pairs %.2f, contacts %.2f); %lld bodies left the domain\n",
+                  summary.wall_s, threads_text(summary).c_str(), summary.sphere_steps_per_s, summary.listed_pairs_per_sphere,
+                  summary.contacts_per_sphere, static_cast<long long>(summary.bodies_lost));
       auto flank = [](const auto& f) {
         char b[32];
         if (!f) return std::string("none");

@@ -47,11 +47,14 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   }
   auto last_progress = t0, last_checkpoint = t0;
   double sphere_steps = 0;  // summed step by step: a pour's sphere count grows as it runs
+  double contacts = 0, listed = 0;  // the same for the contacts and the neighbour list's pairs
   ThreadGovernor governor(threads, o.adapt_threads);
   double governed_to = 0, thread_steps = 0;  // (sphere-steps the governor has been told of)
   while (s.steps < end_step) {
-    step(model, s);
+    const StepDiagnostics d = step(model, s);
     sphere_steps += double(s.n_spheres());
+    contacts += double(d.contacts);
+    listed += s.neighbours.start.empty() ? 0.0 : double(s.neighbours.start.back());
     thread_steps += governor.threads();
     if ((s.steps & 15) == 0) {
       const int before = governor.threads();
@@ -90,6 +93,8 @@ RunSummary run(const Model& model, State& s, const RunOptions& o) {
   r.bodies = s.n_alive();
   r.spheres = s.n_spheres();
   r.sphere_steps_per_s = r.wall_s > 0 ? sphere_steps / r.wall_s : 0;
+  r.contacts_per_sphere = sphere_steps > 0 ? contacts / sphere_steps : 0;
+  r.listed_pairs_per_sphere = sphere_steps > 0 ? listed / sphere_steps : 0;
   r.bodies_lost = s.bodies_lost;
   r.neighbour_builds = s.neighbours.builds;
   r.kinetic_energy = kinetic_energy(model, s);

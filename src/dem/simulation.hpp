@@ -28,6 +28,9 @@ struct RunSummary {
   double time_step = 0, simulated_s = 0, wall_s = 0;
   std::size_t bodies = 0, spheres = 0;
   double sphere_steps_per_s = 0;
+  // the work behind a sphere-step, means over this call's steps: contacts (touching pairs,
+  // each once, and wall contacts) and pairs in the neighbour list, each once, per sphere
+  double contacts_per_sphere = 0, listed_pairs_per_sphere = 0;
   std::int64_t bodies_lost = 0, neighbour_builds = 0;
   double kinetic_energy = 0;
   int threads = 0;            // the most used

@@ -16,6 +16,7 @@ import json, sys, glob, xml.etree.ElementTree as ET
 d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
 for k in ("steps", "time_step", "wall_seconds", "bodies", "spheres", "sphere_steps_per_second", "bodies_lost",
+          "contacts_per_sphere", "listed_pairs_per_sphere",
           "final_kinetic_energy"):
     assert k in s, k
 assert s["bodies"] == 3 and s["spheres"] == 8, s

@@ -200,3 +200,25 @@ TEST(Engine, ChangingTheThreadCountBetweenStepsChangesNoResult) {
   };
   EXPECT_EQ(run(false), run(true));
 }
+
+// The run's work per sphere-step in its summary: a column of three balls, each overlapping
+// the next by 1 % of a diameter and the lowest the floor, nothing else acting (no gravity,
+// and the overlaps too small to part within the run): every step has two pair contacts and
+// one wall contact, and the list holds the two touching pairs (the column's ends are two
+// diameters apart, beyond the skin).
+TEST(Engine, SummaryGivesContactsAndListedPairsPerSphereStep) {
+  const double r = 5e-4, step_up = 2 * r * 0.99;
+  const std::string t = simulation(1e-6) + material("A", 1000, 10e6, 0.25) + interaction("A", "A", 0.3, 0.5) +
+                        sphere_shape("ball", "A", r) + plane(0, 0, 1, "A") + particle("ball", 0, 0, 0.99 * r) +
+                        particle("ball", 0, 0, 0.99 * r + step_up) + particle("ball", 0, 0, 0.99 * r + 2 * step_up);
+  const auto m = compile(t);
+  ASSERT_LT(m.skin, 2 * r);
+  dem::State s = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = 20 * m.time_step;
+  o.threads = 1;
+  const dem::RunSummary sum = dem::run(m, s, o);
+  ASSERT_EQ(sum.steps, 20);
+  EXPECT_DOUBLE_EQ(sum.contacts_per_sphere, 3.0 / 3.0);
+  EXPECT_DOUBLE_EQ(sum.listed_pairs_per_sphere, 2.0 / 3.0);
+}

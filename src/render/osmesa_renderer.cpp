@@ -265,7 +265,7 @@ void OsmesaRenderer::init() {
   // llvmpipe compiles shader variants at the first draw; do it now, off the caller's time
   SceneFrame f;
   f.species.push_back({"warm-up", {200, 200, 200}, 0});
-  f.spheres.push_back({{0.5e-3, 0.5e-3, 0.5e-3}, 0.3e-3, 0, 0});
+  f.spheres.push_back({{0.5e-3, 0.5e-3, 0.5e-3}, 0.3e-3, 0});
   f.camera.x_max = f.camera.y_max = f.camera.z_max = 1e-3;
   for (auto style : {Style::Analysis, Style::Photo}) {
     ScreenScene scene = project(f);

@@ -74,7 +74,7 @@ SceneFrame frame_from_snapshot(const snapshot::Snapshot& snap, const FrameOption
     d_count[sp] += 1;
     for (const auto& s : sh.spheres) {
       const Eigen::Vector3d c = p + r * Eigen::Vector3d(s[0], s[1], s[2]);
-      f.spheres.push_back({{c.x(), c.y(), c.z()}, s[3], sp, b.id});
+      f.spheres.push_back({{c.x(), c.y(), c.z()}, s[3], sp});
       for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], c[k] - s[3]), hi[k] = std::max(hi[k], c[k] + s[3]);
     }
   }

@@ -28,7 +28,6 @@ struct Sphere {
   std::array<double, 3> centre{};  // world, m
   double radius = 0;               // m
   std::uint32_t species = 0;
-  std::int64_t body = 0;
 };
 
 // Orthographic camera in the box frame (x across, y into the box, z up). The image spans

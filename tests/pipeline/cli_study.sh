@@ -103,4 +103,23 @@ expect_refusal study-unknown-key "colour: unknown key" "$work/o7" study unknown.
 expect_refusal study-values "calibrate.values: rolling friction values must be in" "$work/o10" study values.toml
 expect_refusal study-option-scale "--scale" "$work/o8" study "$root/assets/studies/tiny.toml" --scale 0
 expect_refusal study-option-replicas "--replicas" "$work/o9" study "$root/assets/studies/tiny.toml" --replicas 0
+# the shipped full-scale rolling heap, analysed by its study file with the paper's settings:
+# segregated beyond counting noise at the front (front view and layer), less in the middle
+"$segheap" study "$root/assets/studies/paper-rolling-heap.toml" --out full --quiet >full.log 2>&1 || { cat full.log; fail=1; }
+python3 - full/study.json <<'PY' || fail=1
+import json, sys
+m = json.load(open(sys.argv[1]))["models"][0]
+assert m["name"] == "ROLLING" and m["replicas"] == 1, m["name"]
+for part in ("front_view", "front_layer", "middle_layer"):
+    got = {s["name"]: s["cov"] for s in m[part]["species"]}
+    rnd = {s["name"]: s["cov"] for s in m[part]["baseline"]["species"]}
+    assert set(got) == {"TAED", "BP"}, got
+    for sp in got:
+        if part != "middle_layer":
+            assert got[sp] > 1.5 * rnd[sp], (part, sp, got[sp], rnd[sp])
+front = {s["name"]: s["cov"] for s in m["front_layer"]["species"]}
+middle = {s["name"]: s["cov"] for s in m["middle_layer"]["species"]}
+assert all(middle[sp] < 0.8 * front[sp] for sp in front), (front, middle)
+assert 25 < m["angle_of_repose"]["mean"] < 36, m["angle_of_repose"]
+PY
 exit $fail

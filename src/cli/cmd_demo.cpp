@@ -1,9 +1,10 @@
 // `segheap demo`: the main job end to end. First the paper's study at a quarter of its size
 // from its shipped heaps (assets/studies/demo.toml: both models' settled heaps analysed,
-// compared and the findings printed, in seconds); then a sample photo analysed; then a small
+// compared and the findings printed, in seconds) and the sphere model's heap at full scale
+// (assets/studies/paper-rolling-heap.toml); then a sample photo analysed; then a small
 // fresh heap (assets/scenarios/demo.toml) simulated, its angle of repose, its front and mid
 // views rendered and analysed, its layers counted, and all of it compared.
-// `--photo-only` analyses the sample photo alone; `--study-only` the shipped study alone.
+// `--photo-only` analyses the sample photo alone; `--study-only` the shipped heaps alone.
 // Each step runs this same executable's subcommand, so the demo prints exactly what a user
 // running them by hand would see.
 #include <fstream>
@@ -60,7 +61,7 @@ std::filesystem::path analyse_sample_photo(const std::filesystem::path& out) {
 // One page for everything the demo made (the folders it wrote, in the order it wrote them).
 void demo_report(const std::filesystem::path& out) {
   report::ReportOptions r;
-  for (const char* f : {"study", "photo", "compare", "analysis-front", "analysis-mid", "layers", "."})
+  for (const char* f : {"study", "study-full", "photo", "compare", "analysis-front", "analysis-mid", "layers", "."})
     if (std::filesystem::exists(out / f / "study.json") || std::filesystem::exists(out / f / "result.json") ||
         std::filesystem::exists(out / f / "comparison.json"))
       r.folders.push_back(f == std::string(".") ? out : out / f);
@@ -100,9 +101,16 @@ Action add_demo(CLI::App& app) {
                    "(bench/RESULTS.md: what was measured, and the paper's figures beside it).\n"
                    "Maps of both models side by side: "
                 << std::filesystem::absolute(o / "study/maps.png").string() << "\n";
+      std::cout << "\nAt the paper's full size the sphere model's heap is shipped too, formed to rest here (110,000\n"
+                   "spheres in the paper's 191 x 200 x 16 mm box, 2.7 million steps, hours of two cores; nothing is\n"
+                   "simulated now). It is analysed as the paper does, in 10 mm bins: a front CoV well above its\n"
+                   "random value is the segregation at the front wall that the small heaps do not show.\n";
+      step("The paper's rolling-friction heap at full scale",
+           {"study", core::asset("studies/paper-rolling-heap.toml").string(), "--out", (o / "study-full").string(), "--quiet"});
+      std::cout << "\nIts front view and middle layer: " << std::filesystem::absolute(o / "study-full/maps.png").string() << "\n";
       if (*study_only) {
         demo_report(o);
-        std::cout << "Results in " << std::filesystem::absolute(o / "study").string() << "/\n";
+        std::cout << "Results in " << std::filesystem::absolute(o).string() << "/ (study/, study-full/)\n";
         return 0;
       }
       std::cout << "\n";
@@ -148,7 +156,7 @@ Action add_demo(CLI::App& app) {
     std::cout << "\nThe comparison chart: " << std::filesystem::absolute(o / "compare/cov.png").string() << "\n";
     demo_report(o);
     std::cout << "Results in " << std::filesystem::absolute(o).string()
-              << "/ (study/, run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
+              << "/ (study/, study-full/, run/, render-*.png, analysis-*/, layers/, photo/, compare/)\n";
     return 0;
   };
 }

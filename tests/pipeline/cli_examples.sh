@@ -50,4 +50,11 @@ for m in d["models"]:
         assert len(m[part]["species"]) == 2 and all(s["cov"] > 0 and s["cov_sd"] is not None for s in m[part]["species"]), part
 assert any(f["beyond_scatter"] is not None for f in d["findings"])
 PY
+# and the full-scale sphere heap, analysed beside them, with the report holding both
+python3 - "$work/demo-study/study-full/study.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert [m["name"] for m in d["models"]] == ["ROLLING"] and d["analysis"]["bin_mm"] == 10, d["models"]
+PY
+grep -q "paper-rolling-heap" "$work/demo-study/report.html" || { echo "FAIL demo report: no full-scale heap"; exit 1; }
 echo "examples ok"

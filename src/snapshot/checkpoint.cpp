@@ -1,5 +1,7 @@
 #include "snapshot/checkpoint.hpp"
 
+#include <cmath>
+
 #include <cstring>
 #include <type_traits>
 
@@ -87,6 +89,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     o.put<double>(t);
     o.str<std::uint64_t>(f);
   }
+  o.put<double>(rec.wall_known ? rec.wall_s : -1.0);  // -1: not known
   o.put<double>(state.time);
   o.put<std::int64_t>(state.steps);
   o.put<std::int64_t>(state.next_body_id);
@@ -115,8 +118,8 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   if (b.size() < 24 || std::memcmp(b.data(), kMagic, 8) != 0) throw core::InputError(where, "not a segheap checkpoint");
   std::uint32_t version;
   std::memcpy(&version, b.data() + 8, 4);
-  // 2 and 3 differ only in the checksum
-  if (version != 2 && version != kCheckpointVersion)
+  // 2 and 3 differ only in the checksum, 3 and 4 in the wall time
+  if (version < 2 || version > kCheckpointVersion)
     throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");
   std::uint64_t stored;
   std::memcpy(&stored, b.data() + b.size() - 8, 8);
@@ -134,6 +137,13 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   for (std::uint32_t k = 0; k < nv; ++k) {
     const double t = i.get<double>();
     rec.vtk_files.emplace_back(t, i.str<std::uint64_t>());
+  }
+  if (version >= 4) {
+    rec.wall_s = i.get<double>();
+    rec.wall_known = std::isfinite(rec.wall_s) && rec.wall_s >= 0;
+    if (!rec.wall_known) rec.wall_s = 0;
+  } else {
+    rec.wall_known = false;
   }
   dem::State s;
   s.time = i.get<double>();

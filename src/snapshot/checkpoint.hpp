@@ -17,13 +17,20 @@
 
 namespace snapshot {
 
-constexpr std::uint32_t kCheckpointVersion = 3;  // 3: the word-lane checksum (core/hash.hpp); 2: contact history in two columns
+// 4: the run's wall time so far; 3: the word-lane checksum (core/hash.hpp); 2: contact
+// history in two columns
+constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct RunRecord {
   std::string scenario_path, scenario_text;
   double duration = 0;
   int snapshots_written = 0;
   std::vector<std::pair<double, std::string>> vtk_files;
+  // wall seconds the run has taken up to this checkpoint, over every stretch it ran in (the
+  // work a stretch did after its last checkpoint is redone, and counted once); not known
+  // (wall_known false) from a checkpoint of format 2 or 3
+  double wall_s = 0;
+  bool wall_known = true;
 };
 
 // Written to a temporary file and renamed over `file`: a crash mid-write leaves the

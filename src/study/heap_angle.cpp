@@ -29,13 +29,19 @@ HeapAngle measure(const std::filesystem::path& snap_file, const std::filesystem:
     h.spheres = s.value("spheres", std::size_t(0));
     h.time_step = s.value("time_step", 0.0);
     h.steps = s.value("steps", std::int64_t(0));
-    h.wall_s = s.value("wall_seconds", 0.0);
+    h.wall_s = summary_wall_seconds(s);
   } catch (const nlohmann::json::exception& e) {
     throw core::RunError(summary.string() + ": unreadable (" + e.what() + ")");
   }
   return h;
 }
 }  // namespace
+
+double summary_wall_seconds(const nlohmann::json& summary) {
+  const auto whole = summary.find("wall_seconds_whole_run");
+  if (whole != summary.end() && whole->is_number()) return whole->get<double>();
+  return summary.value("wall_seconds", 0.0);
+}
 
 HeapAngle measure_heap(const std::filesystem::path& run_dir, double value) {
   return measure(run_dir / "final.snap", run_dir / "summary.json", true, value);

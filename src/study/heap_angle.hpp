@@ -20,6 +20,10 @@ struct HeapAngle {
   std::filesystem::path run_dir;
 };
 
+// A run's wall seconds from its summary.json: over every stretch of a resumed run where the
+// summary knows them (wall_seconds_whole_run), else those of its last process (wall_seconds).
+double summary_wall_seconds(const nlohmann::json& summary);
+
 // Reads run_dir/final.snap and run_dir/summary.json; RunError when the bodies have no flank.
 HeapAngle measure_heap(const std::filesystem::path& run_dir, double value);
 // A heap given by its snapshot alone: the cost comes from STEM.summary.json beside it, or

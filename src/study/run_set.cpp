@@ -15,6 +15,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
+#include "study/heap_angle.hpp"
 
 namespace study {
 
@@ -35,7 +36,7 @@ bool finished(const std::filesystem::path& dir) {
 double wall_of(const std::filesystem::path& dir) {
   try {
     std::ifstream in(dir / "summary.json");
-    return nlohmann::json::parse(in).value("wall_seconds", 0.0);
+    return summary_wall_seconds(nlohmann::json::parse(in));
   } catch (const std::exception&) {
     return 0;
   }

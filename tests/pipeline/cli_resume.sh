@@ -53,6 +53,14 @@ cp -r "$work/int" "$work/longer"
 "$segheap" simulate --resume "$work/int" --quiet --threads 2 || fail "resume after SIGINT exited $?"
 cmp -s "$work/whole/final.csv" "$work/int/final.csv" || fail "final.csv after SIGINT and resume differs"
 [[ ! -e $work/int/checkpoint.bin ]] || fail "a finished run should remove its checkpoint"
+# the summaries' wall times: a run in one go gives its own for the whole run; a resumed one
+# its last stretch and, beside it, the whole run's, the interrupted stretch included
+python3 - "$work/whole/summary.json" "$work/int/summary.json" <<'PY' || fail "wall_seconds_whole_run"
+import json, sys
+whole, resumed = (json.load(open(f)) for f in sys.argv[1:3])
+assert not whole["resumed"] and whole["wall_seconds_whole_run"] == whole["wall_seconds"], whole
+assert resumed["resumed"] and resumed["wall_seconds_whole_run"] > resumed["wall_seconds"] + 0.2, resumed
+PY
 
 # --duration on a resume moves the end; one before the checkpoint, or --out, is refused
 "$segheap" simulate --resume "$work/longer" --duration 1e-6 2>"$work/err"

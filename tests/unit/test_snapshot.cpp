@@ -168,3 +168,51 @@ TEST(Checkpoint, OutOfRangeIndicesAreFoundBeforeAStep) {
     EXPECT_NE(dem::check_state(model, read), "") << what;
   }
 }
+
+// The run's wall time over its stretches travels in the checkpoint (format 4); a checkpoint
+// of format 3, which has none, reads as not known, with everything else as before.
+TEST(Checkpoint, CarriesTheRunsWallTimeAndAnOlderFormatReadsItAsNotKnown) {
+  const auto m = compile(simulation(1e-6) + material("A", 1000, 25e6, 0.25) + interaction("A", "A", 0.3, 0.5) +
+                         sphere_shape("ball", "A", 5e-4) + particle("ball", 0.01, 0.02, 0.03, 1, 2, 3));
+  const dem::State state = dem::initial_state(m);
+  const auto file = testing_support::scratch("checkpoint-wall") / "checkpoint.bin";
+  snapshot::RunRecord rec;
+  rec.scenario_path = "a.toml";
+  rec.scenario_text = "x";
+  rec.wall_s = 1234.5;
+  snapshot::write_checkpoint(file, rec, state);
+  auto [back, s1] = snapshot::read_checkpoint(file);
+  EXPECT_TRUE(back.wall_known);
+  EXPECT_EQ(back.wall_s, 1234.5);
+  rec.wall_known = false;
+  snapshot::write_checkpoint(file, rec, state);
+  EXPECT_FALSE(snapshot::read_checkpoint(file).first.wall_known);
+
+  // the same checkpoint as format 3 wrote it: no wall field, version 3, its checksum
+  rec.wall_known = true;
+  snapshot::write_checkpoint(file, rec, state);
+  std::string b;
+  {
+    std::ifstream in(file, std::ios::binary);
+    b.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  // magic, version, byte order, two strings with their lengths, duration, snapshots, vtk count
+  const std::size_t wall_at = 8 + 4 + 4 + (8 + rec.scenario_path.size()) + (8 + rec.scenario_text.size()) + 8 + 4 + 4;
+  double stored;
+  std::memcpy(&stored, b.data() + wall_at, 8);
+  ASSERT_EQ(stored, 1234.5);
+  std::string v3 = b.substr(0, wall_at) + b.substr(wall_at + 8, b.size() - 8 - (wall_at + 8));
+  const std::uint32_t three = 3;
+  std::memcpy(v3.data() + 8, &three, 4);
+  const std::uint64_t sum = core::file_checksum(3, v3.data(), v3.size());
+  v3.append(reinterpret_cast<const char*>(&sum), 8);
+  {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out << v3;
+  }
+  auto [old, s3] = snapshot::read_checkpoint(file);
+  EXPECT_FALSE(old.wall_known);
+  EXPECT_EQ(old.scenario_path, "a.toml");
+  EXPECT_EQ(s3.time, state.time);
+  EXPECT_EQ(s3.n_bodies(), state.n_bodies());
+}

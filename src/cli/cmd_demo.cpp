@@ -135,8 +135,8 @@ Action add_demo(CLI::App& app) {
       args.insert(args.end(), tail.begin(), tail.end());
       return args;
     };
-    std::cout << "\nNow a small heap formed from scratch, so the engine is seen at work (a few minutes).\n";
-    step("Simulate the scaled-down experiment: 1,500 clumps poured through a funnel into a 50 x 16 mm box (a few minutes)",
+    std::cout << "\nNow a small heap formed from scratch, so the engine is seen at work (under a minute).\n";
+    step("Simulate the scaled-down experiment: 1,500 clumps poured through a funnel into a 50 x 16 mm box (under a minute)",
          {"simulate", scenario, "--out", run});
     step("Angle of repose of the settled heap", {"repose", snap});
     for (const std::string view : {"front", "mid"}) {

@@ -1,7 +1,6 @@
 #include "snapshot/checkpoint.hpp"
 
 #include <cmath>
-
 #include <cstring>
 #include <type_traits>
 

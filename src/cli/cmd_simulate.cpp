@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <unistd.h>
@@ -155,11 +156,12 @@ Action add_simulate(CLI::App& app) {
     vtk.restore(record.vtk_files);
     const bool tty = ::isatty(STDERR_FILENO);
     // the run's wall time over its stretches: the earlier ones' (from the checkpoint) and this one's
-    const double wall_before = record.wall_s;
+    const std::optional<double> wall_before = record.wall_s;
     const auto stretch_start = std::chrono::steady_clock::now();
     auto checkpoint = [&](const dem::State& s) {
       record.vtk_files = vtk.files();
-      record.wall_s = wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - stretch_start).count();
+      if (wall_before)
+        record.wall_s = *wall_before + std::chrono::duration<double>(std::chrono::steady_clock::now() - stretch_start).count();
       snapshot::write_checkpoint(out / "checkpoint.bin", record, s);
     };
     dem::RunOptions opt;
@@ -210,6 +212,7 @@ Action add_simulate(CLI::App& app) {
     core::write_file_atomic(out / "final.csv", snapshot::final_csv(model, state));
     std::size_t inserted = model.bodies.size();
     for (const auto& f : state.factories) inserted += std::size_t(f.inserted);
+    const std::optional<double> whole_wall = wall_before ? std::optional<double>(*wall_before + summary.wall_s) : std::nullopt;
     nlohmann::json j = {{"tool", "segheap simulate"},
                         {"version", SEGHEAP_VERSION},
                         {"scenario", record.scenario_path},
@@ -222,7 +225,7 @@ Action add_simulate(CLI::App& app) {
                         {"stop_reason", summary.stop_reason},
                         {"resumed", resumed},
                         {"wall_seconds", summary.wall_s},
-                        {"wall_seconds_whole_run", record.wall_known ? nlohmann::json(wall_before + summary.wall_s) : nlohmann::json(nullptr)},
+                        {"wall_seconds_whole_run", whole_wall ? nlohmann::json(*whole_wall) : nlohmann::json(nullptr)},
                         {"threads", summary.threads},
                         {"mean_threads", summary.mean_threads},
                         {"thread_changes", summary.thread_changes},
@@ -248,8 +251,8 @@ Action add_simulate(CLI::App& app) {
       std::printf("  %.2f s wall on %s, %.3g sphere-steps/s (a sphere's listed pairs %.2f, contacts %.2f); %lld bodies left the domain\n",
                   summary.wall_s, threads_text(summary).c_str(), summary.sphere_steps_per_s, summary.listed_pairs_per_sphere,
                   summary.contacts_per_sphere, static_cast<long long>(summary.bodies_lost));
-      if (resumed && record.wall_known)
-        std::printf("  %.2f s wall over the whole run, every stretch resumed from a checkpoint included\n", wall_before + summary.wall_s);
+      if (resumed && whole_wall)
+        std::printf("  %.2f s wall over the whole run, every stretch resumed from a checkpoint included\n", *whole_wall);
       else if (resumed)
         std::printf("  the whole run's wall time is not known (resumed from a checkpoint of an older format)\n");
       auto flank = [](const auto& f) {

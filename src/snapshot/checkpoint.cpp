@@ -88,7 +88,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     o.put<double>(t);
     o.str<std::uint64_t>(f);
   }
-  o.put<double>(rec.wall_known ? rec.wall_s : -1.0);  // -1: not known
+  o.put<double>(rec.wall_s.value_or(-1.0));  // -1: not known
   o.put<double>(state.time);
   o.put<std::int64_t>(state.steps);
   o.put<std::int64_t>(state.next_body_id);
@@ -137,13 +137,9 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
     const double t = i.get<double>();
     rec.vtk_files.emplace_back(t, i.str<std::uint64_t>());
   }
-  if (version >= 4) {
-    rec.wall_s = i.get<double>();
-    rec.wall_known = std::isfinite(rec.wall_s) && rec.wall_s >= 0;
-    if (!rec.wall_known) rec.wall_s = 0;
-  } else {
-    rec.wall_known = false;
-  }
+  rec.wall_s.reset();
+  if (version >= 4)
+    if (const double wall = i.get<double>(); std::isfinite(wall) && wall >= 0) rec.wall_s = wall;
   dem::State s;
   s.time = i.get<double>();
   s.steps = i.get<std::int64_t>();

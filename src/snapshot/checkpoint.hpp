@@ -9,6 +9,7 @@
 // u64 FNV-1a hash of every byte before it. Anything else is refused, never half-read.
 #pragma once
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,9 +29,8 @@ struct RunRecord {
   std::vector<std::pair<double, std::string>> vtk_files;
   // wall seconds the run has taken up to this checkpoint, over every stretch it ran in (the
   // work a stretch did after its last checkpoint is redone, and counted once); not known
-  // (wall_known false) from a checkpoint of format 2 or 3
-  double wall_s = 0;
-  bool wall_known = true;
+  // from a checkpoint of format 2 or 3
+  std::optional<double> wall_s = 0.0;
 };
 
 // Written to a temporary file and renamed over `file`: a crash mid-write leaves the

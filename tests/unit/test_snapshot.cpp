@@ -182,14 +182,14 @@ TEST(Checkpoint, CarriesTheRunsWallTimeAndAnOlderFormatReadsItAsNotKnown) {
   rec.wall_s = 1234.5;
   snapshot::write_checkpoint(file, rec, state);
   auto [back, s1] = snapshot::read_checkpoint(file);
-  EXPECT_TRUE(back.wall_known);
-  EXPECT_EQ(back.wall_s, 1234.5);
-  rec.wall_known = false;
+  ASSERT_TRUE(back.wall_s.has_value());
+  EXPECT_EQ(*back.wall_s, 1234.5);
+  rec.wall_s.reset();
   snapshot::write_checkpoint(file, rec, state);
-  EXPECT_FALSE(snapshot::read_checkpoint(file).first.wall_known);
+  EXPECT_FALSE(snapshot::read_checkpoint(file).first.wall_s.has_value());
 
   // the same checkpoint as format 3 wrote it: no wall field, version 3, its checksum
-  rec.wall_known = true;
+  rec.wall_s = 1234.5;
   snapshot::write_checkpoint(file, rec, state);
   std::string b;
   {
@@ -211,7 +211,7 @@ TEST(Checkpoint, CarriesTheRunsWallTimeAndAnOlderFormatReadsItAsNotKnown) {
     out << v3;
   }
   auto [old, s3] = snapshot::read_checkpoint(file);
-  EXPECT_FALSE(old.wall_known);
+  EXPECT_FALSE(old.wall_s.has_value());
   EXPECT_EQ(old.scenario_path, "a.toml");
   EXPECT_EQ(s3.time, state.time);
   EXPECT_EQ(s3.n_bodies(), state.n_bodies());

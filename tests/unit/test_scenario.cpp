@@ -151,6 +151,37 @@ TEST(Scenario, PaperScenariosCompileFromTheirIncludes) {
   }
 }
 
+// The fast variant of the rolling heap is the paper-faithful one with two documented changes
+// only: the particles' shear modulus halved (walls as they were) and the time step at 0.3 of
+// the Rayleigh time, so its step is 1.5 x sqrt(2) times the faithful one's.
+TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
+  const auto paper = scenario::load_scenario(dir / "paper-rolling.toml");
+  const auto fast = scenario::load_scenario(dir / "paper-rolling-fast.toml");
+  EXPECT_NEAR(fast.time_step / paper.time_step, 1.5 * std::sqrt(2.0), 1e-9);
+  ASSERT_EQ(fast.materials.size(), paper.materials.size());
+  for (std::size_t i = 0; i < paper.materials.size(); ++i) {
+    const auto &p = paper.materials[i], &f = fast.materials[i];
+    EXPECT_EQ(f.name, p.name);
+    EXPECT_DOUBLE_EQ(f.density, p.density) << p.name;
+    EXPECT_DOUBLE_EQ(f.poisson_ratio, p.poisson_ratio) << p.name;
+    EXPECT_DOUBLE_EQ(f.shear_modulus, p.name == "Perspex" ? p.shear_modulus : p.shear_modulus / 2) << p.name;
+    for (std::size_t j = 0; j < paper.materials.size(); ++j) {
+      EXPECT_DOUBLE_EQ(fast.law(int(i), int(j)).restitution, paper.law(int(i), int(j)).restitution);
+      EXPECT_DOUBLE_EQ(fast.law(int(i), int(j)).sliding_friction, paper.law(int(i), int(j)).sliding_friction);
+      EXPECT_DOUBLE_EQ(fast.law(int(i), int(j)).rolling_friction, paper.law(int(i), int(j)).rolling_friction);
+    }
+  }
+  ASSERT_EQ(fast.factories.size(), 1u);
+  EXPECT_EQ(fast.factories[0].total(), paper.factories[0].total());
+  EXPECT_DOUBLE_EQ(fast.factories[0].rate, paper.factories[0].rate);
+  EXPECT_EQ(fast.meshes.size(), paper.meshes.size());
+  EXPECT_EQ(fast.rects.size(), paper.rects.size());
+  EXPECT_TRUE(fast.settled.enabled);
+  EXPECT_DOUBLE_EQ(fast.settled.kinetic_energy_per_body, paper.settled.kinetic_energy_per_body);
+  EXPECT_DOUBLE_EQ(fast.settled.hold, paper.settled.hold);
+}
+
 TEST(Scenario, ErrorsInAnIncludedFileNameThatFile) {
   const auto dir = testing_support::scratch("include");
   std::ofstream(dir / "mats.toml") << "[[material]]\nname = \"A\"\ndensity = -1.0\nshear_modulus = 1e6\npoisson_ratio = 0.25\n";

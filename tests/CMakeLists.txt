@@ -35,7 +35,8 @@ target_link_libraries(unit_analysis PRIVATE ZLIB::ZLIB)  # (the PNG test writes 
 
 segheap_test(unit_study unit
   unit/test_study_fit.cpp
-  unit/test_study_replicas.cpp)
+  unit/test_study_replicas.cpp
+  unit/test_study_files.cpp)
 target_link_libraries(unit_study PRIVATE segheap_study)
 
 segheap_test(pipeline_analyse pipeline

@@ -15,6 +15,7 @@ segheap_test(unit_analysis unit
   unit/test_heap_mask.cpp
   unit/test_segmentation.cpp
   unit/test_colour_unmix.cpp
+  unit/test_transparent_split.cpp
   unit/test_grey_levels.cpp
   unit/test_square_bins.cpp
   unit/test_calibration.cpp

@@ -12,6 +12,7 @@ add_library(segheap_analysis
   heap_mask.cpp
   colour_unmix.cpp
   grey_levels.cpp
+  transparent_split.cpp
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp

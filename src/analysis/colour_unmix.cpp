@@ -11,31 +11,24 @@ namespace analysis {
 
 namespace {
 
-constexpr double kMinShare = 0.2;      // s1 + s2 below this: too dark to read
-constexpr double kMaxOffPlane = 0.25;  // |v - s1 A - s2 B| / |v| above this: not a mix of the two
-
 cv::Vec3d bgr(const Rgb& c) { return {double(c[2]), double(c[1]), double(c[0])}; }
 
-// Least-squares shares of v in the plane of a and b, or none when v is too dark or too far
-// from that plane to be a mix of the two.
-class TwoColours {
- public:
-  TwoColours(const cv::Vec3d& a, const cv::Vec3d& b)
-      : a_(a), b_(b), aa_(a.dot(a)), bb_(b.dot(b)), ab_(a.dot(b)), det_(aa_ * bb_ - ab_ * ab_) {}
-  bool solve(const cv::Vec3d& v, double& s1, double& s2) const {
-    const double va = v.dot(a_), vb = v.dot(b_);
-    s1 = (bb_ * va - ab_ * vb) / det_, s2 = (aa_ * vb - ab_ * va) / det_;
-    if (s1 + s2 < kMinShare) return false;
-    const cv::Vec3d off = v - s1 * a_ - s2 * b_;
-    return off.dot(off) <= kMaxOffPlane * kMaxOffPlane * v.dot(v);
-  }
-
- private:
-  cv::Vec3d a_, b_;
-  double aa_, bb_, ab_, det_;
-};
-
 }  // namespace
+
+TwoColours::TwoColours(const cv::Vec3d& a, const cv::Vec3d& b)
+    : a_(a), b_(b), aa_(a.dot(a)), bb_(b.dot(b)), ab_(a.dot(b)), det_(aa_ * bb_ - ab_ * ab_) {}
+
+bool TwoColours::solve(const cv::Vec3d& v, double& s1, double& s2) const {
+  const double va = v.dot(a_), vb = v.dot(b_);
+  s1 = (bb_ * va - ab_ * vb) / det_, s2 = (aa_ * vb - ab_ * va) / det_;
+  if (s1 + s2 < kMinShare) return false;
+  const cv::Vec3d off = v - s1 * a_ - s2 * b_;
+  return off.dot(off) <= kMaxOffPlane * kMaxOffPlane * v.dot(v);
+}
+
+TwoColours TwoColours::lit(const ColourProfile& profile) {
+  return TwoColours(bgr(profile.species[0].colours[0]), bgr(profile.species[1].colours[0]));
+}
 
 UnmixMode unmix_mode_from(const std::string& text, const std::string& where) {
   if (text == "labels") return UnmixMode::Labels;
@@ -68,7 +61,7 @@ UnmixStats unmix_two_species(const cv::Mat3b& image, cv::Mat1b& labels, const cv
   check_unmixable(profile);
   const cv::Vec3d a = bgr(profile.species[0].colours[0]), b = bgr(profile.species[1].colours[0]);
   const cv::Vec3d k = profile.background.empty() ? cv::Vec3d() : bgr(profile.background[0]);
-  const TwoColours plain(a, b), on_backing(a - k, b - k);
+  const TwoColours plain = TwoColours::lit(profile), on_backing(a - k, b - k);
   UnmixStats stats;
   stats.mode = shares ? UnmixMode::Shares : UnmixMode::Labels;
   if (shares) shares->create(image.size()), shares->setTo(kNoShare);

@@ -51,6 +51,24 @@ struct UnmixStats {
   std::int64_t shared_px = 0;      // shares: of the heap's pixels, those counted by their shares
 };
 
+// Least-squares shares of a colour v in the plane of two colours a and b (v = s1 a + s2 b),
+// or none when v is too dark to read (s1 + s2 < 0.2: a gap, a deep shadow) or farther from
+// that plane than a quarter of its own length (a highlight, a third colour).
+class TwoColours {
+ public:
+  TwoColours(const cv::Vec3d& a, const cv::Vec3d& b);
+  // the profile's two species' lit colours (their first), as BGR
+  static TwoColours lit(const ColourProfile& profile);
+  bool solve(const cv::Vec3d& v, double& s1, double& s2) const;
+
+  static constexpr double kMinShare = 0.2;
+  static constexpr double kMaxOffPlane = 0.25;
+
+ private:
+  cv::Vec3d a_, b_;
+  double aa_, bb_, ab_, det_;
+};
+
 // Throws core::InputError("--unmix") unless the profile has exactly two species whose first
 // colours are two hues (grey levels cannot be unmixed: one is a multiple of the other).
 void check_unmixable(const ColourProfile& profile);

@@ -12,6 +12,7 @@
 #include "analysis/calibration.hpp"
 #include "analysis/colour_profile.hpp"
 #include "analysis/colour_unmix.hpp"
+#include "analysis/transparent_split.hpp"
 #include "analysis/grey_levels.hpp"
 #include "analysis/grid_offsets.hpp"
 #include "analysis/random_mixture.hpp"
@@ -40,6 +41,7 @@ struct AnalyseOptions {
   double min_coverage = 0.9;
   std::vector<double> bin_sweep_mm;
   UnmixMode unmix = UnmixMode::Off;  // boundary pixels split by colour shares (colour_unmix.hpp)
+  std::optional<TransparentOption> transparent;  // a see-through species (transparent_split.hpp); implies unmix
   bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
   // two species that differ in brightness only: where their split comes from (grey_levels.hpp);
   // unset: the photo's own threshold for such a profile, nothing for others
@@ -68,6 +70,7 @@ struct AnalysisResult {
   std::string profile_source;
   LabelCounts label_counts;            // inside the ROI, as classified (before --unmix)
   std::optional<UnmixStats> unmix;     // when --unmix ran
+  std::optional<TransparentSplit> transparent;  // when --transparent split a see-through species
   std::optional<GreySplit> grey_split;  // when two species of one hue were split by grey level
   std::int64_t heap_px = 0;
   std::string baseline_note;           // why there is no baseline, when there is none

@@ -22,6 +22,7 @@ struct AnalyseArgs {
   std::string unmix;  // with --unmix: empty (labels), labels or shares
   std::string mask_foreground = "white";
   std::string grey_threshold;
+  std::string transparent;
 };
 
 analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
@@ -62,6 +63,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   if (cmd.count("--diameter-mm")) o.diameter_mm = a.diameter_mm;
   o.white_balance = a.white_balance;
   if (cmd.count("--unmix")) o.unmix = a.unmix.empty() ? analysis::UnmixMode::Labels : analysis::unmix_mode_from(a.unmix, "--unmix");
+  if (!a.transparent.empty()) o.transparent = analysis::TransparentOption::parse(a.transparent);
   o.deglare = a.deglare;
   if (cmd.count("--grey-threshold")) o.grey_threshold = analysis::GreyThreshold::parse(a.grey_threshold);
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
@@ -106,6 +108,10 @@ Action add_analyse(CLI::App& app) {
                   "JPEG)")
       ->expected(0, 1)
       ->check(CLI::IsMember({"labels", "shares"}));
+  cmd->add_option("--transparent", args->transparent,
+                  "NAME or NAME=SHARE: two species, NAME see-through: a pixel showing at least SHARE of NAME's colour "
+                  "(default: the valley of the heap's shares, found in the photo) is NAME (unmixes as --unmix labels "
+                  "unless --unmix shares is given)");
   cmd->add_flag("--deglare", args->deglare,
                 "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
   cmd->add_option("--grey-threshold", args->grey_threshold,

@@ -103,6 +103,18 @@ std::string result_json(const analysis::AnalysisResult& r) {
                                       "colours' plane by more than a quarter of |v| keep their class"}};
     if (shares) j["unmix"]["shared_px"] = r.unmix->shared_px;
   }
+  if (r.transparent) {
+    const analysis::TransparentSplit& t = *r.transparent;
+    j["transparent"] = {{"species", t.species},
+                        {"threshold", t.threshold},
+                        {"method", t.method},
+                        {"rule", "a heap pixel whose share of " + t.species + "'s colour, s / (s1 + s2) of v = s1 A + s2 B, is at "
+                                 "least the threshold is " + t.species + " (a see-through particle shows its own colour at "
+                                 "every pixel, an opaque one none of it), and counts to it whole with unmix shares"},
+                        {"split_px", t.split_px},
+                        {"relabelled_px", t.relabelled_px}};
+    if (!t.given) j["transparent"]["smoothings"] = t.smoothings;
+  }
   if (r.grey_split) {
     const analysis::GreySplit& g = *r.grey_split;
     j["grey_split"] = {{"threshold", g.threshold},
@@ -205,6 +217,13 @@ std::string summary_text(const analysis::AnalysisResult& r) {
     else
       std::snprintf(line, sizeof line, "  unmix        %.1f %% of the heap's pixels relabelled by their colour shares\n",
                     100.0 * double(r.unmix->relabelled_px) / heap);
+    o << line;
+  }
+  if (r.transparent) {
+    const analysis::TransparentSplit& t = *r.transparent;
+    std::snprintf(line, sizeof line, "  transparent  %s where its colour's share is at least %.3f (%s); %.1f %% of the heap's pixels relabelled\n",
+                  t.species.c_str(), t.threshold, t.given ? "given" : "the valley of the heap's shares",
+                  100.0 * double(t.relabelled_px) / double(std::max<std::int64_t>(r.heap_px, 1)));
     o << line;
   }
   if (r.grey_split) {

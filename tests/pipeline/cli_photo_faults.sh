@@ -3,7 +3,9 @@
 # test heap against its truth: plain and bloomed photos read through --unmix within 10 % of
 # the true CoV (without it 13-19 % above), and a photo with glare through --deglare --unmix
 # (without --deglare the reflection reads as BP: 3-7 times the true CoV), and transparent TAED
-# (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED); the JPEG photo
+# (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED), and through
+# --transparent TAED within 10 % at opacities 0.6 and 0.3 (with --unmix alone 33 % above at
+# 0.3), as is a transparent BP (opacity 0.5, --unmix alone 19 % above); the JPEG photo
 # through --unmix shares within 6 % (measured +5 % / +0.3 %; with --unmix labels +11 % / +8 %); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
@@ -41,6 +43,17 @@ cov_check plain
 cov_check bloom --bloom 2
 ANALYSE=--deglare cov_check glare-deglare --glare 0.6
 BOUND=0.15 cov_check transparent --transparent TAED=0.6
+ANALYSE="--transparent TAED" cov_check transparent-split-0.6 --transparent TAED=0.6
+ANALYSE="--transparent TAED" cov_check transparent-split-0.3 --transparent TAED=0.3
+ANALYSE="shares --transparent TAED" cov_check transparent-split-shares-0.3 --transparent TAED=0.3
+ANALYSE="--transparent BP" cov_check transparent-split-bp --transparent BP=0.5
+python3 - "$work/an-transparent-split-0.3/result.json" <<'PY' || fail=1
+import json, sys
+t = json.load(open(sys.argv[1])).get("transparent", {})
+ok = t.get("species") == "TAED" and "valley" in t.get("method", "") and 0.2 < t.get("threshold", 0) < 0.45 and t.get("smoothings", 0) > 0
+print(("ok   " if ok else "FAIL ") + "result.json's transparent: %s" % t.get("method"), t.get("threshold"))
+sys.exit(0 if ok else 1)
+PY
 EXT=jpg ANALYSE=shares BOUND=0.06 cov_check jpeg-shares
 
 # a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
@@ -132,4 +145,7 @@ expect_refusal glare "--glare: must be in \[0, 1\]" "$work/x.png" render "$work/
 expect_refusal transparent-form "--transparent: expected NAME=OPACITY with OPACITY in \[0, 1\], got 'TAED'" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED
 expect_refusal transparent-value "--transparent: expected NAME=OPACITY" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED=1.5
 expect_refusal transparent-name "--transparent: no species 'GLASS' in the snapshot (it has " "$work/x.png" render "$work/heap.snap" --style photo --transparent GLASS=0.5
+expect_refusal analyse-transparent-name "--transparent: no species 'GLASS' in the profile" "$work/x" analyse "$work/plain.png" --mm-per-px 0.1 --transparent GLASS
+expect_refusal analyse-transparent-share "--transparent: the share in NAME=SHARE must lie between 0 and 1, got 'TAED=1'" "$work/x" analyse "$work/plain.png" --mm-per-px 0.1 --transparent TAED=1
+expect_refusal analyse-transparent-grey "--transparent: the two species' first colours (BP, TAED) differ in brightness only" "$work/x" analyse "$work/grey4.png" --mm-per-px 0.1 --profile "$grey_profile" --transparent TAED
 exit $fail

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# A see-through species on the 110,000-clump test heap: photo-style renders with TAED at
+# opacity 0.6 and 0.3 (PNG, and 0.3 as JPEG) and BP at 0.5, each analysed through its truth
+# corners with --unmix, --unmix --transparent NAME and --unmix shares --transparent NAME;
+# prints each CoV against the truth's, and the split's level.
+# Usage: bench/transparent_split.sh [BUILD=build]
+set -euo pipefail
+build=${1:-build}
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+"$build/tests/make_heap_snapshot" "$dir/heap.snap" 110000 1 >/dev/null
+printf '%-18s %-36s %-10s %-22s %-22s\n' photo analysis split "BP CoV (truth)" "TAED CoV (truth)"
+for case in TAED=0.6:png TAED=0.3:png TAED=0.3:jpg BP=0.5:png; do
+  see=${case%%:*} ext=${case##*:} name=${see%%=*}
+  photo="$dir/photo-${see/=/-}.$ext"
+  "$build/segheap" render "$dir/heap.snap" --style photo --seed 4 --transparent "$see" --out "$photo" --quiet
+  corners=$(python3 -c "import json,sys; print(';'.join('%g,%g' % tuple(c) for c in json.load(open(sys.argv[1]))['corners_px']))" "${photo%.*}.truth.json")
+  for how in "--unmix" "--unmix --transparent $name" "--unmix shares --transparent $name"; do
+    # shellcheck disable=SC2086
+    "$build/segheap" analyse "$photo" --corners "$corners" --box-mm 191,200 $how --grid-offsets 0 --realisations 10 \
+      --out "$dir/an" >/dev/null
+    python3 - "${photo%.*}.truth.json" "$dir/an/result.json" "$see.$ext" "$how" <<'PY'
+import json, sys
+truth = {s["name"]: s["cov"] for s in json.load(open(sys.argv[1]))["species"]}
+r = json.load(open(sys.argv[2]))
+got = {s["name"]: s["cov"] for s in r["species"]}
+split = "%.3f" % r["transparent"]["threshold"] if "transparent" in r else "-"
+cell = lambda n: "%.4f (%+.0f %%)" % (got[n], 100 * (got[n] / truth[n] - 1))
+print("%-18s %-36s %-10s %-22s %-22s" % (sys.argv[3], sys.argv[4], split, cell("BP"), cell("TAED")))
+PY
+  done
+done

@@ -3,11 +3,11 @@
 # opacity 0.6 and 0.3 (PNG, and 0.3 as JPEG) and BP at 0.5, each analysed through its truth
 # corners with --unmix, --unmix --transparent NAME and --unmix shares --transparent NAME;
 # prints each CoV against the truth's, and the split's level.
-# Usage: bench/transparent_split.sh [BUILD=build]
+# Usage: bench/transparent_split.sh [BUILD=build] [HEAP_SEED=1]
 set -euo pipefail
-build=${1:-build}
+build=${1:-build}; heap_seed=${2:-1}
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-"$build/tests/make_heap_snapshot" "$dir/heap.snap" 110000 1 >/dev/null
+"$build/tests/make_heap_snapshot" "$dir/heap.snap" 110000 "$heap_seed" >/dev/null
 printf '%-18s %-36s %-10s %-22s %-22s\n' photo analysis split "BP CoV (truth)" "TAED CoV (truth)"
 for case in TAED=0.6:png TAED=0.3:png TAED=0.3:jpg BP=0.5:png; do
   see=${case%%:*} ext=${case##*:} name=${see%%=*}

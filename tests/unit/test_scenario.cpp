@@ -154,11 +154,12 @@ TEST(Scenario, PaperScenariosCompileFromTheirIncludes) {
 // The fast variant of the rolling heap is the paper-faithful one with two documented changes
 // only: the particles' shear modulus halved (walls as they were) and the time step at 0.3 of
 // the Rayleigh time, so its step is 1.5 x sqrt(2) times the faithful one's.
-TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
+TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusTheTimeStepAndTheListSkin) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
   const auto paper = scenario::load_scenario(dir / "paper-rolling.toml");
   const auto fast = scenario::load_scenario(dir / "paper-rolling-fast.toml");
   EXPECT_NEAR(fast.time_step / paper.time_step, 1.5 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(fast.skin / paper.skin, 2.0, 1e-6);  // the largest radius against the default half of it
   ASSERT_EQ(fast.materials.size(), paper.materials.size());
   for (std::size_t i = 0; i < paper.materials.size(); ++i) {
     const auto &p = paper.materials[i], &f = fast.materials[i];

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # A see-through species on the 110,000-clump test heap: photo-style renders with TAED at
-# opacity 0.6 and 0.3 (PNG, and 0.3 as JPEG) and BP at 0.5, each analysed through its truth
+# opacity 0.6 and 0.3 (PNG and JPEG) and BP at 0.5, each analysed through its truth
 # corners with --unmix, --unmix --transparent NAME and --unmix shares --transparent NAME;
 # prints each CoV against the truth's, and the split's level.
 # Usage: bench/transparent_split.sh [BUILD=build] [HEAP_SEED=1]
@@ -9,7 +9,7 @@ build=${1:-build}; heap_seed=${2:-1}
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 "$build/tests/make_heap_snapshot" "$dir/heap.snap" 110000 "$heap_seed" >/dev/null
 printf '%-18s %-36s %-10s %-22s %-22s\n' photo analysis split "BP CoV (truth)" "TAED CoV (truth)"
-for case in TAED=0.6:png TAED=0.3:png TAED=0.3:jpg BP=0.5:png; do
+for case in TAED=0.6:png TAED=0.6:jpg TAED=0.3:png TAED=0.3:jpg BP=0.5:png; do
   see=${case%%:*} ext=${case##*:} name=${see%%=*}
   photo="$dir/photo-${see/=/-}.$ext"
   "$build/segheap" render "$dir/heap.snap" --style photo --seed 4 --transparent "$see" --out "$photo" --quiet

@@ -153,6 +153,9 @@ struct SettledStop {
   double kinetic_energy_per_body = 1e-9;  // J
   double hold = 0.01;                     // s it must stay below
   bool after_insertion = true;
+  // and, when set (> 0), every live body's centre moving slower than this (m/s): a mean
+  // energy alone lets a stream's last bodies be still falling when the bed is quiet
+  double max_speed = 0;
 };
 
 struct InitialBody {

@@ -10,7 +10,8 @@
 namespace dem {
 namespace {
 
-// Kinetic energy per live body, checked every so many steps for the settled criterion.
+// Kinetic energy per live body (and the fastest body's speed), checked every so many steps for
+// the settled criterion.
 constexpr std::int64_t kSettledCheckEvery = 100;
 
 bool settled_now(const Model& model, State& s) {
@@ -18,7 +19,8 @@ bool settled_now(const Model& model, State& s) {
   if (!st.enabled) return false;
   if (st.after_insertion && !factories_finished(s)) return false;
   const std::size_t n = s.n_alive();
-  const bool below = n == 0 || kinetic_energy(model, s) / double(n) < st.kinetic_energy_per_body;
+  const bool below = n == 0 || (kinetic_energy(model, s) / double(n) < st.kinetic_energy_per_body &&
+                                (st.max_speed <= 0 || max_body_speed(s) < st.max_speed));
   if (!below) {
     s.settled_since = -1;
     return false;

@@ -66,6 +66,13 @@ State initial_state(const Model& model) {
   return s;
 }
 
+double max_body_speed(const State& s) {
+  double v2 = 0;
+  for (std::size_t b = 0; b < s.n_bodies(); ++b)
+    if (s.alive[b]) v2 = std::max(v2, s.velocity[b].squaredNorm());
+  return std::sqrt(v2);
+}
+
 double kinetic_energy(const Model& model, const State& s) {
   double e = 0;
   for (std::size_t b = 0; b < s.n_bodies(); ++b) {

@@ -183,5 +183,7 @@ std::size_t state_bytes(const State& state);
 std::string check_state(const Model& model, const State& state);
 // Kinetic energy (translational + rotational) of the live bodies.
 double kinetic_energy(const Model& model, const State& state);
+// The fastest live body's centre speed (m/s; 0 with none).
+double max_body_speed(const State& state);
 
 }  // namespace dem

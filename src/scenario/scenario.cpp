@@ -560,6 +560,8 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
       m.settled.enabled = true;
       m.settled.kinetic_energy_per_body = q.number("kinetic_energy_per_body");
       m.settled.hold = q.number("for", 0.01);
+      m.settled.max_speed = q.number("max_speed", 0.0);
+      if (q.has("max_speed") && !(m.settled.max_speed > 0)) throw core::InputError(q.where("max_speed"), "must be > 0");
       if (const toml::node* a = q.node("after_insertion")) {
         if (!a->is_boolean()) throw core::InputError(q.where("after_insertion"), "expected true or false");
         m.settled.after_insertion = *a->value<bool>();

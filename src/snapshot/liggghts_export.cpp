@@ -312,6 +312,7 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
   const std::string format =
       multisphere ? "%d %d %d %.10g %.10g %.10g %.10g %.10g %.10g %.10g" : "%d %d %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g %.10g";
   const long n_max = steps_for(m.duration, dt);
+  const bool speed_stop = m.settled.enabled && m.settled.max_speed > 0;
   d << "\nfix integrate all " << (multisphere ? "multisphere" : "nve/sphere") << "\n"
     << "fix timestep_check all check/timestep/gran " << steps_for(0.01, dt) << " 0.2 0.2\n"
     // kinetic energy as segheap counts it, translational and rotational; the atoms of
@@ -319,27 +320,38 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
     // measured by the multisphere computes
     << (multisphere ? "compute ke_t all ke/multisphere\ncompute ke_r all erotate/multisphere\n"
                     : "compute ke_atom all ke/atom\ncompute ke_t all reduce sum c_ke_atom\ncompute ke_r all erotate/sphere\n")
-    << "thermo_style custom step atoms c_ke_t c_ke_r cpu\nthermo " << steps_for(0.01, dt) << "\n"
+    // the fastest sphere for the settled stop's max_speed; in the thermo line, so that it is
+    // current at the end of every run, where the stop reads it
+    << (speed_stop ? "variable speed atom sqrt(vx*vx+vy*vy+vz*vz)\ncompute fastest all reduce max v_speed\n" : "")
+    << "thermo_style custom step atoms c_ke_t c_ke_r " << (speed_stop ? "c_fastest " : "") << "cpu\nthermo "
+    << steps_for(0.01, dt) << "\n"
     << "thermo_modify lost ignore norm no\n"
     << "shell mkdir post\n";
   if (m.snapshot_every > 0)
     d << "dump snapshots all custom " << steps_for(m.snapshot_every, dt) << " post/dump.*.liggghts " << columns << "\n"
       << "dump_modify snapshots format \"" << format << "\"\n";
 
+  if (m.settled.enabled && m.settled.max_speed > 0 && multisphere)
+    note("stop.settled.max_speed is checked on the clumps' spheres, whose speed includes their body's turning: stricter than "
+         "segheap's test of each body's centre");
   if (m.settled.enabled) {
     // segheap stops when kinetic energy per body stays below the threshold for `hold`; here
     // it is checked at the end of each window of `hold` (at least 5 ms) after insertion.
     const long window = std::max(steps_for(m.settled.hold, dt), steps_for(0.005, dt));
     const long first = m.settled.after_insertion ? std::min(n_max, steps_for(insertion_ends, dt)) : window;
+    const bool speed = m.settled.max_speed > 0;
     d << "\n# stop: duration " << num(m.duration) << " s, or settled (kinetic energy per body, translational and rotational, below "
-      << num(m.settled.kinetic_energy_per_body) << " J at the end of a " << num(window * dt) << " s window"
-      << (m.settled.after_insertion ? " after insertion" : "") << ")\n"
-      << "variable ke_per_body equal (c_ke_t+c_ke_r)/" << total_bodies << "\nvariable now equal step\n"
-      << "run " << first << "\n"
+      << num(m.settled.kinetic_energy_per_body) << " J"
+      << (speed ? ", and no sphere faster than " + num(m.settled.max_speed) + " m/s," : "") << " at the end of a "
+      << num(window * dt) << " s window" << (m.settled.after_insertion ? " after insertion" : "") << ")\n"
+      << "variable ke_per_body equal (c_ke_t+c_ke_r)/" << total_bodies << "\nvariable now equal step\n";
+    if (speed) d << "variable fastest equal c_fastest\n";
+    d << "run " << first << "\n"
       << "label settle\n"
       << "if \"${now} >= " << n_max << "\" then \"jump SELF settled\"\n"
       << "run " << window << "\n"
-      << "if \"${ke_per_body} < " << num(m.settled.kinetic_energy_per_body) << "\" then \"jump SELF settled\"\n"
+      << "if \"${ke_per_body} < " << num(m.settled.kinetic_energy_per_body)
+      << (speed ? " && ${fastest} < " + num(m.settled.max_speed) : "") << "\" then \"jump SELF settled\"\n"
       << "jump SELF settle\n"
       << "label settled\n";
   } else {

@@ -140,6 +140,20 @@ TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
   EXPECT_NE(d.find("if \"${ke_per_body} < 1e-09\" then \"jump SELF settled\""), std::string::npos);
   EXPECT_NE(d.find("if \"${now} >= 500000\" then \"jump SELF settled\""), std::string::npos);
   EXPECT_FALSE(snapshot::decode_map(deck_text(deck, snapshot::kMapFile), "map").multisphere);
+  EXPECT_EQ(d.find("c_fastest"), std::string::npos);  // no max_speed, no speed test
+}
+
+TEST(LiggghtsExport, SettledMaxSpeedIsTestedOnTheFastestSphere) {
+  const auto deck = snapshot::export_liggghts(
+      compile(simulation(2e-6, 0, 0, -9.81, 0.05) + two_materials() + sphere_shape("ball", "A", 5e-4) + box() +
+              factory("[{ shape = \"ball\", count = 50 }]", "\"once\"") +
+              "[stop]\nsettled = { kinetic_energy_per_body = 1e-9, max_speed = 0.02 }\n"),
+      "s.toml");
+  const std::string& d = deck_text(deck, snapshot::kDeckFile);
+  EXPECT_NE(d.find("variable speed atom sqrt(vx*vx+vy*vy+vz*vz)\ncompute fastest all reduce max v_speed\n"
+                   "thermo_style custom step atoms c_ke_t c_ke_r c_fastest cpu"), std::string::npos) << d;
+  EXPECT_NE(d.find("variable fastest equal c_fastest\n"), std::string::npos);
+  EXPECT_NE(d.find("if \"${ke_per_body} < 1e-09 && ${fastest} < 0.02\" then \"jump SELF settled\""), std::string::npos) << d;
 }
 
 TEST(LiggghtsExport, EpsdCarriesItsRollingDamping) {

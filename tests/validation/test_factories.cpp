@@ -139,3 +139,31 @@ TEST(Factories, SettledStopEndsThePourEarly) {
   EXPECT_LT(dem::kinetic_energy(m, s) / double(s.n_alive()), 1e-10);
   EXPECT_EQ(s.n_alive(), 100u);
 }
+
+// A bed poured at the floor and one ball dropped from 45 mm: the mean energy per body falls
+// below the threshold while that ball is still in the air (its own energy shared among 101
+// bodies), so the energy alone stops the run with a body falling; with max_speed the run
+// goes on until it has landed and every body is slow.
+TEST(Factories, SettledStopWithMaxSpeedWaitsForTheLastBodyToLand) {
+  const std::string pour = base() +
+                           factory("[{ shape = \"ball\", count = 100 }]", "\"once\"", "",
+                                   "{ type = \"box\", min = [0.001, 0.001, 0.001], max = [0.049, 0.015, 0.004] }") +
+                           factory("[{ shape = \"ball\", count = 1 }]", "\"once\"", "",
+                                   "{ type = \"box\", min = [0.024, 0.007, 0.044], max = [0.026, 0.009, 0.046] }");
+  dem::RunOptions o;
+  o.duration = 0.5;
+  const auto energy_only = compile(pour + "[stop]\nsettled = { kinetic_energy_per_body = 1e-8, for = 0.005 }\n");
+  dem::State a = dem::initial_state(energy_only);
+  EXPECT_EQ(dem::run(energy_only, a, o).stop_reason, "settled");
+  EXPECT_GT(dem::max_body_speed(a), 0.3) << "stopped at t = " << a.time << " s";
+
+  const auto with_speed = compile(pour + "[stop]\nsettled = { kinetic_energy_per_body = 1e-8, for = 0.005, max_speed = 0.01 }\n");
+  dem::State b = dem::initial_state(with_speed);
+  EXPECT_EQ(dem::run(with_speed, b, o).stop_reason, "settled");
+  EXPECT_LT(dem::max_body_speed(b), 0.01);
+  EXPECT_GT(b.time, a.time);
+  EXPECT_LT(b.time, 0.45);
+  EXPECT_EQ(b.n_alive(), 101u);
+
+  EXPECT_THROW(compile(pour + "[stop]\nsettled = { kinetic_energy_per_body = 1e-8, max_speed = 0 }\n"), core::InputError);
+}

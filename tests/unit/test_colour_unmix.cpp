@@ -5,26 +5,14 @@
 #include "analysis/colour_unmix.hpp"
 #include "analysis/labels.hpp"
 #include "core/error.hpp"
+#include "support/two_hues.hpp"
 
 using namespace analysis;
 
 namespace {
 
-ColourProfile two_species() {
-  ColourProfile p;
-  p.name = "test";
-  p.species = {{"A", {{230, 220, 190}}, 1.0}, {"B", {{40, 90, 190}}, 1.0}};
-  p.background = {{20, 20, 20}};
-  return p;
-}
-
-// s1 A + s2 B as a BGR pixel
-cv::Vec3b mix(double s1, double s2) {
-  const double a[3] = {190, 220, 230}, b[3] = {190, 90, 40};
-  cv::Vec3b v;
-  for (int k = 0; k < 3; ++k) v[k] = cv::saturate_cast<std::uint8_t>(s1 * a[k] + s2 * b[k]);
-  return v;
-}
+using two_hues::mix;
+ColourProfile two_species() { return two_hues::profile(); }
 
 }  // namespace
 

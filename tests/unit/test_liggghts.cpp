@@ -121,12 +121,20 @@ TEST(LiggghtsExport, DeckCarriesTheScenario) {
   EXPECT_TRUE(map.skeleton.has_container);
 }
 
+namespace {
+
+// 50 balls poured at once, with the given settled stop
+snapshot::ExportedDeck ball_pour_deck(const std::string& settled) {
+  return snapshot::export_liggghts(compile(simulation(2e-6, 0, 0, -9.81, 0.05) + two_materials() + sphere_shape("ball", "A", 5e-4) +
+                                           box() + factory("[{ shape = \"ball\", count = 50 }]", "\"once\"") +
+                                           "[stop]\nsettled = " + settled + "\n"),
+                                   "s.toml");
+}
+
+}  // namespace
+
 TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
-  const auto deck = snapshot::export_liggghts(
-      compile(simulation(2e-6, 0, 0, -9.81, 0.05) + two_materials() + sphere_shape("ball", "A", 5e-4) + box() +
-              factory("[{ shape = \"ball\", count = 50 }]", "\"once\"") +
-              "[stop]\nsettled = { kinetic_energy_per_body = 1e-9, after_insertion = true }\n"),
-      "s.toml");
+  const auto deck = ball_pour_deck("{ kinetic_energy_per_body = 1e-9, after_insertion = true }");
   const std::string& d = deck_text(deck, snapshot::kDeckFile);
   EXPECT_NE(d.find("particletemplate/sphere"), std::string::npos);
   EXPECT_EQ(numbers_after(d, "radius constant "), std::vector<double>{5e-4});
@@ -144,11 +152,7 @@ TEST(LiggghtsExport, SpheresUseSphereTemplatesAndSettledLoop) {
 }
 
 TEST(LiggghtsExport, SettledMaxSpeedIsTestedOnTheFastestSphere) {
-  const auto deck = snapshot::export_liggghts(
-      compile(simulation(2e-6, 0, 0, -9.81, 0.05) + two_materials() + sphere_shape("ball", "A", 5e-4) + box() +
-              factory("[{ shape = \"ball\", count = 50 }]", "\"once\"") +
-              "[stop]\nsettled = { kinetic_energy_per_body = 1e-9, max_speed = 0.02 }\n"),
-      "s.toml");
+  const auto deck = ball_pour_deck("{ kinetic_energy_per_body = 1e-9, max_speed = 0.02 }");
   const std::string& d = deck_text(deck, snapshot::kDeckFile);
   EXPECT_NE(d.find("variable speed atom sqrt(vx*vx+vy*vy+vz*vz)\ncompute fastest all reduce max v_speed\n"
                    "thermo_style custom step atoms c_ke_t c_ke_r c_fastest cpu"), std::string::npos) << d;

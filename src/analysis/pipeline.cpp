@@ -311,13 +311,11 @@ AnalysisResult analyse(AnalyseOptions o) {
   cv::Mat1w* shares = o.unmix == UnmixMode::Shares ? &r.shares : nullptr;
   if (o.transparent) {
     if (!o.species_masks.empty()) throw core::InputError("--transparent", "splits a colour image's pixels, not --species-masks");
-    check_transparent(r.profile, *o.transparent);
-    // the split refines the unmixing: --transparent alone unmixes by labels
-    r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, shares);
-    r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
-  } else if (o.unmix != UnmixMode::Off) {
-    r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, shares);
+    check_transparent(r.profile, *o.transparent);  // before the unmixing, whose refusals name --unmix
   }
+  // the split refines the unmixing: --transparent alone unmixes by labels
+  if (o.transparent || o.unmix != UnmixMode::Off) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, shares);
+  if (o.transparent) r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
   if (o.species_masks.empty() && differ_in_brightness_only(r.profile)) {
     const GreyThreshold how = o.grey_threshold.value_or(GreyThreshold{});
     if (how.mode != GreyThreshold::Mode::Profile) r.grey_split = split_grey_levels(r.image, r.labels, r.heap, r.profile, how);

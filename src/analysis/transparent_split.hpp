@@ -42,7 +42,7 @@ struct TransparentSplit {
   double threshold = 0;       // a pixel whose share of the species' colour is at least this is the species
   bool given = false;         // by hand (TransparentOption::share), else the valley
   std::string method;         // how the threshold was found
-  int smoothings = 0;         // the valley: running means taken until the histogram had two maxima
+  int smoothings = 0;         // the valley: running means taken until it was clear (histogram_valley)
   std::int64_t split_px = 0, relabelled_px = 0;  // heap pixels unmixed; of which given another label
 };
 

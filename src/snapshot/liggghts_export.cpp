@@ -331,7 +331,7 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
     d << "dump snapshots all custom " << steps_for(m.snapshot_every, dt) << " post/dump.*.liggghts " << columns << "\n"
       << "dump_modify snapshots format \"" << format << "\"\n";
 
-  if (m.settled.enabled && m.settled.max_speed > 0 && multisphere)
+  if (speed_stop && multisphere)
     note("stop.settled.max_speed is checked on the clumps' spheres, whose speed includes their body's turning: stricter than "
          "segheap's test of each body's centre");
   if (m.settled.enabled) {
@@ -339,19 +339,18 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
     // it is checked at the end of each window of `hold` (at least 5 ms) after insertion.
     const long window = std::max(steps_for(m.settled.hold, dt), steps_for(0.005, dt));
     const long first = m.settled.after_insertion ? std::min(n_max, steps_for(insertion_ends, dt)) : window;
-    const bool speed = m.settled.max_speed > 0;
     d << "\n# stop: duration " << num(m.duration) << " s, or settled (kinetic energy per body, translational and rotational, below "
       << num(m.settled.kinetic_energy_per_body) << " J"
-      << (speed ? ", and no sphere faster than " + num(m.settled.max_speed) + " m/s," : "") << " at the end of a "
+      << (speed_stop ? ", and no sphere faster than " + num(m.settled.max_speed) + " m/s," : "") << " at the end of a "
       << num(window * dt) << " s window" << (m.settled.after_insertion ? " after insertion" : "") << ")\n"
       << "variable ke_per_body equal (c_ke_t+c_ke_r)/" << total_bodies << "\nvariable now equal step\n";
-    if (speed) d << "variable fastest equal c_fastest\n";
+    if (speed_stop) d << "variable fastest equal c_fastest\n";
     d << "run " << first << "\n"
       << "label settle\n"
       << "if \"${now} >= " << n_max << "\" then \"jump SELF settled\"\n"
       << "run " << window << "\n"
       << "if \"${ke_per_body} < " << num(m.settled.kinetic_energy_per_body)
-      << (speed ? " && ${fastest} < " + num(m.settled.max_speed) : "") << "\" then \"jump SELF settled\"\n"
+      << (speed_stop ? " && ${fastest} < " + num(m.settled.max_speed) : "") << "\" then \"jump SELF settled\"\n"
       << "jump SELF settle\n"
       << "label settled\n";
   } else {

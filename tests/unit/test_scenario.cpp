@@ -181,6 +181,18 @@ TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusTheTimeStepAndTheLis
   EXPECT_TRUE(fast.settled.enabled);
   EXPECT_DOUBLE_EQ(fast.settled.kinetic_energy_per_body, paper.settled.kinetic_energy_per_body);
   EXPECT_DOUBLE_EQ(fast.settled.hold, paper.settled.hold);
+  EXPECT_DOUBLE_EQ(fast.settled.max_speed, paper.settled.max_speed);
+}
+
+// The mean energy alone falls below its threshold while a stream's last bodies are still in
+// the air and the flanks still flow: the paper's heaps wait for every body to be slow.
+TEST(Scenario, PaperHeapsStopOnlyWhenEveryBodyIsSlow) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
+  for (const char* name : {"paper-rolling.toml", "paper-clumped.toml", "paper-rolling-fast.toml"}) {
+    const auto m = scenario::load_scenario(dir / name);
+    EXPECT_TRUE(m.settled.enabled) << name;
+    EXPECT_DOUBLE_EQ(m.settled.max_speed, 0.01) << name;
+  }
 }
 
 TEST(Scenario, ErrorsInAnIncludedFileNameThatFile) {

@@ -13,6 +13,7 @@ add_library(segheap_analysis
   colour_unmix.cpp
   grey_levels.cpp
   transparent_split.cpp
+  jpeg_colour.cpp
   concentration_stats.cpp
   square_bins.cpp
   random_mixture.cpp

@@ -1,3 +1,4 @@
+#include "analysis/jpeg_colour.hpp"
 #include "analysis/pipeline.hpp"
 
 #include <algorithm>
@@ -315,7 +316,11 @@ AnalysisResult analyse(AnalyseOptions o) {
   }
   // the split refines the unmixing: --transparent alone unmixes by labels
   if (o.transparent || o.unmix != UnmixMode::Off) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, shares);
-  if (o.transparent) r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
+  if (o.transparent) {
+    r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
+    if (const auto jpeg = read_jpeg_colour(o.image))
+      if (std::string w = see_through_jpeg_warning(o.transparent->species, *jpeg); !w.empty()) r.warnings.push_back(std::move(w));
+  }
   if (o.species_masks.empty() && differ_in_brightness_only(r.profile)) {
     const GreyThreshold how = o.grey_threshold.value_or(GreyThreshold{});
     if (how.mode != GreyThreshold::Mode::Profile) r.grey_split = split_grey_levels(r.image, r.labels, r.heap, r.profile, how);

@@ -18,7 +18,8 @@ namespace {
 struct RenderArgs {
   std::string snapshot, view = "front", style = "analysis", out;
   double px_per_mm = 10;
-  bool no_cull = false, quiet = false, grey = false;
+  bool no_cull = false, quiet = false, grey = false, jpeg_full_colour = false;
+  int jpeg_quality = 92;
   std::string transparent;
   double perspective = 0, noise = 4.0, light_gradient = 0.25, bloom = 0, glare = 0, truth_bin_mm = 10, min_coverage = 0.9;
   unsigned long seed = 1;
@@ -49,6 +50,9 @@ Action add_render(CLI::App& app) {
                   "NAME=OPACITY: photo style: species NAME lets (1 - OPACITY) of the bed behind it show through");
   cmd->add_option("--seed", a->seed, "photo style: noise seed")->capture_default_str();
   cmd->add_option("--truth-bin-mm", a->truth_bin_mm, "photo style: bin size of the truth file")->capture_default_str();
+  cmd->add_option("--jpeg-quality", a->jpeg_quality, "JPEG quality, 1-100 (for .jpg)")->capture_default_str();
+  cmd->add_flag("--jpeg-full-colour", a->jpeg_full_colour,
+                "JPEG colour at every pixel (4:4:4; default 4:2:0, at half resolution across and down, as cameras write)");
   cmd->add_flag("--quiet", a->quiet, "print only errors");
   return [a] {
     render::RenderRequest req;
@@ -75,6 +79,9 @@ Action add_render(CLI::App& app) {
       req.photo.transparent = a->transparent.substr(0, eq);
       req.photo.opacity = opacity;
     }
+    if (!(a->jpeg_quality >= 1 && a->jpeg_quality <= 100)) throw core::InputError("--jpeg-quality", "must be in [1, 100]");
+    req.jpeg_quality = a->jpeg_quality;
+    req.jpeg_full_colour = a->jpeg_full_colour;
     if (!(a->bloom >= 0 && a->bloom <= 4)) throw core::InputError("--bloom", "must be in [0, 4]");
     if (!(a->glare >= 0 && a->glare <= 1)) throw core::InputError("--glare", "must be in [0, 1]");
     if (!(a->perspective >= 0 && a->perspective < 0.2)) throw core::InputError("--perspective", "must be in [0, 0.2)");

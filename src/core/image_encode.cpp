@@ -112,7 +112,7 @@ std::string encode_png(const cv::Mat& image) {
   return out;
 }
 
-std::string encode_jpeg(const cv::Mat& image, int quality) {
+std::string encode_jpeg(const cv::Mat& image, int quality, bool full_colour) {
   if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     throw RunError("JPEG encoding: an 8-bit grey or colour image was expected");
   jpeg_compress_struct c{};
@@ -135,6 +135,7 @@ std::string encode_jpeg(const cv::Mat& image, int quality) {
   c.in_color_space = image.channels() == 1 ? JCS_GRAYSCALE : JCS_RGB;
   jpeg_set_defaults(&c);
   jpeg_set_quality(&c, std::clamp(quality, 1, 100), TRUE);
+  if (full_colour && image.channels() == 3) c.comp_info[0].h_samp_factor = c.comp_info[0].v_samp_factor = 1;
   jpeg_start_compress(&c, TRUE);
   while (c.next_scanline < c.image_height) {
     const unsigned char* src = image.ptr<unsigned char>(static_cast<int>(c.next_scanline));
@@ -152,11 +153,11 @@ std::string encode_jpeg(const cv::Mat& image, int quality) {
   return out;
 }
 
-std::string encode_image(const cv::Mat& image, const std::string& extension, int jpeg_quality) {
+std::string encode_image(const cv::Mat& image, const std::string& extension, int jpeg_quality, bool jpeg_full_colour) {
   std::string ext = extension;
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   if (ext == ".png") return encode_png(image);
-  if (ext == ".jpg" || ext == ".jpeg") return encode_jpeg(image, jpeg_quality);
+  if (ext == ".jpg" || ext == ".jpeg") return encode_jpeg(image, jpeg_quality, jpeg_full_colour);
   throw InputError("--out", "images are written as .png or .jpg, not '" + extension + "'");
 }
 

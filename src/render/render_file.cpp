@@ -24,10 +24,10 @@ void check_image_extension(const std::filesystem::path& file) {
     throw core::InputError("--out", "'" + file.string() + "': images are written as .png or .jpg");
 }
 
-std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality) {
+std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality, bool jpeg_full_colour) {
   check_image_extension(file);
   const std::string ext = lower_extension(file);
-  return core::encode_image(image, ext, jpeg_quality);
+  return core::encode_image(image, ext, jpeg_quality, jpeg_full_colour);
 }
 
 RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& req, Renderer& renderer) {
@@ -69,7 +69,7 @@ void save_render(RenderedFile& r, const RenderRequest& req, const std::filesyste
                  const std::vector<std::pair<std::filesystem::path, std::string>>& extra) {
   r.image = out;
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string bytes = encode_image(r.pixels, out, req.jpeg_quality);
+  const std::string bytes = encode_image(r.pixels, out, req.jpeg_quality, req.jpeg_full_colour);
   r.encode_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
   // every name first: a folder in place of one of them would leave the others written

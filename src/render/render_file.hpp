@@ -15,6 +15,7 @@ struct RenderRequest {
   DrawOptions draw;
   PhotoOptions photo;
   int jpeg_quality = 92;
+  bool jpeg_full_colour = false;  // 4:4:4 (default: 4:2:0, as cameras write)
   std::string source;  // what to name as the source in the sidecar
 };
 
@@ -31,7 +32,7 @@ struct RenderedFile {
 // Refuses (InputError("--out")) an image file name that is not .png, .jpg or .jpeg.
 void check_image_extension(const std::filesystem::path& file);
 // Encodes by the file's extension (.png, .jpg, .jpeg); InputError("--out") for any other.
-std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality = 92);
+std::string encode_image(const cv::Mat3b& image, const std::filesystem::path& file, int jpeg_quality = 92, bool jpeg_full_colour = false);
 
 // Draws (and, for the photo style, adds the camera faults); writes nothing.
 RenderedFile render_image(const snapshot::Snapshot& snap, const RenderRequest& request, Renderer& renderer);

@@ -6,7 +6,8 @@
 # (opacity 0.6) through --unmix within 15 % (without it 70 % above for TAED), and through
 # --transparent TAED within 10 % at opacities 0.6 and 0.3 (with --unmix alone 33 % above at
 # 0.3), as is a transparent BP (opacity 0.5, --unmix alone 19 % above); the JPEG photo
-# through --unmix shares within 6 % (measured +5 % / +0.3 %; with --unmix labels +11 % / +8 %); a grey camera's
+# through --unmix shares within 6 % (measured +5 % / +0.3 %; with --unmix labels +11 % / +8 %), and a
+# see-through TAED (0.3) in a JPEG 4:4:4 at quality 95 within 10 % (4:2:0 at 92: warned); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
 # its band, and --deglare, which would lift the whole heap, is refused for it; bad values are refused.
@@ -55,6 +56,17 @@ print(("ok   " if ok else "FAIL ") + "result.json's transparent: %s" % t.get("me
 sys.exit(0 if ok else 1)
 PY
 EXT=jpg ANALYSE=shares BOUND=0.06 cov_check jpeg-shares
+# a see-through species from JPEG: within 10 % with its colour at every pixel (4:4:4) at
+# quality 95, and a warning (not a refusal) where the colour is at half resolution (4:2:0)
+EXT=jpg ANALYSE="--transparent TAED" cov_check transparent-split-0.3-444 --transparent TAED=0.3 --jpeg-quality 95 --jpeg-full-colour
+EXT=jpg ANALYSE="--transparent TAED" BOUND=0.5 cov_check transparent-split-0.3-420 --transparent TAED=0.3
+python3 - "$work/an-transparent-split-0.3-444/result.json" "$work/an-transparent-split-0.3-420/result.json" <<'PY' || fail=1
+import json, sys
+full, half = (json.load(open(f)).get("warnings", []) for f in sys.argv[1:3])
+ok = not any("JPEG" in w for w in full) and any("(4:2:0) and at quality 92" in w for w in half)
+print(("ok   " if ok else "FAIL ") + "a see-through species' JPEG warning: 4:4:4 %s, 4:2:0 %s" % (full, half))
+sys.exit(0 if ok else 1)
+PY
 
 # a grey camera: R = G = B everywhere, said in the truth, and refused by a colour profile
 "$segheap" render "$work/heap.snap" --style photo --grey --out "$work/grey.png" --quiet
@@ -145,6 +157,7 @@ expect_refusal glare "--glare: must be in \[0, 1\]" "$work/x.png" render "$work/
 expect_refusal transparent-form "--transparent: expected NAME=OPACITY with OPACITY in \[0, 1\], got 'TAED'" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED
 expect_refusal transparent-value "--transparent: expected NAME=OPACITY" "$work/x.png" render "$work/heap.snap" --style photo --transparent TAED=1.5
 expect_refusal transparent-name "--transparent: no species 'GLASS' in the snapshot (it has " "$work/x.png" render "$work/heap.snap" --style photo --transparent GLASS=0.5
+expect_refusal jpeg-quality "--jpeg-quality: must be in \[1, 100\]" "$work/x.jpg" render "$work/heap.snap" --style photo --jpeg-quality 0
 expect_refusal analyse-transparent-name "--transparent: no species 'GLASS' in the profile" "$work/x" analyse "$work/plain.png" --mm-per-px 0.1 --transparent GLASS
 expect_refusal analyse-transparent-share "--transparent: the share in NAME=SHARE must lie between 0 and 1, got 'TAED=1'" "$work/x" analyse "$work/plain.png" --mm-per-px 0.1 --transparent TAED=1
 expect_refusal analyse-transparent-grey "--transparent: the two species' first colours (BP, TAED) differ in brightness only" "$work/x" analyse "$work/grey4.png" --mm-per-px 0.1 --profile "$grey_profile" --transparent TAED

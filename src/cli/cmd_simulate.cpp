@@ -238,6 +238,7 @@ Action add_simulate(CLI::App& app) {
                         {"bodies_lost", summary.bodies_lost},
                         {"neighbour_builds", summary.neighbour_builds},
                         {"final_kinetic_energy", summary.kinetic_energy},
+                        {"final_max_body_speed", dem::max_body_speed(state)},  // m/s: what the settled stop's max_speed tests
                         {"snapshots", record.snapshots_written}};
     // the angle of repose, when the bodies form a heap with a flank to fit
     const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(final_snap));
@@ -248,6 +249,8 @@ Action add_simulate(CLI::App& app) {
       std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres, stopped by %s\n",
                   record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
+      std::printf("  at the end: mean kinetic energy %.3g J a body, the fastest body at %.3g m/s\n",
+                  summary.bodies ? summary.kinetic_energy / double(summary.bodies) : 0.0, dem::max_body_speed(state));
       std::printf("  %.2f s wall on %s, %.3g sphere-steps/s (a sphere's listed pairs %.2f, contacts %.2f); %lld bodies left the domain\n",
                   summary.wall_s, threads_text(summary).c_str(), summary.sphere_steps_per_s, summary.listed_pairs_per_sphere,
                   summary.contacts_per_sphere, static_cast<long long>(summary.bodies_lost));

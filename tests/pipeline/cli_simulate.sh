@@ -17,9 +17,13 @@ d = sys.argv[1]
 s = json.load(open(d + "/summary.json"))
 for k in ("steps", "time_step", "wall_seconds", "bodies", "spheres", "sphere_steps_per_second", "bodies_lost",
           "contacts_per_sphere", "listed_pairs_per_sphere",
-          "final_kinetic_energy"):
+          "final_kinetic_energy", "final_max_body_speed"):
     assert k in s, k
 assert s["bodies"] == 3 and s["spheres"] == 8, s
+# the fastest body's speed, as final.csv gives the velocities
+import csv, math
+fastest = max(math.sqrt(float(r["vx"]) ** 2 + float(r["vy"]) ** 2 + float(r["vz"]) ** 2) for r in csv.DictReader(open(d + "/final.csv")))
+assert fastest > 0 and abs(s["final_max_body_speed"] - fastest) <= 1e-6 * fastest, (s["final_max_body_speed"], fastest)
 pvd = ET.parse(d + "/vtk/spheres.pvd").getroot()
 files = [e.get("file") for e in pvd.iter("DataSet")]
 assert len(files) >= 2, files

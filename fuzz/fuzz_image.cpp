@@ -1,7 +1,9 @@
 // Image decode and analysis: the bytes as a photo (PNG or JPEG by their signature, anything
 // else as given), analysed as `segheap analyse IMAGE --mm-per-px 0.5 --bin-mm 5` with the
-// shipped profile and 5 random-mixture realisations (each input fast).
+// shipped profile and 5 random-mixture realisations (each input fast); a JPEG's header is also
+// read for its colour's sampling and quality, as `analyse --transparent` reads it.
 #include <cstdlib>
+#include "analysis/jpeg_colour.hpp"
 #include "analysis/pipeline.hpp"
 #include "fuzz_support.hpp"
 
@@ -14,6 +16,10 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const bool jpeg = size >= 2 && data[0] == 0xff && data[1] == 0xd8;
   const auto file = fuzz::scratch_file(jpeg ? "photo.jpg" : "photo.png", data, size);
+  if (jpeg) {
+    const auto colour = analysis::read_jpeg_colour(file);  // never throws: nullopt for a header it cannot read
+    if (colour && (colour->across < 1 || colour->down < 1 || colour->quality < 0 || colour->quality > 100)) std::abort();
+  }
   fuzz::expect_clean_errors([&] {
     analysis::AnalyseOptions o;
     o.image = file;

@@ -191,7 +191,7 @@ TEST(Scenario, PaperHeapsStopOnlyWhenEveryBodyIsSlow) {
   for (const char* name : {"paper-rolling.toml", "paper-clumped.toml", "paper-rolling-fast.toml"}) {
     const auto m = scenario::load_scenario(dir / name);
     EXPECT_TRUE(m.settled.enabled) << name;
-    EXPECT_DOUBLE_EQ(m.settled.max_speed, 0.01) << name;
+    EXPECT_DOUBLE_EQ(m.settled.max_speed, 0.1) << name;
   }
 }
 

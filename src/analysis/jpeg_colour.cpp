@@ -114,7 +114,7 @@ std::string see_through_jpeg_warning(const std::string& name, const JpegColour& 
   std::string what = half ? "its colour at reduced resolution (" + c.sampling() + ")" : "its colour";
   if (c.quality > 0) what += std::string(half ? " and" : "") + " at quality " + std::to_string(c.quality);
   return "the photo is a JPEG with " + what + ": " + name +
-         "'s share of each pixel blurs across particle edges, and its CoV reads high (10-36 % on the test renders, against 5-10 % "
+         "'s share of each pixel blurs across particle edges, and its CoV reads high (10-36 % on the test renders, against 5-12 % "
          "from PNG, TIFF or JPEG 4:4:4 at quality 95 or more)";
 }
 

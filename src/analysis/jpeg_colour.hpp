@@ -17,7 +17,7 @@ struct JpegColour {
 };
 
 // nullopt for a file that is not a JPEG, a JPEG with no colour (one component) or one whose
-// header ends before its frame and tables are read (the decoder names such a file).
+// header libjpeg cannot read (the decoder names such a file).
 std::optional<JpegColour> read_jpeg_colour(const std::filesystem::path& file);
 
 // The warning `analyse --transparent` gives for a JPEG whose colour is at reduced resolution

@@ -123,6 +123,34 @@ bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string
   return plain;
 }
 
+std::optional<JpegHeader> read_jpeg_header(const std::filesystem::path& file) {
+  std::FILE* f = std::fopen(file.c_str(), "rb");
+  if (!f) return std::nullopt;
+  jpeg_decompress_struct info{};
+  ErrorManager err;
+  attach(info, err);
+  std::optional<JpegHeader> header;  // (set only after the last libjpeg call that may jump back)
+  if (setjmp(err.jump) == 0) {
+    jpeg_create_decompress(&info);
+    jpeg_stdio_src(&info, f);
+    if (jpeg_read_header(&info, TRUE) == JPEG_HEADER_OK) {
+      JpegHeader h;
+      for (int c = 0; c < info.num_components; ++c)
+        h.components.push_back({info.comp_info[c].h_samp_factor, info.comp_info[c].v_samp_factor, info.comp_info[c].quant_tbl_no});
+      for (int t = 0; t < 4; ++t)
+        if (const JQUANT_TBL* q = info.quant_tbl_ptrs[t]) {
+          std::copy(q->quantval, q->quantval + 64, h.tables[std::size_t(t)].begin());  // libjpeg keeps them in natural order
+          h.have_table[std::size_t(t)] = true;
+        }
+      header = std::move(h);
+    }
+  }
+  jpeg_destroy_decompress(&info);
+  std::fclose(f);
+  if (err.failed) return std::nullopt;
+  return header;
+}
+
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width) {
   const int orientation = exif_orientation(bytes);
   jpeg_decompress_struct info{};

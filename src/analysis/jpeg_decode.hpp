@@ -2,8 +2,11 @@
 // reader prints libjpeg's warnings ("Premature end of JPEG file") to stderr and returns
 // the picture with grey where the data ran out, which would be analysed as particles.
 #pragma once
+#include <array>
+#include <filesystem>
 #include <functional>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,5 +26,19 @@ cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const st
 // the rows not yet decoded are then left as they were.
 bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
                       const std::function<void()>& sized, const std::function<void(int)>& rows_done);
+
+// A JPEG's frame as its header gives it: each component's sampling factors and quantisation
+// table, and those tables' steps in natural (row by row) order.
+struct JpegHeader {
+  struct Component {
+    int h = 1, v = 1, table = 0;
+  };
+  std::vector<Component> components;
+  std::array<std::array<int, 64>, 4> tables{};
+  std::array<bool, 4> have_table{};
+};
+// Reads the header only, through libjpeg; nullopt for a file that is missing, not a JPEG, or
+// whose header libjpeg refuses or warns about.
+std::optional<JpegHeader> read_jpeg_header(const std::filesystem::path& file);
 
 }  // namespace analysis

@@ -1,4 +1,3 @@
-#include "analysis/jpeg_colour.hpp"
 #include "analysis/pipeline.hpp"
 
 #include <algorithm>
@@ -9,6 +8,7 @@
 #include "analysis/auto_profile.hpp"
 #include "analysis/heap_mask.hpp"
 #include "analysis/image_io.hpp"
+#include "analysis/jpeg_colour.hpp"
 #include "analysis/labels.hpp"
 #include "analysis/lighting.hpp"
 #include "core/assets.hpp"

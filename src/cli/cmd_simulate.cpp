@@ -213,6 +213,7 @@ Action add_simulate(CLI::App& app) {
     std::size_t inserted = model.bodies.size();
     for (const auto& f : state.factories) inserted += std::size_t(f.inserted);
     const std::optional<double> whole_wall = wall_before ? std::optional<double>(*wall_before + summary.wall_s) : std::nullopt;
+    const double fastest = dem::max_body_speed(state);  // m/s: what the settled stop's max_speed tests
     nlohmann::json j = {{"tool", "segheap simulate"},
                         {"version", SEGHEAP_VERSION},
                         {"scenario", record.scenario_path},
@@ -238,7 +239,7 @@ Action add_simulate(CLI::App& app) {
                         {"bodies_lost", summary.bodies_lost},
                         {"neighbour_builds", summary.neighbour_builds},
                         {"final_kinetic_energy", summary.kinetic_energy},
-                        {"final_max_body_speed", dem::max_body_speed(state)},  // m/s: what the settled stop's max_speed tests
+                        {"final_max_body_speed", fastest},
                         {"snapshots", record.snapshots_written}};
     // the angle of repose, when the bodies form a heap with a flank to fit
     const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(final_snap));
@@ -250,7 +251,7 @@ Action add_simulate(CLI::App& app) {
                   record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
                   100 * summary.time_step / model.rayleigh_time, summary.bodies, summary.spheres, summary.stop_reason.c_str());
       std::printf("  at the end: mean kinetic energy %.3g J a body, the fastest body at %.3g m/s\n",
-                  summary.bodies ? summary.kinetic_energy / double(summary.bodies) : 0.0, dem::max_body_speed(state));
+                  summary.bodies ? summary.kinetic_energy / double(summary.bodies) : 0.0, fastest);
       std::printf("  %.2f s wall on %s, %.3g sphere-steps/s (a sphere's listed pairs %.2f, contacts %.2f); %lld bodies left the domain\n",
                   summary.wall_s, threads_text(summary).c_str(), summary.sphere_steps_per_s, summary.listed_pairs_per_sphere,
                   summary.contacts_per_sphere, static_cast<long long>(summary.bodies_lost));

@@ -66,6 +66,7 @@ segheap_dem_test(validation_dem validation
   validation/test_tangential_rolling.cpp
   validation/test_clumps.cpp
   validation/test_engine.cpp
+  validation/test_per_sphere_skin.cpp
   validation/test_mesh_walls.cpp
   validation/test_factories.cpp)
 

@@ -185,7 +185,14 @@ struct Model {
   double time_step = 0, rayleigh_time = 0, duration = 0;
   bool time_step_auto = true;
   double rayleigh_fraction = 0.2;
-  double skin = 0;                    // neighbour-list skin, m
+  double skin = 0;                    // neighbour-list skin, m (each sphere's largest, with skin_min)
+  // Per-sphere skins (skin_min < skin): at each build a sphere's skin is what it covers in
+  // skin_steps steps at its speed then, twice over, between skin_min and skin; a bed at rest
+  // lists only its near partners while a falling stream keeps the widest skin. skin_min ==
+  // skin: one skin for all (the list and every result as with a single skin).
+  double skin_min = 0;
+  int skin_steps = 0;
+  bool per_sphere_skin() const { return skin_min < skin; }
   double max_overlap = 0.05;          // overlap / radius beyond which the run is stopped as unstable
   unsigned long seed = 1;
   int threads = 0;

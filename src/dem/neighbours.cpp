@@ -68,10 +68,13 @@ int threads_for(std::size_t n) { return n > kParallelMin ? omp_get_max_threads()
 bool needs_rebuild(const Model& model, const State& s) {
   const auto& nl = s.neighbours;
   if (nl.position_at_build.size() != s.n_spheres() || nl.start.size() != s.n_spheres() + 1) return true;
+  const bool per_sphere = model.per_sphere_skin();
+  if (per_sphere && nl.half_skin.size() != s.n_spheres()) return true;
   const double limit2 = 0.25 * model.skin * model.skin;
   std::atomic<bool> rebuild{false};
   team_for(s.n_spheres(), [&](std::int64_t i) {
-    if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > limit2)
+    const double h = per_sphere ? nl.half_skin[i] : 0;
+    if (s.alive[s.sphere_body[i]] && (s.sphere_position[i] - nl.position_at_build[i]).squaredNorm() > (per_sphere ? h * h : limit2))
       rebuild.store(true, std::memory_order_relaxed);
   });
   return rebuild.load();
@@ -197,6 +200,25 @@ void rebuild_neighbours(const Model& model, State& s) {
   }
   const std::array<int, 3> axis = sort_bodies_by_cell(s, g, walls, meshes);
   const std::size_t cells = std::size_t(g.nx) * g.ny * g.nz;
+  // each sphere's half skin from its speed now (its centre's, spin included); the grid's
+  // cells are sized for the widest, so the search below finds every pair either way
+  const bool per_sphere = model.per_sphere_skin();
+  if (per_sphere) {
+    nl.half_skin.resize(std::size_t(n));
+    const double lo = 0.5 * model.skin_min, hi = 0.5 * model.skin, span = model.time_step * model.skin_steps;
+    team_for(std::size_t(n), [&](std::int64_t i) {
+      const std::int32_t b = s.sphere_body[i];
+      const Vec3 v = s.velocity[b] + s.angular_velocity[b].cross(s.sphere_position[i] - s.position[b]);
+      const double h = v.norm() * span;
+      nl.half_skin[i] = !(h <= hi) ? hi : std::max(h, lo);  // (a NaN speed: the widest)
+    });
+  } else {
+    nl.half_skin.clear();
+  }
+  const double* const half_skin = nl.half_skin.data();
+  // what a pair's gap may be for it to be listed: the skin, or the two spheres' half skins
+  // (each moves at most its half skin before the next build)
+  auto pad = [&](std::int32_t i, std::int32_t j) { return per_sphere ? half_skin[i] + half_skin[j] : model.skin; };
 
   // Cells are numbered in the sort's axis order (u slowest, w fastest), so the spheres,
   // sorted by the same key, visit the cell table in ascending order.
@@ -259,7 +281,7 @@ void rebuild_neighbours(const Model& model, State& s) {
             const std::int32_t j = nl.cell_sphere[q];
             if (j <= i) break;
             if (s.sphere_body[j] == s.sphere_body[i]) continue;
-            const double reach = s.sphere_radius[i] + s.sphere_radius[j] + model.skin;
+            const double reach = s.sphere_radius[i] + s.sphere_radius[j] + pad(i, j);
             if ((s.sphere_position[j] - p).squaredNorm() < reach * reach) emit(j);
           }
         }
@@ -290,6 +312,14 @@ void rebuild_neighbours(const Model& model, State& s) {
     const Vec3 p = position[i];
     const double ri = radius[i], skin = model.skin;
     auto scan = [&](std::int32_t lo, std::int32_t hi) {
+      if (per_sphere) {
+        const double hi_i = half_skin[i];
+        for (std::int32_t j = lo; j < hi; ++j) {
+          const double reach = ri + radius[j] + (hi_i + half_skin[j]);  // as for_each_partner, to the bit
+          if ((position[j] - p).squaredNorm() < reach * reach) emit(j);
+        }
+        return;
+      }
       for (std::int32_t j = lo; j < hi; ++j) {
         const double reach = ri + radius[j] + skin;  // as for_each_partner, to the bit
         if ((position[j] - p).squaredNorm() < reach * reach) emit(j);

@@ -99,7 +99,7 @@ std::size_t state_bytes(const State& s) {
   add(s.sphere_material), add(s.sphere_position), add(s.sphere_force), add(s.sphere_torque);
   const auto& l = s.neighbours;
   add(l.start), add(l.partner), add(l.history.tangential), add(l.history.rolling), add(l.touching), add(l.force), add(l.torque_j), add(l.gather_start);
-  add(l.gather), add(l.wall_history.tangential), add(l.wall_history.rolling), add(l.wall_mask), add(l.position_at_build), add(l.mesh_start), add(l.mesh_candidate);
+  add(l.gather), add(l.wall_history.tangential), add(l.wall_history.rolling), add(l.wall_mask), add(l.position_at_build), add(l.half_skin), add(l.mesh_start), add(l.mesh_candidate);
   add(l.mesh_slot_key), add(l.mesh_slot_history), add(l.tri_cell_start), add(l.tri_cell_item), add(l.cell_range), add(l.occupied_cells);
   for (const auto& v : l.row_blocks.found) add(v);
   add(l.cell_sphere), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history.tangential);
@@ -167,6 +167,10 @@ std::string check_state(const Model& m, const State& s) {
     if (!nl.gather_start.empty() && (!csr_ok(nl.gather_start, ns, nl.gather.size()) || !all_below(nl.gather, nl.partner.size())))
       return "the neighbour list's reverse index is out of range";
     if (nl.wall_mask.size() != ns || nl.position_at_build.size() != ns) return "neighbour list arrays of different lengths";
+    // per-sphere skins: one for every sphere, none (one skin for all), finite and not negative
+    if (!nl.half_skin.empty() &&
+        (nl.half_skin.size() != ns || !std::all_of(nl.half_skin.begin(), nl.half_skin.end(), [](double h) { return h >= 0 && h < 1e300; })))
+      return "per-sphere skins of the wrong length or value";
     if (!nl.mesh_start.empty() && (!csr_ok(nl.mesh_start, ns, nl.mesh_candidate.size()) ||
                                    !all_below(nl.mesh_candidate, m.mesh_triangles.size())))
       return "a mesh candidate is out of range";

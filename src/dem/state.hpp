@@ -69,6 +69,9 @@ struct NeighbourList {
   HistoryColumns wall_history;               // (n_spheres x n_walls)
   std::vector<std::uint64_t> wall_mask;      // (n_spheres) walls within reach at the last build (bit w)
   std::vector<Vec3> position_at_build;       // (n_spheres)
+  // with per-sphere skins (Model::per_sphere_skin): how far each sphere may move from its
+  // position at the build before the list is rebuilt, half its skin (n_spheres; else empty)
+  std::vector<double> half_skin;
   // mesh walls: candidate triangles per sphere (CSR, rebuilt with the list) and a few
   // history slots per sphere keyed by facet id (-1 = free)
   std::vector<std::int32_t> mesh_start, mesh_candidate;

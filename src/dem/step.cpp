@@ -59,10 +59,14 @@ struct BallColumns {
 }
 
 // What the drift checks: the domain, and (moved2 ≥ 0) how far a sphere may move from where
-// the list was built (the square of half the skin) before the list is rebuilt.
+// the list was built before the list is rebuilt: the square of half the skin, or with
+// per-sphere skins (half_skin not null) the square of the sphere's own half skin.
 struct DriftLimits {
   Vec3 lo, hi;
   double moved2;
+  const double* half_skin = nullptr;
+  // the square of the distance sphere i may move
+  double moved2_of(std::int64_t i) const { return half_skin ? half_skin[i] * half_skin[i] : moved2; }
 };
 struct DriftNotes {
   bool moved_far = false, leaving = false;
@@ -82,7 +86,7 @@ struct DriftNotes {
   for (std::int32_t i = first; i < last; ++i) s.sphere_position[i] = s.position[b] + r * sh.offsets[s.sphere_index[i]];
   if (check_moves && lim.moved2 >= 0)
     for (std::int32_t i = first; i < last; ++i)
-      if ((s.sphere_position[i] - s.neighbours.position_at_build[i]).squaredNorm() > lim.moved2) notes.moved_far = true;
+      if ((s.sphere_position[i] - s.neighbours.position_at_build[i]).squaredNorm() > lim.moved2_of(i)) notes.moved_far = true;
   notes.leaving = !inside(s.position[b].data(), lim.lo, lim.hi);
   return notes;
 }
@@ -156,6 +160,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   const double g[3] = {model.gravity.x(), model.gravity.y(), model.gravity.z()};
   const Vec3 lo = lim.lo, hi = lim.hi;  // (copies: the double stores below may alias lim's)
   const double moved2 = lim.moved2;
+  const double* const half_skin = lim.half_skin;
   if (!has_balls(model)) return drift_clumps(model, s, begin, end, lim);
   DriftNotes notes;
   bool balls = false, others = false;
@@ -186,7 +191,8 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     }
     if (moved2 >= 0) {
       const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
-      moved_far |= (dx * dx + dy * dy) + dz * dz > moved2;
+      const double h = half_skin ? half_skin[os / 3] : 0;
+      moved_far |= (dx * dx + dy * dy) + dz * dz > (half_skin ? h * h : moved2);
     }
     leaving |= !inside(x, lo, hi);
   }
@@ -675,14 +681,17 @@ StepDiagnostics step(const Model& model, State& s) {
   if (!s.factories.empty() && !factories_finished(s)) run_factories(model, s);
   const std::int64_t nb = static_cast<std::int64_t>(s.n_bodies());
   auto& nl = s.neighbours;
-  const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1;
   const double limit2 = 0.25 * model.skin * model.skin;
+  const bool per_sphere = model.per_sphere_skin();
+  const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1 &&
+                            (!per_sphere || nl.half_skin.size() == s.n_spheres());
   bool moved_far = !list_current, leaving = false;
   const int nt = threads_for(s.n_spheres());
   ensure_shares(s, nt);
   // first half kick and drift, each thread on its share; notes whether the list must be
   // rebuilt and who left
-  const DriftLimits limits{model.domain_min, model.domain_max, list_current ? limit2 : -1.0};
+  const DriftLimits limits{model.domain_min, model.domain_max, list_current ? limit2 : -1.0,
+                           list_current && per_sphere ? nl.half_skin.data() : nullptr};
   thread_local std::vector<DriftNotes> kept_notes;  // (as the forces' tallies)
   std::vector<DriftNotes>& notes = kept_notes;
   notes.assign(std::size_t(nt), DriftNotes{});

@@ -181,6 +181,18 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     m.skin = s.number("skin");
     if (!(m.skin > 0)) throw core::InputError(s.where("skin"), "must be > 0");
   }
+  const bool skin_min_given = s.has("skin_min");
+  const std::string skin_min_at = s.where("skin_min");
+  if (skin_min_given) {
+    m.skin_min = s.number("skin_min");
+    if (!(m.skin_min > 0)) throw core::InputError(skin_min_at, "must be > 0");
+    const double steps = s.number("skin_steps", 50);
+    if (!(steps >= 1 && steps <= 1e6) || steps != std::floor(steps))
+      throw core::InputError(s.where("skin_steps"), "must be a whole number of steps from 1 to 1000000");
+    m.skin_steps = int(steps);
+  } else if (s.has("skin_steps")) {
+    throw core::InputError(s.where("skin_steps"), "sets per-sphere skins, which need skin_min");
+  }
   m.max_overlap = s.number("max_overlap", 0.05);
   if (!(m.max_overlap > 0 && m.max_overlap < 1)) throw core::InputError(s.where("max_overlap"), "must be in (0, 1)");
   const double max_spheres = s.number("max_spheres", 1e8);
@@ -610,6 +622,14 @@ dem::Model compile(const toml::table& root, const std::string& file, const std::
     m.warnings.push_back(w.str());
   }
   if (!skin_given) m.skin = 0.5 * rmax;
+  if (!skin_min_given) {
+    m.skin_min = m.skin;
+  } else if (m.skin_min > m.skin) {
+    std::ostringstream e;
+    e << "is " << m.skin_min << " m, above the largest skin (skin = " << m.skin << " m" << (skin_given ? "" : ", half the largest radius")
+      << ")";
+    throw core::InputError(skin_min_at, e.str());
+  }
   // a run that could never end: more steps than any machine takes (e.g. a time step of 1e-300 s,
   // a duration of 1e300 s, a modulus that makes the Rayleigh time vanish)
   constexpr double kMaxSteps = 1e12;

@@ -29,9 +29,10 @@ void field(IO& io, std::vector<T>& v) {
   io.vec(v);
 }
 
-// One list of every field, used for both directions so writer and reader cannot drift.
+// One list of every field, used for both directions so writer and reader cannot drift
+// (a field added in a later version is read only from files of that version on).
 template <class IO>
-void fields(IO& io, dem::State& s) {
+void fields(IO& io, dem::State& s, std::uint32_t version) {
   auto& nl = s.neighbours;
   field(io, s.body_id);
   field(io, s.body_shape);
@@ -66,6 +67,7 @@ void fields(IO& io, dem::State& s) {
   field(io, nl.wall_history.rolling);
   field(io, nl.wall_mask);
   field(io, nl.position_at_build);
+  if (version >= 5) field(io, nl.half_skin);
   field(io, nl.mesh_start);
   field(io, nl.mesh_candidate);
   field(io, nl.mesh_slot_key);
@@ -104,7 +106,7 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
     o.put<char>(f.finished);
     for (auto v : f.rng_state) o.put<std::uint64_t>(v);
   }
-  fields(o, const_cast<dem::State&>(state));
+  fields(o, const_cast<dem::State&>(state), kCheckpointVersion);
   o.put<std::uint64_t>(core::file_checksum(kCheckpointVersion, o.out.data(), o.out.size()));
   core::write_file_atomic(file, o.out);
 }
@@ -117,7 +119,7 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
   if (b.size() < 24 || std::memcmp(b.data(), kMagic, 8) != 0) throw core::InputError(where, "not a segheap checkpoint");
   std::uint32_t version;
   std::memcpy(&version, b.data() + 8, 4);
-  // 2 and 3 differ only in the checksum, 3 and 4 in the wall time
+  // 2 and 3 differ only in the checksum, 3 and 4 in the wall time, 4 and 5 in the per-sphere skins
   if (version < 2 || version > kCheckpointVersion)
     throw core::InputError(where, "checkpoint format version " + std::to_string(version) + " is not supported");
   std::uint64_t stored;
@@ -158,7 +160,7 @@ std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& fi
     f.finished = i.get<char>();
     for (auto& v : f.rng_state) v = i.get<std::uint64_t>();
   }
-  fields(i, s);
+  fields(i, s, version);
   if (i.pos + 8 != b.size()) throw core::InputError(where, "corrupt checkpoint (trailing bytes)");
   return {rec, s};
 }

@@ -292,3 +292,37 @@ TEST(Scenario, WholeNumbersOutOfRangeAreRefusedNotCast) {
     EXPECT_NE(error_of(t).find("simulation.seed: must be a whole number from 0 to 9e15"), std::string::npos) << error_of(t);
   }
 }
+
+// Per-sphere skins: skin is then the widest, skin_min the narrowest and skin_steps how many
+// steps of its speed a sphere's skin covers; without skin_min every sphere has the one skin.
+TEST(Scenario, PerSphereSkinsAreBoundedAndNeedTheirNarrowest) {
+  const auto one = compile(good());
+  EXPECT_FALSE(one.per_sphere_skin());
+  EXPECT_EQ(one.skin_min, one.skin);
+  std::string t = good();
+  replace(t, "duration = 1.0", "duration = 1.0\nskin = 5e-4\nskin_min = 1e-4\nskin_steps = 40");
+  const auto m = compile(t);
+  EXPECT_TRUE(m.per_sphere_skin());
+  EXPECT_EQ(m.skin, 5e-4);
+  EXPECT_EQ(m.skin_min, 1e-4);
+  EXPECT_EQ(m.skin_steps, 40);
+  t = good();
+  replace(t, "duration = 1.0", "duration = 1.0\nskin_min = 1e-4");
+  EXPECT_EQ(compile(t).skin_steps, 50);  // the default
+  EXPECT_EQ(compile(t).skin, 2.5e-4);    // the widest: half the largest radius, as one skin
+  replace(t, "skin_min = 1e-4", "skin_min = 3e-4");
+  EXPECT_EQ(error_of(t), "test.toml:3: simulation.skin_min: is 0.0003 m, above the largest skin (skin = 0.00025 m, half the largest radius)");
+  for (const char* bad : {"skin_min = 0.0", "skin_min = -1e-4"}) {
+    t = good();
+    replace(t, "duration = 1.0", std::string("duration = 1.0\n") + bad);
+    EXPECT_EQ(error_of(t), "test.toml:3: simulation.skin_min: must be > 0") << bad;
+  }
+  for (const char* bad : {"skin_steps = 0", "skin_steps = 2.5", "skin_steps = 1e7"}) {
+    t = good();
+    replace(t, "duration = 1.0", std::string("duration = 1.0\nskin_min = 1e-4\n") + bad);
+    EXPECT_EQ(error_of(t), "test.toml:4: simulation.skin_steps: must be a whole number of steps from 1 to 1000000") << bad;
+  }
+  t = good();
+  replace(t, "duration = 1.0", "duration = 1.0\nskin_steps = 40");
+  EXPECT_EQ(error_of(t), "test.toml:3: simulation.skin_steps: sets per-sphere skins, which need skin_min");
+}

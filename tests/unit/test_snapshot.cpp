@@ -201,7 +201,10 @@ TEST(Checkpoint, CarriesTheRunsWallTimeAndAnOlderFormatReadsItAsNotKnown) {
   double stored;
   std::memcpy(&stored, b.data() + wall_at, 8);
   ASSERT_EQ(stored, 1234.5);
-  std::string v3 = b.substr(0, wall_at) + b.substr(wall_at + 8, b.size() - 8 - (wall_at + 8));
+  // (and without format 5's per-sphere skins: the state has no list, so its list's fields
+  // are all empty, eight zero bytes of length each, and the last eight before the checksum
+  // stand for the one format 3 lacks)
+  std::string v3 = b.substr(0, wall_at) + b.substr(wall_at + 8, b.size() - 8 - (wall_at + 8) - 8);
   const std::uint32_t three = 3;
   std::memcpy(v3.data() + 8, &three, 4);
   const std::uint64_t sum = core::file_checksum(3, v3.data(), v3.size());

@@ -160,6 +160,9 @@ TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusTheTimeStepAndTheLis
   const auto fast = scenario::load_scenario(dir / "paper-rolling-fast.toml");
   EXPECT_NEAR(fast.time_step / paper.time_step, 1.5 * std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(fast.skin / paper.skin, 2.0, 1e-6);  // the largest radius against the default half of it
+  EXPECT_FALSE(paper.per_sphere_skin());
+  EXPECT_NEAR(fast.skin_min / fast.skin, 0.25, 1e-3);  // a slow sphere's skin: a quarter of the widest
+  EXPECT_EQ(fast.skin_steps, 50);
   ASSERT_EQ(fast.materials.size(), paper.materials.size());
   for (std::size_t i = 0; i < paper.materials.size(); ++i) {
     const auto &p = paper.materials[i], &f = fast.materials[i];

@@ -2,8 +2,10 @@
 // compiler are exercised too.
 #pragma once
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "dem/model.hpp"
 #include "dem/state.hpp"
@@ -48,6 +50,52 @@ inline std::string particle(const std::string& shape, double x, double y, double
                             double vz = 0, double wx = 0, double wy = 0, double wz = 0) {
   return "[[particle]]\nshape = \"" + shape + "\"\nposition = " + vec(x, y, z) + "\nvelocity = " + vec(vx, vy, vz) +
          "\nangular_velocity = " + vec(wx, wy, wz) + "\n";
+}
+
+// A jittered lattice of two sizes (radii 0.5 and 0.35 mm) falling at 0.2 m/s into a
+// 20 x 6 mm box, nx x 3 x nz spheres (10 x 40: ~1200, enough to run every loop on several
+// threads); `simulation_keys` go into [simulation], `shapes` after the two balls' shapes.
+inline std::string falling_pile(int nx, int nz, const std::string& simulation_keys = "", const std::string& shapes = "") {
+  std::string sim = simulation(2e-6, 0, 0, -9.81, 0.1);
+  sim.insert(sim.find("duration"), simulation_keys);
+  std::string t = sim + material("A", 1000, 10e6, 0.25) + material("W", 1190, 100e6, 0.25) +
+                  interaction("A", "A", 0.3, 0.5, 0.05, "cdt") + interaction("A", "W", 0.3, 0.4, 0.05, "cdt") +
+                  sphere_shape("big", "A", 5e-4) + sphere_shape("small", "A", 3.5e-4) + shapes +
+                  "[[wall]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.02, 0.006, 0.06]\nopen = [\"z+\"]\nmaterial = \"W\"\n";
+  int k = 0;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < 3; ++iy)
+      for (int ix = 0; ix < nx; ++ix, ++k)
+        t += particle(k % 3 ? "big" : "small", 0.001 + 0.0019 * ix + 1e-5 * (k % 7), 0.001 + 0.0019 * iy,
+                      0.002 + 0.0013 * iz, 0, 0, -0.2);
+  return t;
+}
+
+using SpherePairs = std::set<std::pair<std::int32_t, std::int32_t>>;
+
+// The pairs (i < j) the neighbour list holds; a pair listed twice or out of order is a
+// failure of the list, reported by `fail`.
+template <class Fail>
+SpherePairs listed_pairs(const dem::State& s, Fail&& fail) {
+  SpherePairs listed;
+  const auto& nl = s.neighbours;
+  for (std::size_t i = 0; i < s.n_spheres(); ++i)
+    for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p)
+      if (std::int32_t(i) >= nl.partner[p] || !listed.insert({std::int32_t(i), nl.partner[p]}).second) fail(std::int32_t(i), nl.partner[p]);
+  return listed;
+}
+
+// Every pair of live spheres of different bodies closer than r_i + r_j + pad(i, j), by brute force.
+template <class Pad>
+SpherePairs pairs_within(const dem::State& s, Pad&& pad) {
+  SpherePairs found;
+  for (std::size_t i = 0; i < s.n_spheres(); ++i)
+    for (std::size_t j = i + 1; j < s.n_spheres(); ++j) {
+      if (s.sphere_body[i] == s.sphere_body[j] || !s.alive[s.sphere_body[i]] || !s.alive[s.sphere_body[j]]) continue;
+      const double reach = s.sphere_radius[i] + s.sphere_radius[j] + pad(i, j);
+      if ((s.sphere_position[j] - s.sphere_position[i]).squaredNorm() < reach * reach) found.insert({std::int32_t(i), std::int32_t(j)});
+    }
+  return found;
 }
 
 inline dem::Model compile(const std::string& text) { return scenario::compile_scenario_text(text, "test.toml"); }

@@ -14,21 +14,8 @@
 using namespace dem_cases;
 
 namespace {
-// ~1200 spheres of two sizes on a jittered lattice falling into a box: enough to run every
-// loop on several threads.
-std::string pile() {
-  std::string t = simulation(2e-6, 0, 0, -9.81, 0.1) + material("A", 1000, 10e6, 0.25) + material("W", 1190, 100e6, 0.25) +
-                  interaction("A", "A", 0.3, 0.5, 0.05, "cdt") + interaction("A", "W", 0.3, 0.4, 0.05, "cdt") +
-                  sphere_shape("big", "A", 5e-4) + sphere_shape("small", "A", 3.5e-4) +
-                  "[[wall]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.02, 0.006, 0.06]\nopen = [\"z+\"]\nmaterial = \"W\"\n";
-  int k = 0;
-  for (int iz = 0; iz < 40; ++iz)
-    for (int iy = 0; iy < 3; ++iy)
-      for (int ix = 0; ix < 10; ++ix, ++k)
-        t += particle(k % 3 ? "big" : "small", 0.001 + 0.0019 * ix + 1e-5 * (k % 7), 0.001 + 0.0019 * iy,
-                      0.002 + 0.0013 * iz, 0, 0, -0.2);
-  return t;
-}
+// ~1200 spheres of two sizes falling into a box: enough to run every loop on several threads.
+std::string pile() { return falling_pile(10, 40); }
 }  // namespace
 
 TEST(Engine, SameThreadCountGivesIdenticalResultsAndThreadsAgree) {
@@ -128,20 +115,8 @@ TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
     o.threads = 2;
     dem::run(m, s, o);
     dem::rebuild_neighbours(m, s);
-    const auto& nl = s.neighbours;
-    std::set<std::pair<std::int32_t, std::int32_t>> listed, expected;
-    for (std::size_t i = 0; i < s.n_spheres(); ++i)
-      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
-        EXPECT_LT(std::int32_t(i), nl.partner[p]);
-        EXPECT_TRUE(listed.insert({std::int32_t(i), nl.partner[p]}).second) << "pair listed twice";
-      }
-    for (std::size_t i = 0; i < s.n_spheres(); ++i)
-      for (std::size_t j = i + 1; j < s.n_spheres(); ++j) {
-        if (s.sphere_body[i] == s.sphere_body[j] || !s.alive[s.sphere_body[i]] || !s.alive[s.sphere_body[j]]) continue;
-        const double reach = s.sphere_radius[i] + s.sphere_radius[j] + m.skin;
-        if ((s.sphere_position[j] - s.sphere_position[i]).squaredNorm() < reach * reach)
-          expected.insert({std::int32_t(i), std::int32_t(j)});
-      }
+    const SpherePairs listed = listed_pairs(s, [](std::int32_t i, std::int32_t j) { ADD_FAILURE() << "pair " << i << ", " << j << " listed twice or out of order"; });
+    const SpherePairs expected = pairs_within(s, [&](std::size_t, std::size_t) { return m.skin; });
     EXPECT_GT(expected.size(), s.n_spheres());  // a packed pile: more pairs than spheres
     EXPECT_EQ(listed, expected);
   }

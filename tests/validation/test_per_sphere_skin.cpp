@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <map>
-#include <set>
 
 #include "dem/neighbours.hpp"
 #include "dem/simulation.hpp"
@@ -19,23 +18,7 @@ using namespace dem_cases;
 
 namespace {
 
-// A jittered lattice of two sizes falling into a box (as test_engine's pile), nx x 3 x nz
-// spheres, with `skins` added to [simulation] (empty: one skin).
-std::string pile(int nx, int nz, const std::string& skins, const std::string& extra = "") {
-  std::string sim = simulation(2e-6, 0, 0, -9.81, 0.1);
-  sim.insert(sim.find("duration"), skins);
-  std::string t = sim + material("A", 1000, 10e6, 0.25) + material("W", 1190, 100e6, 0.25) +
-                  interaction("A", "A", 0.3, 0.5, 0.05, "cdt") + interaction("A", "W", 0.3, 0.4, 0.05, "cdt") +
-                  sphere_shape("big", "A", 5e-4) + sphere_shape("small", "A", 3.5e-4) + extra +
-                  "[[wall]]\ntype = \"box\"\nmin = [0.0, 0.0, 0.0]\nmax = [0.02, 0.006, 0.06]\nopen = [\"z+\"]\nmaterial = \"W\"\n";
-  int k = 0;
-  for (int iz = 0; iz < nz; ++iz)
-    for (int iy = 0; iy < 3; ++iy)
-      for (int ix = 0; ix < nx; ++ix, ++k)
-        t += particle(k % 3 ? "big" : "small", 0.001 + 0.0019 * ix + 1e-5 * (k % 7), 0.001 + 0.0019 * iy,
-                      0.002 + 0.0013 * iz, 0, 0, -0.2);
-  return t;
-}
+std::string pile(int nx, int nz, const std::string& skins, const std::string& shapes = "") { return falling_pile(nx, nz, skins, shapes); }
 
 const std::string kSkins = "skin = 2.5e-4\nskin_min = 2e-5\nskin_steps = 50\n";
 
@@ -77,19 +60,8 @@ TEST(PerSphereSkin, ListHoldsEveryPairWithinTheirTwoHalfSkins) {
     EXPECT_GT(narrowest, 100);  // the bed
     EXPECT_GT(wider, 100);      // the spheres still falling
     EXPECT_LT(widest, wider);
-    std::set<std::pair<std::int32_t, std::int32_t>> listed, expected;
-    for (std::size_t i = 0; i < s.n_spheres(); ++i)
-      for (std::int32_t p = nl.start[i]; p < nl.start[i + 1]; ++p) {
-        EXPECT_LT(std::int32_t(i), nl.partner[p]);
-        EXPECT_TRUE(listed.insert({std::int32_t(i), nl.partner[p]}).second) << "pair listed twice";
-      }
-    for (std::size_t i = 0; i < s.n_spheres(); ++i)
-      for (std::size_t j = i + 1; j < s.n_spheres(); ++j) {
-        if (s.sphere_body[i] == s.sphere_body[j] || !s.alive[s.sphere_body[i]] || !s.alive[s.sphere_body[j]]) continue;
-        const double reach = s.sphere_radius[i] + s.sphere_radius[j] + (nl.half_skin[i] + nl.half_skin[j]);
-        if ((s.sphere_position[j] - s.sphere_position[i]).squaredNorm() < reach * reach)
-          expected.insert({std::int32_t(i), std::int32_t(j)});
-      }
+    const SpherePairs listed = listed_pairs(s, [](std::int32_t i, std::int32_t j) { ADD_FAILURE() << "pair " << i << ", " << j << " listed twice or out of order"; });
+    const SpherePairs expected = pairs_within(s, [&](std::size_t i, std::size_t j) { return nl.half_skin[i] + nl.half_skin[j]; });
     EXPECT_GT(expected.size(), s.n_spheres() / 4);
     EXPECT_EQ(listed, expected);
   }

@@ -364,6 +364,8 @@ ExportedDeck export_liggghts(const dem::Model& m, const std::string& scenario_na
   if (m.checkpoint_every > 0)
     note("checkpoint_every (wall seconds) is not exported: add a LIGGGHTS `restart` command (every N steps) if the run needs one");
   note("max_overlap: LIGGGHTS does not stop on overlaps; its check/timestep/gran reports the time step against Rayleigh and Hertz times");
+  if (m.per_sphere_skin())
+    note("skin_min: LIGGGHTS has one skin for all atoms; the deck's neighbor skin is the widest (skin = " + num(m.skin) + " m)");
   note("threads: LIGGGHTS runs on the MPI ranks given to mpirun");
 
   out.files.insert(out.files.begin(), {kDeckFile, d.str()});

@@ -1,6 +1,7 @@
 // LIGGGHTS interop without LIGGGHTS: what the exported deck says, what it refuses, and that
 // importing dumps recovers bodies exactly (poses, velocities, spins) from synthetic dumps
 // written the way LIGGGHTS writes them. The run itself is tests/pipeline/cli_liggghts.sh.
+#include <algorithm>
 #include <Eigen/Geometry>
 #include <filesystem>
 #include <fstream>
@@ -395,4 +396,16 @@ TEST(LiggghtsImport, ReadsDenormalsAsLiggghtsWritesThem) {
   EXPECT_EQ(r.snapshot.bodies.size(), 2u);
   EXPECT_LT(std::abs(r.snapshot.bodies[0].velocity[0]), 1e-300);
   std::filesystem::remove(file);
+}
+
+// LIGGGHTS has one skin: a deck of a scenario with per-sphere skins takes the widest and
+// says so among its notes.
+TEST(LiggghtsExport, PerSphereSkinsExportTheWidestAndSaySo) {
+  std::string t = clump_scenario();
+  t.insert(t.find("duration"), "skin = 4e-4\nskin_min = 1e-4\n");
+  const auto deck = snapshot::export_liggghts(compile(t), "case.toml");
+  EXPECT_EQ(numbers_after(deck_text(deck, snapshot::kDeckFile), "neighbor "), std::vector<double>{4e-4});
+  EXPECT_EQ(std::count_if(deck.notes.begin(), deck.notes.end(), [](const std::string& n) { return n.rfind("skin_min: ", 0) == 0; }), 1);
+  const auto one = snapshot::export_liggghts(compile(clump_scenario()), "case.toml");
+  EXPECT_EQ(std::count_if(one.notes.begin(), one.notes.end(), [](const std::string& n) { return n.rfind("skin_min", 0) == 0; }), 0);
 }

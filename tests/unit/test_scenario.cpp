@@ -154,15 +154,17 @@ TEST(Scenario, PaperScenariosCompileFromTheirIncludes) {
 // The fast variant of the rolling heap is the paper-faithful one with two documented changes
 // only: the particles' shear modulus halved (walls as they were) and the time step at 0.3 of
 // the Rayleigh time, so its step is 1.5 x sqrt(2) times the faithful one's.
-TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusTheTimeStepAndTheListSkin) {
+TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
   const auto paper = scenario::load_scenario(dir / "paper-rolling.toml");
   const auto fast = scenario::load_scenario(dir / "paper-rolling-fast.toml");
   EXPECT_NEAR(fast.time_step / paper.time_step, 1.5 * std::sqrt(2.0), 1e-9);
-  EXPECT_NEAR(fast.skin / paper.skin, 2.0, 1e-6);  // the largest radius against the default half of it
-  EXPECT_FALSE(paper.per_sphere_skin());
-  EXPECT_NEAR(fast.skin_min / fast.skin, 0.25, 1e-3);  // a slow sphere's skin: a quarter of the widest
-  EXPECT_EQ(fast.skin_steps, 50);
+  // the same neighbour list: per-sphere skins, a slow sphere's a quarter of a falling one's
+  EXPECT_TRUE(paper.per_sphere_skin());
+  EXPECT_EQ(fast.skin, paper.skin);
+  EXPECT_EQ(fast.skin_min, paper.skin_min);
+  EXPECT_EQ(fast.skin_steps, paper.skin_steps);
+  EXPECT_NEAR(paper.skin_min / paper.skin, 0.25, 1e-3);
   ASSERT_EQ(fast.materials.size(), paper.materials.size());
   for (std::size_t i = 0; i < paper.materials.size(); ++i) {
     const auto &p = paper.materials[i], &f = fast.materials[i];

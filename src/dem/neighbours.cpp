@@ -313,9 +313,9 @@ void rebuild_neighbours(const Model& model, State& s) {
     const double ri = radius[i], skin = model.skin;
     auto scan = [&](std::int32_t lo, std::int32_t hi) {
       if (per_sphere) {
-        const double hi_i = half_skin[i];
+        const double h_i = half_skin[i];
         for (std::int32_t j = lo; j < hi; ++j) {
-          const double reach = ri + radius[j] + (hi_i + half_skin[j]);  // as for_each_partner, to the bit
+          const double reach = ri + radius[j] + (h_i + half_skin[j]);  // as for_each_partner, to the bit
           if ((position[j] - p).squaredNorm() < reach * reach) emit(j);
         }
         return;

@@ -34,33 +34,16 @@ PY
 cd "$work"
 for v in A B; do
   timeout -s TERM "$seconds" "$bin" simulate "assets/scenarios/$name-$v.toml" --threads 1 --duration 1000 \
-    --checkpoint-every 100000 --quiet --out "run-$v" >/dev/null 2>&1 &
+    --checkpoint-every 100000 --quiet --out "run-$v" >/dev/null 2>"run-$v.log" &
 done
 wait || true
+# the simulated time each reached, from simulate's own line ("interrupted at t = T s; checkpoint written")
 for v in A B; do
-  [[ -f run-$v/checkpoint.bin ]] || { echo "skin_ab.sh: $v left no checkpoint" >&2; exit 1; }
+  t=$(sed -n 's/.*interrupted at t = \([0-9.e+-]*\) s.*/\1/p' "run-$v.log")
+  [[ -n $t && -f run-$v/checkpoint.bin ]] || { echo "skin_ab.sh: $v left no checkpoint:" >&2; cat "run-$v.log" >&2; exit 1; }
+  echo "$t" > "t-$v"
+  echo "$v: t = $t s after the side-by-side stretch"
 done
-python3 - <<'PY'
-import struct
-# the checkpoint's header: magic, version, byte order, two strings, duration, snapshots, vtk
-# list, wall time, then the simulated time
-def time_of(path):
-    b = open(path, "rb").read()
-    p = 16
-    for _ in range(2):
-        n, = struct.unpack_from("<Q", b, p); p += 8 + n
-    p += 8 + 4
-    nv, = struct.unpack_from("<I", b, p); p += 4
-    for _ in range(nv):
-        p += 8
-        n, = struct.unpack_from("<Q", b, p); p += 8 + n
-    p += 8
-    return struct.unpack_from("<d", b, p)[0]
-for v in "AB":
-    t = time_of(f"run-{v}/checkpoint.bin")
-    open(f"t-{v}", "w").write(repr(t))
-    print(f"{v}: t = {t:.4f} s after the side-by-side stretch")
-PY
 for round in 1 2; do
   for v in A B; do
     rm -rf "r-$v" && mkdir "r-$v" && cp "run-$v/checkpoint.bin" "r-$v/"

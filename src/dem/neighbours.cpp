@@ -65,11 +65,16 @@ void each_on_team(int threads, std::initializer_list<std::function<void()>> task
 
 int threads_for(std::size_t n) { return n > kParallelMin ? omp_get_max_threads() : 1; }
 
-bool needs_rebuild(const Model& model, const State& s) {
+bool list_is_current(const Model& model, const State& s) {
   const auto& nl = s.neighbours;
-  if (nl.position_at_build.size() != s.n_spheres() || nl.start.size() != s.n_spheres() + 1) return true;
+  return nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1 &&
+         (!model.per_sphere_skin() || nl.half_skin.size() == s.n_spheres());
+}
+
+bool needs_rebuild(const Model& model, const State& s) {
+  if (!list_is_current(model, s)) return true;
+  const auto& nl = s.neighbours;
   const bool per_sphere = model.per_sphere_skin();
-  if (per_sphere && nl.half_skin.size() != s.n_spheres()) return true;
   const double limit2 = 0.25 * model.skin * model.skin;
   std::atomic<bool> rebuild{false};
   team_for(s.n_spheres(), [&](std::int64_t i) {

@@ -7,7 +7,12 @@
 
 namespace dem {
 
-// True when a sphere has moved more than skin/2 since the last build (or none was built).
+// True when the state's list is for its spheres as they are now: built for every sphere
+// (with a half skin each where the model has per-sphere skins); its steps then need only
+// check how far each sphere has moved since.
+bool list_is_current(const Model& model, const State& state);
+// True when a sphere has moved more than its half skin since the last build (or the list is
+// not current).
 bool needs_rebuild(const Model& model, const State& state);
 void rebuild_neighbours(const Model& model, State& state);
 

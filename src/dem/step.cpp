@@ -177,7 +177,8 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     balls = true;
     // the general path's arithmetic, component by component
     const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
-    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(c.first_sphere[b]);
+    const std::int32_t sphere = c.first_sphere[b];
+    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(sphere);
     double x[3];
     for (int k = 0; k < 3; ++k) {
       const double v = c.velocity[o + k] + (c.force[o + k] * inv_m + g[k]) * half;
@@ -191,7 +192,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     }
     if (moved2 >= 0) {
       const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
-      const double h = half_skin ? half_skin[os / 3] : 0;
+      const double h = half_skin ? half_skin[sphere] : 0;
       moved_far |= (dx * dx + dy * dy) + dz * dz > (half_skin ? h * h : moved2);
     }
     leaving |= !inside(x, lo, hi);
@@ -683,8 +684,7 @@ StepDiagnostics step(const Model& model, State& s) {
   auto& nl = s.neighbours;
   const double limit2 = 0.25 * model.skin * model.skin;
   const bool per_sphere = model.per_sphere_skin();
-  const bool list_current = nl.position_at_build.size() == s.n_spheres() && nl.start.size() == s.n_spheres() + 1 &&
-                            (!per_sphere || nl.half_skin.size() == s.n_spheres());
+  const bool list_current = list_is_current(model, s);
   bool moved_far = !list_current, leaving = false;
   const int nt = threads_for(s.n_spheres());
   ensure_shares(s, nt);

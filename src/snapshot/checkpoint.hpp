@@ -18,8 +18,8 @@
 
 namespace snapshot {
 
-// 5: per-sphere skins (dem::NeighbourList::half_skin); 4: the run's wall time so far; 3: the word-lane checksum (core/hash.hpp); 2: contact
-// history in two columns
+// 5: per-sphere skins (dem::NeighbourList::half_skin); 4: the run's wall time so far; 3: the
+// word-lane checksum (core/hash.hpp); 2: contact history in two columns
 constexpr std::uint32_t kCheckpointVersion = 5;
 
 struct RunRecord {

@@ -285,15 +285,14 @@ void rebuild_neighbours(const Model& model, State& s) {
           for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
             const std::int32_t j = nl.cell_sphere[q];
             if (j <= i) break;
-            if (s.sphere_body[j] == s.sphere_body[i]) continue;
             const double reach = s.sphere_radius[i] + s.sphere_radius[j] + pad(i, j);
-            if ((s.sphere_position[j] - p).squaredNorm() < reach * reach) emit(j);
+            emit.keep(j, s.sphere_body[j] != s.sphere_body[i] && (s.sphere_position[j] - p).squaredNorm() < reach * reach);
           }
         }
   };
   // The same in runs (in_runs): the partners j > i lie in five runs of indices, the rest of
   // i's own row and the four rows after it, found with no per-candidate index lookup or
-  // same-body test; rows are sorted when they are placed, so the list is the same.
+  // same-body test; rows are put in one order when they are placed, so the list is the same.
   const Vec3* const position = s.sphere_position.data();
   const double* const radius = s.sphere_radius.data();
   // the run of sphere indices [lo, hi) of cells w0..w1 of row (u, v)
@@ -319,16 +318,16 @@ void rebuild_neighbours(const Model& model, State& s) {
     auto scan = [&](std::int32_t lo, std::int32_t hi) {
       if (per_sphere) {
         const double h_i = half_skin[i];
-        for (std::int32_t j = lo; j < hi; ++j) {
+        emit.run(lo, hi, [&](std::int32_t j) {
           const double reach = ri + radius[j] + (h_i + half_skin[j]);  // as for_each_partner, to the bit
-          if ((position[j] - p).squaredNorm() < reach * reach) emit(j);
-        }
+          return (position[j] - p).squaredNorm() < reach * reach;
+        });
         return;
       }
-      for (std::int32_t j = lo; j < hi; ++j) {
+      emit.run(lo, hi, [&](std::int32_t j) {
         const double reach = ri + radius[j] + skin;  // as for_each_partner, to the bit
-        if ((position[j] - p).squaredNorm() < reach * reach) emit(j);
-      }
+        return (position[j] - p).squaredNorm() < reach * reach;
+      });
     };
     const int w0 = std::max(w - 1, 0), w1 = std::min(w + 1, nw - 1);
     scan(i + 1, run_of(u, v, w, w1).second);
@@ -366,7 +365,8 @@ void rebuild_neighbours(const Model& model, State& s) {
     std::fill(touching.begin() + count[i], touching.begin() + count[i + 1], char(0));
     // carry over the history of pairs that were already listed; after a reorder, look the
     // pair up by its old indices (stored at the smaller one, so a swap flips the sign of
-    // the history vectors, which are i's view of the contact)
+    // the history vectors, which are i's view of the contact) in its old row (a few pairs,
+    // in the order below: searched through, not bisected)
     const std::int32_t old_n = std::int32_t(nl.start.size()) - 1;
     for (std::int32_t p = count[i]; p < count[i + 1]; ++p) {
       std::int32_t oi = i, oj = partner[p];
@@ -375,13 +375,29 @@ void rebuild_neighbours(const Model& model, State& s) {
       if (swapped) std::swap(oi, oj);
       if (oi >= old_n) continue;  // a sphere new since the last build
       const auto first = nl.partner.begin() + nl.start[oi], last = nl.partner.begin() + nl.start[oi + 1];
-      const auto it = std::lower_bound(first, last, oj);
-      if (it == last || *it != oj) continue;
+      const auto it = std::find(first, last, oj);
+      if (it == last) continue;
       const std::size_t o = std::size_t(it - nl.partner.begin());
       const double sign = swapped ? -1.0 : 1.0;
       history.tangential[p] = sign * nl.history.tangential[o];
       if (rolling) history.rolling[p] = sign * nl.history.rolling[o];
       touching[p] = nl.touching[o];
+    }
+    // then the pairs touching now first, each group in partner order (a stable partition).
+    // In a bed, touching and apart pairs alternate at random along a row, and the pair loop's
+    // test of each (step.cpp) went the unpredicted way about every other pair; in a state
+    // beyond the cache each such miss also throws away the loads in flight for the pairs
+    // after it. Contacts last many steps, so the test now falls the same way along runs.
+    for (std::int32_t p = count[i], w = p; p < count[i + 1]; ++p) {
+      if (!touching[p]) continue;
+      if (p != w) {  // the touching pair moves up to w, the apart ones between shift by one
+        const auto up = [w, p](auto& column) { std::rotate(column.begin() + w, column.begin() + p, column.begin() + p + 1); };
+        up(partner);
+        up(history.tangential);
+        if (rolling) up(history.rolling);
+        up(touching);
+      }
+      ++w;
     }
   };
   place_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, partner, [&](std::int64_t i) { place(std::int32_t(i)); });

@@ -49,7 +49,8 @@ struct HistoryColumns {
 };
 
 struct NeighbourList {
-  // half list in CSR form: for sphere i, partners j > i at pair[start[i] .. start[i+1])
+  // half list in CSR form: for sphere i, partners j > i at pair[start[i] .. start[i+1]),
+  // those touching at the build first, each group in ascending j (neighbours.cpp)
   std::vector<std::int32_t> start;     // (n_spheres + 1)
   std::vector<std::int32_t> partner;   // (n_pairs)
   HistoryColumns history;              // (n_pairs)

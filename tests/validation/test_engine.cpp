@@ -122,6 +122,46 @@ TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
   }
 }
 
+// A row lists the pairs touching at the build first, then the others, each group in partner
+// order; the touching ones are those in contact where the last forces were taken (the
+// history carried over), with or without a clump.
+TEST(Engine, NeighbourListRowsHoldTheirTouchingPairsFirst) {
+  const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
+  for (const bool with_clump : {false, true}) {
+    SCOPED_TRACE(with_clump ? "with a clump" : "balls only");
+    const auto m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
+    dem::State s = dem::initial_state(m);
+    dem::RunOptions o;
+    o.duration = 0.05;  // fallen and packed
+    o.threads = 2;
+    dem::run(m, s, o);
+    dem::rebuild_neighbours(m, s);  // at the positions of the run's last forces
+    const auto& nl = s.neighbours;
+    std::size_t touching = 0, mixed_rows = 0;
+    for (std::size_t i = 0; i < s.n_spheres(); ++i) {
+      const std::int32_t a = nl.start[i], e = nl.start[i + 1];
+      bool seen_apart = false, seen_touching = false;
+      for (std::int32_t p = a; p < e; ++p) {
+        const std::size_t j = std::size_t(nl.partner[p]);
+        const double reach = s.sphere_radius[i] + s.sphere_radius[j];
+        const bool in_contact = (s.sphere_position[j] - s.sphere_position[i]).squaredNorm() < reach * reach;
+        EXPECT_EQ(nl.touching[p] != 0, in_contact) << "pair " << i << ", " << j;
+        if (nl.touching[p]) {
+          EXPECT_FALSE(seen_apart) << "row " << i << ": a touching pair after one apart";
+          ++touching, seen_touching = true;
+        } else {
+          seen_apart = true;
+        }
+        if (p > a && (nl.touching[p] != 0) == (nl.touching[p - 1] != 0))
+          EXPECT_LT(nl.partner[p - 1], nl.partner[p]) << "row " << i << ": a group out of partner order";
+      }
+      mixed_rows += seen_apart && seen_touching;
+    }
+    EXPECT_GT(touching, s.n_spheres() / 4);  // a packed pile (552 contacts among 1,200 spheres)
+    EXPECT_GT(mixed_rows, s.n_spheres() / 8);  // rows to order, not only rows of one kind (282)
+  }
+}
+
 TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {
   std::string t = pile();
   const auto p = t.find("time_step = ");

@@ -86,7 +86,7 @@ TEST(PerSphereSkin, NoTouchingPairIsEverMissingFromTheList) {
         if ((s.sphere_position[j] - s.sphere_position[i]).squaredNorm() >= reach * reach) continue;
         ++touching;
         const auto first = nl.partner.begin() + nl.start[i], last = nl.partner.begin() + nl.start[i + 1];
-        ASSERT_TRUE(std::binary_search(first, last, std::int32_t(j))) << "step " << k << ": touching pair " << i << ", " << j << " not listed";
+        ASSERT_NE(std::find(first, last, std::int32_t(j)), last) << "step " << k << ": touching pair " << i << ", " << j << " not listed";
       }
   }
   EXPECT_GT(touching, steps * std::int64_t(s.n_spheres()) / 8);  // the lattice landed: many contacts

@@ -101,20 +101,29 @@ TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
   EXPECT_EQ(go_on(1), go_on(split)) << split << " threads";
 }
 
-// The neighbour list holds every pair of spheres of different bodies within r_i + r_j + skin,
-// each once (i < j), and no other: for a pile of balls, whose partners are found in runs of
-// cells, and for the same pile with one two-sphere clump, which takes the cell-by-cell search.
-TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
+namespace {
+// The pile fallen and packed (spheres have changed cells and been reordered), its list
+// rebuilt at the positions of its last forces: balls only, whose partners are found in runs
+// of cells, or with one two-sphere clump, which takes the cell-by-cell search.
+std::pair<dem::Model, dem::State> packed_pile(bool with_clump) {
   const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
+  dem::Model m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
+  dem::State s = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = 0.05;
+  o.threads = 2;
+  dem::run(m, s, o);
+  dem::rebuild_neighbours(m, s);
+  return {std::move(m), std::move(s)};
+}
+}  // namespace
+
+// The neighbour list holds every pair of spheres of different bodies within r_i + r_j + skin,
+// each once (i < j), and no other.
+TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
   for (const bool with_clump : {false, true}) {
     SCOPED_TRACE(with_clump ? "with a clump" : "balls only");
-    const auto m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
-    dem::State s = dem::initial_state(m);
-    dem::RunOptions o;
-    o.duration = 0.05;  // fallen and packed: spheres have changed cells and been reordered
-    o.threads = 2;
-    dem::run(m, s, o);
-    dem::rebuild_neighbours(m, s);
+    const auto [m, s] = packed_pile(with_clump);
     const SpherePairs listed = listed_pairs(s, [](std::int32_t i, std::int32_t j) { ADD_FAILURE() << "pair " << i << ", " << j << " listed twice or out of order"; });
     const SpherePairs expected = pairs_within(s, [&](std::size_t, std::size_t) { return m.skin; });
     EXPECT_GT(expected.size(), s.n_spheres());  // a packed pile: more pairs than spheres
@@ -126,16 +135,9 @@ TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
 // order; the touching ones are those in contact where the last forces were taken (the
 // history carried over), with or without a clump.
 TEST(Engine, NeighbourListRowsHoldTheirTouchingPairsFirst) {
-  const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
   for (const bool with_clump : {false, true}) {
     SCOPED_TRACE(with_clump ? "with a clump" : "balls only");
-    const auto m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
-    dem::State s = dem::initial_state(m);
-    dem::RunOptions o;
-    o.duration = 0.05;  // fallen and packed
-    o.threads = 2;
-    dem::run(m, s, o);
-    dem::rebuild_neighbours(m, s);  // at the positions of the run's last forces
+    const auto [m, s] = packed_pile(with_clump);
     const auto& nl = s.neighbours;
     std::size_t touching = 0, mixed_rows = 0;
     for (std::size_t i = 0; i < s.n_spheres(); ++i) {

@@ -190,6 +190,16 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
 
 }  // namespace
 
+void note_touching_ends(NeighbourList& nl) {
+  const std::size_t n = nl.start.empty() ? 0 : nl.start.size() - 1;
+  nl.touching_end.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::int32_t p = nl.start[i];
+    while (p < nl.start[i + 1] && nl.touching[std::size_t(p)]) ++p;
+    nl.touching_end[i] = p;
+  }
+}
+
 void rebuild_neighbours(const Model& model, State& s) {
   auto& nl = s.neighbours;
   const auto n = static_cast<std::int32_t>(s.n_spheres());
@@ -220,10 +230,9 @@ void rebuild_neighbours(const Model& model, State& s) {
   } else {
     nl.half_skin.clear();
   }
+  // a pair's gap may be up to the skin for it to be listed, or with per-sphere skins the
+  // two spheres' half skins (each moves at most its half skin before the next build)
   const double* const half_skin = nl.half_skin.data();
-  // what a pair's gap may be for it to be listed: the skin, or the two spheres' half skins
-  // (each moves at most its half skin before the next build)
-  auto pad = [&](std::int32_t i, std::int32_t j) { return per_sphere ? half_skin[i] + half_skin[j] : model.skin; };
 
   // Cells are numbered in the sort's axis order (u slowest, w fastest), so the spheres,
   // sorted by the same key, visit the cell table in ascending order.
@@ -267,12 +276,27 @@ void rebuild_neighbours(const Model& model, State& s) {
   for (std::int32_t i = 0; i < n; ++i)
     if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
 
+  // Bodies not all single spheres: each cell's spheres copied, in cell_sphere's order, into
+  // records of what the search below tests. A clump's spheres follow their body's index,
+  // not their cells, so a cell's candidates were scattered over the state; a clumped heap's
+  // search spent its time gathering them.
+  if (!in_runs) {
+    nl.cell_item.resize(std::size_t(placed));
+    team_for(std::size_t(placed), [&](std::int64_t q) {
+      const std::int32_t j = nl.cell_sphere[std::size_t(q)];
+      const Vec3& x = s.sphere_position[j];
+      nl.cell_item[std::size_t(q)] = {x.x(), x.y(), x.z(), s.sphere_radius[j], per_sphere ? half_skin[j] : 0.0, j, s.sphere_body[j]};
+    });
+  }
   // candidate partners j > i within r_i + r_j + skin, other bodies only, from the 27 cells
-  // around i's
+  // around i's (the reach and distance in the same operations as the runs' search below)
   auto for_each_partner = [&](std::int32_t i, auto&& emit) {
-    if (nl.sphere_cell[i] < 0) return;
-    const Vec3& p = s.sphere_position[i];
     const int c = nl.sphere_cell[i];
+    if (c < 0) return;
+    const NeighbourList::CellItem* const item = nl.cell_item.data();
+    const Vec3 p = s.sphere_position[i];
+    const double ri = s.sphere_radius[i], h_i = per_sphere ? half_skin[i] : 0.0, skin = model.skin;
+    const std::int32_t bi = s.sphere_body[i];
     const int u = c / (nv * nw), v = (c / nw) % nv, w = c % nw;
     for (int du = -1; du <= 1; ++du)
       for (int dv = -1; dv <= 1; ++dv)
@@ -283,10 +307,10 @@ void rebuild_neighbours(const Model& model, State& s) {
           if (r.stamp != stamp) continue;  // empty
           // a cell's spheres are in ascending order: from its last down to the first j <= i
           for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
-            const std::int32_t j = nl.cell_sphere[q];
-            if (j <= i) break;
-            const double reach = s.sphere_radius[i] + s.sphere_radius[j] + pad(i, j);
-            emit.keep(j, s.sphere_body[j] != s.sphere_body[i] && (s.sphere_position[j] - p).squaredNorm() < reach * reach);
+            const NeighbourList::CellItem& it = item[q];
+            if (it.sphere <= i) break;
+            const double reach = ri + it.radius + (per_sphere ? h_i + it.half_skin : skin);
+            emit.keep(it.sphere, it.body != bi && (Vec3(it.x, it.y, it.z) - p).squaredNorm() < reach * reach);
           }
         }
   };
@@ -388,7 +412,8 @@ void rebuild_neighbours(const Model& model, State& s) {
     // test of each (step.cpp) went the unpredicted way about every other pair; in a state
     // beyond the cache each such miss also throws away the loads in flight for the pairs
     // after it. Contacts last many steps, so the test now falls the same way along runs.
-    for (std::int32_t p = count[i], w = p; p < count[i + 1]; ++p) {
+    std::int32_t w = count[i];
+    for (std::int32_t p = w; p < count[i + 1]; ++p) {
       if (!touching[p]) continue;
       if (p != w) {  // the touching pair moves up to w, the apart ones between shift by one
         const auto up = [w, p](auto& column) { std::rotate(column.begin() + w, column.begin() + p, column.begin() + p + 1); };
@@ -399,7 +424,9 @@ void rebuild_neighbours(const Model& model, State& s) {
       }
       ++w;
     }
+    nl.touching_end[std::size_t(i)] = w;
   };
+  nl.touching_end.resize(std::size_t(n));
   place_rows(threads_for(std::size_t(n)), n, nl.row_blocks, count, partner, [&](std::int64_t i) { place(std::int32_t(i)); });
   nl.start.swap(count);
   nl.partner.swap(partner);

@@ -15,6 +15,9 @@ bool list_is_current(const Model& model, const State& state);
 // not current).
 bool needs_rebuild(const Model& model, const State& state);
 void rebuild_neighbours(const Model& model, State& state);
+// Each row's leading run of touching pairs (NeighbourList::touching_end) from the touching
+// flags, for a list read from a checkpoint; a build notes them as it places the rows.
+void note_touching_ends(NeighbourList& list);
 
 // The step's work split between threads: each thread owns a contiguous run of whole bodies
 // and their spheres (cell order, so a compact block of space), balanced as ensure_shares

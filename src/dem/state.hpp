@@ -55,6 +55,9 @@ struct NeighbourList {
   std::vector<std::int32_t> partner;   // (n_pairs)
   HistoryColumns history;              // (n_pairs)
   std::vector<char> touching;          // (n_pairs) in contact at the last force evaluation
+  // (n_spheres) where each row's pairs touching at the build end: what the pair loop fetches
+  // ahead (a hint only; rebuilt from touching when missing, as after a checkpoint's read)
+  std::vector<std::int32_t> touching_end;
   // per-pair results for the partner j, gathered per sphere in a fixed order (deterministic
   // for any thread count); sphere i's share is summed in the pair loop itself
   std::vector<Vec3> force;             // (n_pairs) on i (j gets -force)
@@ -85,6 +88,14 @@ struct NeighbourList {
   // cell-grid work arrays and the next list under construction: kept between builds so a
   // rebuild reuses their capacity instead of allocating
   std::vector<std::int32_t> cell_sphere, sphere_cell, fill;
+  // cell_sphere's spheres as records of what the search tests (bodies not all single
+  // spheres): a cell's candidates read from one stretch of memory, not gathered from five
+  // arrays (half_skin 0 with one skin)
+  struct CellItem {
+    double x, y, z, radius, half_skin;
+    std::int32_t sphere, body;
+  };
+  std::vector<CellItem> cell_item;
   // the grid's cells that hold spheres: cell_range[c] holds cell c's run of cell_sphere only
   // while its stamp is the current build's, so an empty cell is never written or read back
   // and a build costs what the spheres do, not what the domain's volume does (a heap's domain

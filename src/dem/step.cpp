@@ -369,6 +369,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
   const bool one_law = model.pair_laws.size() == 1;
   const bool levers = std::any_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return !sh.ball; });
   const bool prefetch_history = nl.history.tangential.size() * sizeof(Vec3) >= kPrefetchFromBytes;
+  if (prefetch_history && nl.touching_end.size() != s.n_spheres()) note_touching_ends(nl);
   // One parallel region, each thread on its own share throughout (neighbours.hpp): the
   // sphere pairs (each pair once, spheres taken backwards), then per sphere the gather of
   // its pairs in a fixed order and its walls, then per body the sum and the kick. The
@@ -481,6 +482,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const Vec3 *const x = s.position.data(), *const v = s.velocity.data(), *const w = s.angular_velocity.data();
       const double *const mass = s.body_mass.data(), *const inertia = s.body_inertia_min.data();
       const std::int32_t *const start = nl.start.data(), *const partner = nl.partner.data();
+      const std::int32_t* const touching_end = nl.touching_end.data();
       char* const touching = nl.touching.data();
       Vec3 *const tangential = nl.history.tangential.data(), *const rolling = nl.history.rolling.data();
       const bool has_rolling = !nl.history.rolling.empty();
@@ -489,8 +491,11 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       // a heap's history columns are far larger than the cache, and a touching pair's load of
       // its history, the only scattered read here, waited for memory (half of a clump heap's
       // pair loop in perf)
+      // its pairs touching at the build only: the others' history is zero and read by none
+      // (a clumped heap's rows are mostly pairs apart, and the hints' own loop took a tenth
+      // of its pair loop)
       if (prefetch_history && i >= kPrefetchAhead) {
-        const std::int32_t a = start[i - kPrefetchAhead], e = start[i - kPrefetchAhead + 1];
+        const std::int32_t a = start[i - kPrefetchAhead], e = touching_end[i - kPrefetchAhead];
         if (e > a) {
           prefetch_range(tangential + a, tangential + e);
           if (has_rolling) prefetch_range(rolling + a, rolling + e);

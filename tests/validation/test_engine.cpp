@@ -143,6 +143,10 @@ TEST(Engine, NeighbourListRowsHoldTheirTouchingPairsFirst) {
     for (std::size_t i = 0; i < s.n_spheres(); ++i) {
       const std::int32_t a = nl.start[i], e = nl.start[i + 1];
       bool seen_apart = false, seen_touching = false;
+      std::int32_t leading = a;  // where the row's run of touching pairs ends
+      while (leading < e && nl.touching[leading]) ++leading;
+      ASSERT_EQ(nl.touching_end.size(), s.n_spheres());
+      EXPECT_EQ(nl.touching_end[i], leading) << "row " << i << ": the end of its touching pairs";
       for (std::int32_t p = a; p < e; ++p) {
         const std::size_t j = std::size_t(nl.partner[p]);
         const double reach = s.sphere_radius[i] + s.sphere_radius[j];
@@ -159,6 +163,11 @@ TEST(Engine, NeighbourListRowsHoldTheirTouchingPairsFirst) {
       }
       mixed_rows += seen_apart && seen_touching;
     }
+    // as a list read from a checkpoint gets them back
+    dem::NeighbourList read = nl;
+    read.touching_end.clear();
+    dem::note_touching_ends(read);
+    EXPECT_EQ(read.touching_end, nl.touching_end);
     EXPECT_GT(touching, s.n_spheres() / 4);  // a packed pile (552 contacts among 1,200 spheres)
     EXPECT_GT(mixed_rows, s.n_spheres() / 8);  // rows to order, not only rows of one kind (282)
   }

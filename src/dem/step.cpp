@@ -402,6 +402,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // may alias any memory, captured pointers included, which would be loaded again)
     const char* const boundary = nl.boundary.data();
     const std::size_t n_materials = model.materials.size();
+    const bool meshes = !model.mesh_triangles.empty();
     ContactBatch& batch = nl.batches[std::size_t(me)];
     batch.n = 0;
     batch.laws.resize(model.pair_laws.size());
@@ -554,25 +555,32 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // loop sums an interior sphere's: the same operations, so the result is the same for any
     // split)
     auto gather_and_walls = [&](std::int64_t i) {
-      Vec3 fp = nl.partner_force[i], tp = nl.partner_torque[i];
+      // (the arrays in locals, as in pairs_of: every Eigen store below may alias any memory)
+      Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
+      Vec3 *const sphere_force = s.sphere_force.data(), *const sphere_torque = s.sphere_torque.data();
+      Vec3 fp = partner_force[i], tp = partner_torque[i];
       if (boundary[i]) {
-        for (std::int32_t g = nl.gather_start[i + 1] - 1; g >= nl.gather_start[i]; --g) {
-          const std::int32_t p = nl.gather[g];
-          if (!nl.touching[p]) continue;
-          fp -= nl.force[p];
-          tp += nl.torque_j[p];
+        const std::int32_t *const gather_start = nl.gather_start.data(), *const gather = nl.gather.data();
+        const char* const touching = nl.touching.data();
+        const Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
+        for (std::int32_t g = gather_start[i + 1] - 1; g >= gather_start[i]; --g) {
+          const std::int32_t p = gather[g];
+          if (!touching[p]) continue;
+          fp -= slot_force[p];
+          tp += slot_torque[p];
         }
       } else {
-        nl.partner_force[i].setZero();
-        nl.partner_torque[i].setZero();
+        partner_force[i].setZero();
+        partner_torque[i].setZero();
       }
-      Vec3 f = s.sphere_force[i] + fp, t = s.sphere_torque[i] + tp;
+      Vec3 f = sphere_force[i] + fp, t = sphere_torque[i] + tp;
       const std::int32_t b = s.sphere_body[i];
-      if (s.alive[b] && !model.mesh_triangles.empty()) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
-      s.sphere_force[i] = f;
-      s.sphere_torque[i] = t;
+      const bool alive = s.alive[b] != 0;
+      if (alive && meshes) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
+      sphere_force[i] = f;
+      sphere_torque[i] = t;
       // the walls touching it go to the batch, whose flush adds them in wall order
-      if (!s.alive[b] || !n_walls) return;
+      if (!alive || !n_walls) return;
       const double r = s.sphere_radius[i];
       auto wall = [&](std::size_t w) {
         const std::size_t slot = std::size_t(i) * n_walls + w;

@@ -491,10 +491,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       // the pair history of the sphere kPrefetchAhead on in this loop (which runs backwards):
       // a heap's history columns are far larger than the cache, and a touching pair's load of
       // its history, the only scattered read here, waited for memory (half of a clump heap's
-      // pair loop in perf)
-      // its pairs touching at the build only: the others' history is zero and read by none
-      // (a clumped heap's rows are mostly pairs apart, and the hints' own loop took a tenth
-      // of its pair loop)
+      // pair loop in perf); of its pairs touching at the build only, as a pair apart has a
+      // zero history until it touches (a clumped heap's rows are mostly pairs apart, and
+      // hinting every pair's took a tenth of its pair loop)
       if (prefetch_history && i >= kPrefetchAhead) {
         const std::int32_t a = start[i - kPrefetchAhead], e = touching_end[i - kPrefetchAhead];
         if (e > a) {

@@ -151,20 +151,15 @@ TEST(Scenario, PaperScenariosCompileFromTheirIncludes) {
   }
 }
 
-// The fast variant of the rolling heap is the paper-faithful one with two documented changes
-// only: the particles' shear modulus halved (walls as they were) and the time step at 0.3 of
-// the Rayleigh time, so its step is 1.5 x sqrt(2) times the faithful one's.
-TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
-  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
-  const auto paper = scenario::load_scenario(dir / "paper-rolling.toml");
-  const auto fast = scenario::load_scenario(dir / "paper-rolling-fast.toml");
+// A fast variant of a paper heap is the paper-faithful one with two documented changes only:
+// the particles' shear modulus halved (walls as they were) and the time step at 0.3 of the
+// Rayleigh time, so its step is 1.5 x sqrt(2) times the faithful one's.
+namespace {
+void expect_fast_variant_of(const dem::Model& paper, const dem::Model& fast) {
   EXPECT_NEAR(fast.time_step / paper.time_step, 1.5 * std::sqrt(2.0), 1e-9);
-  // the same neighbour list: per-sphere skins, a slow sphere's a quarter of a falling one's
-  EXPECT_TRUE(paper.per_sphere_skin());
   EXPECT_EQ(fast.skin, paper.skin);
   EXPECT_EQ(fast.skin_min, paper.skin_min);
   EXPECT_EQ(fast.skin_steps, paper.skin_steps);
-  EXPECT_NEAR(paper.skin_min / paper.skin, 0.25, 1e-3);
   ASSERT_EQ(fast.materials.size(), paper.materials.size());
   for (std::size_t i = 0; i < paper.materials.size(); ++i) {
     const auto &p = paper.materials[i], &f = fast.materials[i];
@@ -178,7 +173,14 @@ TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
       EXPECT_DOUBLE_EQ(fast.law(int(i), int(j)).rolling_friction, paper.law(int(i), int(j)).rolling_friction);
     }
   }
+  ASSERT_EQ(fast.shapes.size(), paper.shapes.size());
+  for (std::size_t i = 0; i < paper.shapes.size(); ++i) {
+    EXPECT_EQ(fast.shapes[i].name, paper.shapes[i].name);
+    EXPECT_EQ(fast.shapes[i].radii, paper.shapes[i].radii) << paper.shapes[i].name;
+    EXPECT_DOUBLE_EQ(fast.shapes[i].mass, paper.shapes[i].mass) << paper.shapes[i].name;
+  }
   ASSERT_EQ(fast.factories.size(), 1u);
+  ASSERT_EQ(paper.factories.size(), 1u);
   EXPECT_EQ(fast.factories[0].total(), paper.factories[0].total());
   EXPECT_DOUBLE_EQ(fast.factories[0].rate, paper.factories[0].rate);
   EXPECT_EQ(fast.meshes.size(), paper.meshes.size());
@@ -188,12 +190,29 @@ TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
   EXPECT_DOUBLE_EQ(fast.settled.hold, paper.settled.hold);
   EXPECT_DOUBLE_EQ(fast.settled.max_speed, paper.settled.max_speed);
 }
+}  // namespace
+
+TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
+  const auto paper = scenario::load_scenario(dir / "paper-rolling.toml");
+  // both keep per-sphere skins, a slow sphere's a quarter of a falling one's
+  EXPECT_TRUE(paper.per_sphere_skin());
+  EXPECT_NEAR(paper.skin_min / paper.skin, 0.25, 1e-3);
+  expect_fast_variant_of(paper, scenario::load_scenario(dir / "paper-rolling-fast.toml"));
+}
+
+TEST(Scenario, FastClumpedHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
+  const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
+  const auto paper = scenario::load_scenario(dir / "paper-clumped.toml");
+  EXPECT_FALSE(paper.per_sphere_skin());  // both keep one skin
+  expect_fast_variant_of(paper, scenario::load_scenario(dir / "paper-clumped-fast.toml"));
+}
 
 // The mean energy alone falls below its threshold while a stream's last bodies are still in
 // the air and the flanks still flow: the paper's heaps wait for every body to be slow.
 TEST(Scenario, PaperHeapsStopOnlyWhenEveryBodyIsSlow) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
-  for (const char* name : {"paper-rolling.toml", "paper-clumped.toml", "paper-rolling-fast.toml"}) {
+  for (const char* name : {"paper-rolling.toml", "paper-clumped.toml", "paper-rolling-fast.toml", "paper-clumped-fast.toml"}) {
     const auto m = scenario::load_scenario(dir / name);
     EXPECT_TRUE(m.settled.enabled) << name;
     EXPECT_DOUBLE_EQ(m.settled.max_speed, 0.1) << name;

@@ -32,19 +32,23 @@ struct Grid {
   }
 };
 
-Grid make_grid(const Model& model, const State& s) {
-  double rmax = 0;
-  for (std::size_t i = 0; i < s.n_spheres(); ++i) rmax = std::max(rmax, s.sphere_radius[i]);
+// cells of at least `cell` over the box from origin of `size`
+Grid grid_over(const Vec3& origin, const Vec3& size, double cell) {
   Grid g;
-  g.origin = model.domain_min;
-  const Vec3 size = model.domain_max - model.domain_min;
-  g.cell = 2 * rmax + model.skin;
+  g.origin = origin;
+  g.cell = cell;
   // keep the grid to at most ~8M cells; a coarser grid is slower but still correct
   while ((size / g.cell).prod() > 8e6) g.cell *= 1.25;
   g.nx = std::max(1, int(std::ceil(size.x() / g.cell)));
   g.ny = std::max(1, int(std::ceil(size.y() / g.cell)));
   g.nz = std::max(1, int(std::ceil(size.z() / g.cell)));
   return g;
+}
+
+Grid make_grid(const Model& model, const State& s) {
+  double rmax = 0;
+  for (std::size_t i = 0; i < s.n_spheres(); ++i) rmax = std::max(rmax, s.sphere_radius[i]);
+  return grid_over(model.domain_min, model.domain_max - model.domain_min, 2 * rmax + model.skin);
 }
 
 // f(i) for every sphere i on threads_for(n) threads, in chunks handed out in turn; each i
@@ -188,6 +192,74 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   return axis;
 }
 
+// Each live body's partners b > a whose bounding spheres come within the skin of each other
+// (nl.body_start / nl.body_partner, a CSR list in body order), from a grid of cells as wide
+// as the widest two bodies' reach, each cell's bodies in ascending order. A clump's spheres
+// sit within its bounding sphere, so every sphere pair of a listed body pair that can be
+// within reach of each other is between two of these bodies.
+void find_body_partners(const Model& model, const State& s, const Grid& g, NeighbourList& nl) {
+  const auto nb = static_cast<std::int32_t>(s.n_bodies());
+  nl.body_reach.resize(std::size_t(nb));
+  double rmax = 0;
+  for (std::int32_t b = 0; b < nb; ++b) {
+    nl.body_reach[b] = model.shapes[std::size_t(s.body_shape[b])].bounding_radius;
+    if (s.alive[b]) rmax = std::max(rmax, nl.body_reach[b]);
+  }
+  const Grid G = grid_over(g.origin, g.cell * Vec3(g.nx, g.ny, g.nz), 2 * rmax + model.skin);
+  const std::size_t cells = std::size_t(G.nx) * G.ny * G.nz;
+  if (nl.body_cell_range.size() != cells || nl.body_cell_stamp == std::numeric_limits<std::uint32_t>::max()) {
+    nl.body_cell_range.assign(cells, {});
+    nl.body_cell_stamp = 0;
+  }
+  const std::uint32_t stamp = ++nl.body_cell_stamp;
+  NeighbourList::CellRange* const range = nl.body_cell_range.data();
+  std::vector<std::int32_t>& cell = nl.body_cell;
+  cell.resize(std::size_t(nb));
+  auto cell_of = [&](const std::array<int, 3>& e) { return (e[0] * G.ny + e[1]) * G.nz + e[2]; };
+  team_for(std::size_t(nb), [&](std::int64_t b) { cell[b] = s.alive[b] ? cell_of(G.coords(s.position[b])) : -1; });
+  nl.body_occupied_cells.clear();
+  for (std::int32_t b = 0; b < nb; ++b) {
+    const int c = cell[b];
+    if (c < 0) continue;
+    if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.body_occupied_cells.push_back(c);
+    ++range[c].count;
+  }
+  std::int32_t placed = 0;
+  for (const std::int32_t c : nl.body_occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
+  nl.body_cell_body.resize(std::size_t(placed));
+  for (std::int32_t b = 0; b < nb; ++b)
+    if (const int c = cell[b]; c >= 0) nl.body_cell_body[std::size_t(range[c].first + range[c].count++)] = b;
+  const std::int32_t* const in_cell = nl.body_cell_body.data();
+  const Vec3* const centre = s.position.data();
+  const double* const bound = nl.body_reach.data();
+  // (the reach a hair wider than the bounding spheres', for the rounding of the spheres'
+  // positions from their body's: a pair it keeps that does not reach is only tested again)
+  const double skin = model.skin, wider = 1 + 1e-9;
+  find_rows(threads_for(std::size_t(nb)), nb, nl.body_blocks, nl.body_start, [&](std::int64_t a, auto&& push) {
+    const int c = cell[a];
+    if (c < 0) return;
+    const int u = c / (G.ny * G.nz), v = (c / G.nz) % G.ny, w = c % G.nz;
+    const Vec3 p = centre[a];
+    const double ra = bound[a] + skin;
+    for (int du = -1; du <= 1; ++du)
+      for (int dv = -1; dv <= 1; ++dv)
+        for (int dw = -1; dw <= 1; ++dw) {
+          const int x = u + du, y = v + dv, z = w + dw;
+          if (x < 0 || y < 0 || z < 0 || x >= G.nx || y >= G.ny || z >= G.nz) continue;
+          const NeighbourList::CellRange& r = range[(x * G.ny + y) * G.nz + z];
+          if (r.stamp != stamp) continue;  // empty
+          for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
+            const std::int32_t b = in_cell[q];
+            if (b <= a) break;
+            const double reach = (ra + bound[b]) * wider;
+            push.keep(b, (centre[b] - p).squaredNorm() < reach * reach);
+          }
+        }
+  });
+  nl.body_partner.resize(std::size_t(nl.body_start[std::size_t(nb)]));
+  place_rows(threads_for(std::size_t(nb)), nb, nl.body_blocks, nl.body_start, nl.body_partner, [](std::int64_t) {});
+}
+
 }  // namespace
 
 void note_touching_ends(NeighbourList& nl) {
@@ -257,68 +329,67 @@ void rebuild_neighbours(const Model& model, State& s) {
   // balls always are): a cell's spheres are then one run of indices, and so are three cells
   // in a row along w.
   bool in_runs = s.n_spheres() == s.n_bodies();
-  bool dead_seen = false;
-  team_for(std::size_t(n), [&](std::int64_t i) { nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1; });
-  for (std::int32_t i = 0, last = -1; i < n; ++i) {
-    const int c = nl.sphere_cell[i];
-    if (c < 0) {
-      dead_seen = true;
-      continue;
+  if (in_runs) {
+    bool dead_seen = false;
+    team_for(std::size_t(n), [&](std::int64_t i) { nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1; });
+    for (std::int32_t i = 0, last = -1; i < n; ++i) {
+      const int c = nl.sphere_cell[i];
+      if (c < 0) {
+        dead_seen = true;
+        continue;
+      }
+      in_runs = in_runs && !dead_seen && last <= c;
+      last = c;
+      if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.occupied_cells.push_back(c);
+      ++range[c].count;
     }
-    in_runs = in_runs && !dead_seen && last <= c;
-    last = c;
-    if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.occupied_cells.push_back(c);
-    ++range[c].count;
   }
-  std::int32_t placed = 0;
-  for (const std::int32_t c : nl.occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
-  nl.cell_sphere.resize(std::size_t(placed));
-  for (std::int32_t i = 0; i < n; ++i)
-    if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
-
-  // Bodies not all single spheres: each cell's spheres copied, in cell_sphere's order, into
-  // records of what the search below tests. A clump's spheres follow their body's index,
-  // not their cells, so a cell's candidates were scattered over the state; a clumped heap's
-  // search spent its time gathering them.
-  if (!in_runs) {
-    nl.cell_item.resize(std::size_t(placed));
-    team_for(std::size_t(placed), [&](std::int64_t q) {
-      const std::int32_t j = nl.cell_sphere[std::size_t(q)];
-      const Vec3& x = s.sphere_position[j];
-      nl.cell_item[std::size_t(q)] = {x.x(), x.y(), x.z(), s.sphere_radius[j], per_sphere ? half_skin[j] : 0.0, j, s.sphere_body[j]};
-    });
+  if (in_runs) {
+    std::int32_t placed = 0;
+    for (const std::int32_t c : nl.occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
+    nl.cell_sphere.resize(std::size_t(placed));
+    for (std::int32_t i = 0; i < n; ++i)
+      if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
+  } else {
+    // Bodies not all single spheres (or balls out of cell order): candidates from the body
+    // pairs whose bounding spheres come within the skin. A clump's spheres overlap by half,
+    // so a cell held a dozen sphere centres, and the 27 cells around a sphere ~160
+    // candidates for its ~5 partners; its partner bodies hold a few dozen.
+    find_body_partners(model, s, g, nl);
   }
-  // candidate partners j > i within r_i + r_j + skin, other bodies only, from the 27 cells
-  // around i's (the reach and distance in the same operations as the runs' search below)
+  const Vec3* const position = s.sphere_position.data();
+  const double* const radius = s.sphere_radius.data();
+  // candidate partners j > i within r_i + r_j + skin, other bodies only: the spheres of the
+  // bodies b > i's body listed with it whose bounding sphere i comes within reach of (the
+  // reach and distance in the same operations as the runs' search below). A body's spheres
+  // follow it in index order, so every sphere of a later body has a higher index.
   auto for_each_partner = [&](std::int32_t i, auto&& emit) {
-    const int c = nl.sphere_cell[i];
-    if (c < 0) return;
-    const NeighbourList::CellItem* const item = nl.cell_item.data();
-    const Vec3 p = s.sphere_position[i];
-    const double ri = s.sphere_radius[i], h_i = per_sphere ? half_skin[i] : 0.0, skin = model.skin;
-    const std::int32_t bi = s.sphere_body[i];
-    const int u = c / (nv * nw), v = (c / nw) % nv, w = c % nw;
-    for (int du = -1; du <= 1; ++du)
-      for (int dv = -1; dv <= 1; ++dv)
-        for (int dw = -1; dw <= 1; ++dw) {
-          const int x = u + du, y = v + dv, z = w + dw;
-          if (x < 0 || y < 0 || z < 0 || x >= nu || y >= nv || z >= nw) continue;
-          const NeighbourList::CellRange& r = range[(x * nv + y) * nw + z];
-          if (r.stamp != stamp) continue;  // empty
-          // a cell's spheres are in ascending order: from its last down to the first j <= i
-          for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
-            const NeighbourList::CellItem& it = item[q];
-            if (it.sphere <= i) break;
-            const double reach = ri + it.radius + (per_sphere ? h_i + it.half_skin : skin);
-            emit.keep(it.sphere, it.body != bi && (Vec3(it.x, it.y, it.z) - p).squaredNorm() < reach * reach);
-          }
-        }
+    const std::int32_t a = s.sphere_body[i];
+    if (!s.alive[a]) return;
+    const Vec3 p = position[i];
+    const double ri = radius[i], h_i = per_sphere ? half_skin[i] : 0.0, skin = model.skin;
+    const double to_bound = ri + skin;
+    for (std::int32_t q = nl.body_start[a]; q < nl.body_start[a + 1]; ++q) {
+      const std::int32_t b = nl.body_partner[std::size_t(q)];
+      const double bound = (to_bound + nl.body_reach[b]) * (1 + 1e-9);
+      if ((s.position[b] - p).squaredNorm() >= bound * bound) continue;
+      const std::int32_t lo = s.first_sphere[b], hi = s.first_sphere[b + 1];
+      if (per_sphere) {
+        emit.run(lo, hi, [&](std::int32_t j) {
+          const double reach = ri + radius[j] + (h_i + half_skin[j]);  // as the runs' search, to the bit
+          return (position[j] - p).squaredNorm() < reach * reach;
+        });
+      } else {
+        emit.run(lo, hi, [&](std::int32_t j) {
+          const double reach = ri + radius[j] + skin;
+          return (position[j] - p).squaredNorm() < reach * reach;
+        });
+      }
+    }
   };
   // The same in runs (in_runs): the partners j > i lie in five runs of indices, the rest of
   // i's own row and the four rows after it, found with no per-candidate index lookup or
   // same-body test; rows are put in one order when they are placed, so the list is the same.
-  const Vec3* const position = s.sphere_position.data();
-  const double* const radius = s.sphere_radius.data();
   // the run of sphere indices [lo, hi) of cells w0..w1 of row (u, v)
   auto run_of = [&](int u, int v, int w0, int w1) {
     std::int32_t lo = 0, hi = 0;

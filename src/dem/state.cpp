@@ -102,7 +102,9 @@ std::size_t state_bytes(const State& s) {
   add(l.gather), add(l.wall_history.tangential), add(l.wall_history.rolling), add(l.wall_mask), add(l.position_at_build), add(l.half_skin), add(l.mesh_start), add(l.mesh_candidate);
   add(l.mesh_slot_key), add(l.mesh_slot_history), add(l.tri_cell_start), add(l.tri_cell_item), add(l.cell_range), add(l.occupied_cells);
   for (const auto& v : l.row_blocks.found) add(v);
-  add(l.cell_sphere), add(l.cell_item), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history.tangential);
+  for (const auto& v : l.body_blocks.found) add(v);
+  add(l.body_start), add(l.body_partner), add(l.body_reach), add(l.body_cell_range), add(l.body_cell), add(l.body_cell_body), add(l.body_occupied_cells);
+  add(l.cell_sphere), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history.tangential);
   add(l.next_history.rolling);
   add(l.next_touching), add(l.old_sphere), add(l.share_body), add(l.share_inner_body), add(l.share_cross_sphere), add(l.share_crossed), add(l.share_fraction);
   add(l.share_seconds), add(l.share_body_cost), add(l.share_far_partner), add(l.partner_force), add(l.partner_torque);

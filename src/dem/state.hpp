@@ -88,14 +88,6 @@ struct NeighbourList {
   // cell-grid work arrays and the next list under construction: kept between builds so a
   // rebuild reuses their capacity instead of allocating
   std::vector<std::int32_t> cell_sphere, sphere_cell, fill;
-  // cell_sphere's spheres as records of what the search tests (bodies not all single
-  // spheres): a cell's candidates read from one stretch of memory, not gathered from five
-  // arrays (half_skin 0 with one skin)
-  struct CellItem {
-    double x, y, z, radius, half_skin;
-    std::int32_t sphere, body;
-  };
-  std::vector<CellItem> cell_item;
   // the grid's cells that hold spheres: cell_range[c] holds cell c's run of cell_sphere only
   // while its stamp is the current build's, so an empty cell is never written or read back
   // and a build costs what the spheres do, not what the domain's volume does (a heap's domain
@@ -108,6 +100,15 @@ struct NeighbourList {
   std::uint32_t cell_stamp = 0;
   std::vector<std::int32_t> occupied_cells;
   RowBlocks row_blocks;  // the list's rows as found, per block of spheres (row_blocks.hpp)
+  // bodies not all single spheres: each live body's partner bodies b > a whose bounding
+  // spheres come within the skin (CSR in body order), found on a grid of their own
+  std::vector<std::int32_t> body_start, body_partner;
+  std::vector<double> body_reach;  // (n_bodies) bounding radius
+  std::vector<CellRange> body_cell_range;
+  std::uint32_t body_cell_stamp = 0;
+  std::vector<std::int32_t> body_cell, body_cell_body, body_occupied_cells;
+  RowBlocks body_blocks;
+
   std::vector<std::int32_t> old_sphere;  // after a reorder: new sphere index -> old (else empty)
   std::vector<std::int32_t> next_start, next_partner;
   HistoryColumns next_history;

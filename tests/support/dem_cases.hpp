@@ -71,6 +71,23 @@ inline std::string falling_pile(int nx, int nz, const std::string& simulation_ke
   return t;
 }
 
+// falling_pile's box with a lattice of clumps instead, nx x 2 x nz, tumbling as they fall:
+// a rod of three spheres and a lump of four, of unequal radii (0.25-0.4 mm).
+inline std::string falling_clumps(int nx, int nz, const std::string& simulation_keys = "") {
+  std::string t = falling_pile(0, 0, simulation_keys,
+                               "[[shape]]\nname = \"rod\"\nmaterial = \"A\"\nspheres = [[-4e-4, 0.0, 0.0, 2.5e-4], "
+                               "[0.0, 0.0, 0.0, 4e-4], [4e-4, 0.0, 0.0, 3e-4]]\n"
+                               "[[shape]]\nname = \"lump\"\nmaterial = \"A\"\nspheres = [[0.0, 0.0, 0.0, 3.5e-4], "
+                               "[3e-4, 0.0, 0.0, 2.5e-4], [0.0, 3e-4, 0.0, 3e-4], [0.0, 0.0, 3e-4, 2.5e-4]]\n");
+  int k = 0;
+  for (int iz = 0; iz < nz; ++iz)
+    for (int iy = 0; iy < 2; ++iy)
+      for (int ix = 0; ix < nx; ++ix, ++k)
+        t += particle(k % 2 ? "rod" : "lump", 0.0015 + 0.0023 * ix + 1e-5 * (k % 7), 0.0015 + 0.003 * iy, 0.002 + 0.002 * iz,
+                      0, 0, -0.2, 40.0 * (k % 5 - 2), 30.0 * (k % 3 - 1), 50.0 * (k % 4 - 1.5));
+  return t;
+}
+
 using SpherePairs = std::set<std::pair<std::int32_t, std::int32_t>>;
 
 // The pairs (i < j) the neighbour list holds; a pair listed twice or out of order is a

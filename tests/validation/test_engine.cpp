@@ -131,6 +131,29 @@ TEST(Engine, NeighbourListHoldsEveryPairWithinReachOnce) {
   }
 }
 
+// The same for a pile of clumps only, whose candidates come from the body pairs whose
+// bounding spheres are within the skin: with one skin and with per-sphere skins.
+TEST(Engine, NeighbourListOfClumpsHoldsEveryPairWithinReachOnce) {
+  for (const std::string skins : {"", "skin = 2.5e-4\nskin_min = 2e-5\nskin_steps = 50\n"}) {
+    SCOPED_TRACE(skins.empty() ? "one skin" : "per-sphere skins");
+    const dem::Model m = compile(falling_clumps(8, 12, skins));
+    dem::State s = dem::initial_state(m);
+    dem::RunOptions o;
+    o.duration = 0.06;
+    o.threads = 2;
+    dem::run(m, s, o);
+    dem::rebuild_neighbours(m, s);
+    const auto& nl = s.neighbours;
+    const SpherePairs listed = listed_pairs(s, [](std::int32_t i, std::int32_t j) { ADD_FAILURE() << "pair " << i << ", " << j << " listed twice or out of order"; });
+    const SpherePairs expected = pairs_within(s, [&](std::size_t i, std::size_t j) {
+      return m.per_sphere_skin() ? nl.half_skin[i] + nl.half_skin[j] : m.skin;
+    });
+    EXPECT_EQ(s.n_bodies(), 192u);
+    EXPECT_GT(expected.size(), s.n_spheres() / (skins.empty() ? 1 : 4));  // landed and packed
+    EXPECT_EQ(listed, expected);
+  }
+}
+
 // A row lists the pairs touching at the build first, then the others, each group in partner
 // order; the touching ones are those in contact where the last forces were taken (the
 // history carried over), with or without a clump.

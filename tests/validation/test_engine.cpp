@@ -102,18 +102,24 @@ TEST(Engine, ThreadSharesCoverAllBodiesAndTheirInteriorsNeedNoOtherShare) {
 }
 
 namespace {
-// The pile fallen and packed (spheres have changed cells and been reordered), its list
-// rebuilt at the positions of its last forces: balls only, whose partners are found in runs
-// of cells, or with one two-sphere clump, which takes the cell-by-cell search.
-std::pair<dem::Model, dem::State> packed_pile(bool with_clump) {
-  const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
-  dem::Model m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
+// m's state after `duration` on 2 threads (spheres have changed cells and been reordered),
+// its list rebuilt at the positions of its last forces
+dem::State fallen(const dem::Model& m, double duration) {
   dem::State s = dem::initial_state(m);
   dem::RunOptions o;
-  o.duration = 0.05;
+  o.duration = duration;
   o.threads = 2;
   dem::run(m, s, o);
   dem::rebuild_neighbours(m, s);
+  return s;
+}
+
+// The pile fallen and packed: balls only, whose partners are found in runs of cells, or with
+// one two-sphere clump, which takes the search through body pairs.
+std::pair<dem::Model, dem::State> packed_pile(bool with_clump) {
+  const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
+  dem::Model m = compile(pile() + (with_clump ? clump + particle("pair", 0.01, 0.003, 0.058) : ""));
+  dem::State s = fallen(m, 0.05);
   return {std::move(m), std::move(s)};
 }
 }  // namespace
@@ -137,12 +143,7 @@ TEST(Engine, NeighbourListOfClumpsHoldsEveryPairWithinReachOnce) {
   for (const std::string skins : {"", "skin = 2.5e-4\nskin_min = 2e-5\nskin_steps = 50\n"}) {
     SCOPED_TRACE(skins.empty() ? "one skin" : "per-sphere skins");
     const dem::Model m = compile(falling_clumps(8, 12, skins));
-    dem::State s = dem::initial_state(m);
-    dem::RunOptions o;
-    o.duration = 0.06;
-    o.threads = 2;
-    dem::run(m, s, o);
-    dem::rebuild_neighbours(m, s);
+    const dem::State s = fallen(m, 0.06);
     const auto& nl = s.neighbours;
     const SpherePairs listed = listed_pairs(s, [](std::int32_t i, std::int32_t j) { ADD_FAILURE() << "pair " << i << ", " << j << " listed twice or out of order"; });
     const SpherePairs expected = pairs_within(s, [&](std::size_t i, std::size_t j) {

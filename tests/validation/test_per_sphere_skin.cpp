@@ -36,7 +36,7 @@ dem::State run_for(const dem::Model& m, double duration, int threads) {
 
 // At a build each sphere's half skin is its speed times skin_steps steps, between half of
 // skin_min and half of skin, and the list holds exactly the pairs closer than r_i + r_j plus
-// their two half skins: for balls (found in runs of cells) and with a clump (cell by cell).
+// their two half skins: for balls (found in runs of cells) and with a clump (through body pairs).
 TEST(PerSphereSkin, ListHoldsEveryPairWithinTheirTwoHalfSkins) {
   const std::string clump = "[[shape]]\nname = \"pair\"\nmaterial = \"A\"\nspheres = [[-2e-4, 0.0, 0.0, 3e-4], [2e-4, 0.0, 0.0, 3e-4]]\n";
   for (const bool with_clump : {false, true}) {

@@ -192,6 +192,36 @@ std::array<int, 3> sort_bodies_by_cell(State& s, const Grid& g, std::size_t wall
   return axis;
 }
 
+// Indices i with cell[i] >= 0 binned by cell into `item`, in index order within a cell. Only
+// occupied cells are touched: range[c] holds cell c's run of `item` while its stamp is the
+// returned one, so an empty cell is never cleared, written or read back (a heap's domain is
+// mostly empty: a stream above a bed).
+std::uint32_t bin_by_cell(const std::vector<std::int32_t>& cell, std::size_t cells, std::vector<NeighbourList::CellRange>& range,
+                          std::uint32_t& last_stamp, std::vector<std::int32_t>& occupied, std::vector<std::int32_t>& item) {
+  if (range.size() != cells || last_stamp == std::numeric_limits<std::uint32_t>::max()) {
+    range.assign(cells, {});
+    last_stamp = 0;
+  }
+  const std::uint32_t stamp = ++last_stamp;
+  NeighbourList::CellRange* const r = range.data();
+  occupied.clear();
+  for (const std::int32_t c : cell) {
+    if (c < 0) continue;
+    if (r[c].stamp != stamp) r[c] = {stamp, 0, 0}, occupied.push_back(c);
+    ++r[c].count;
+  }
+  std::int32_t placed = 0;
+  for (const std::int32_t c : occupied) r[c].first = placed, placed += r[c].count, r[c].count = 0;
+  item.resize(std::size_t(placed));
+  for (std::size_t i = 0; i < cell.size(); ++i)
+    if (const std::int32_t c = cell[i]; c >= 0) item[std::size_t(r[c].first + r[c].count++)] = std::int32_t(i);
+  return stamp;
+}
+
+// A bounding sphere's reach, a hair wider for the rounding of the spheres' positions from
+// their body's: a pair it keeps that does not reach is only tested again.
+constexpr double kBoundWider = 1 + 1e-9;
+
 // Each live body's partners b > a whose bounding spheres come within the skin of each other
 // (nl.body_start / nl.body_partner, a CSR list in body order), from a grid of cells as wide
 // as the widest two bodies' reach, each cell's bodies in ascending order. A clump's spheres
@@ -206,35 +236,17 @@ void find_body_partners(const Model& model, const State& s, const Grid& g, Neigh
     if (s.alive[b]) rmax = std::max(rmax, nl.body_reach[b]);
   }
   const Grid G = grid_over(g.origin, g.cell * Vec3(g.nx, g.ny, g.nz), 2 * rmax + model.skin);
-  const std::size_t cells = std::size_t(G.nx) * G.ny * G.nz;
-  if (nl.body_cell_range.size() != cells || nl.body_cell_stamp == std::numeric_limits<std::uint32_t>::max()) {
-    nl.body_cell_range.assign(cells, {});
-    nl.body_cell_stamp = 0;
-  }
-  const std::uint32_t stamp = ++nl.body_cell_stamp;
-  NeighbourList::CellRange* const range = nl.body_cell_range.data();
   std::vector<std::int32_t>& cell = nl.body_cell;
   cell.resize(std::size_t(nb));
   auto cell_of = [&](const std::array<int, 3>& e) { return (e[0] * G.ny + e[1]) * G.nz + e[2]; };
   team_for(std::size_t(nb), [&](std::int64_t b) { cell[b] = s.alive[b] ? cell_of(G.coords(s.position[b])) : -1; });
-  nl.body_occupied_cells.clear();
-  for (std::int32_t b = 0; b < nb; ++b) {
-    const int c = cell[b];
-    if (c < 0) continue;
-    if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.body_occupied_cells.push_back(c);
-    ++range[c].count;
-  }
-  std::int32_t placed = 0;
-  for (const std::int32_t c : nl.body_occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
-  nl.body_cell_body.resize(std::size_t(placed));
-  for (std::int32_t b = 0; b < nb; ++b)
-    if (const int c = cell[b]; c >= 0) nl.body_cell_body[std::size_t(range[c].first + range[c].count++)] = b;
+  const std::uint32_t stamp = bin_by_cell(cell, std::size_t(G.nx) * G.ny * G.nz, nl.body_cell_range, nl.body_cell_stamp,
+                                          nl.body_occupied_cells, nl.body_cell_body);
+  const NeighbourList::CellRange* const range = nl.body_cell_range.data();
   const std::int32_t* const in_cell = nl.body_cell_body.data();
   const Vec3* const centre = s.position.data();
   const double* const bound = nl.body_reach.data();
-  // (the reach a hair wider than the bounding spheres', for the rounding of the spheres'
-  // positions from their body's: a pair it keeps that does not reach is only tested again)
-  const double skin = model.skin, wider = 1 + 1e-9;
+  const double skin = model.skin;
   find_rows(threads_for(std::size_t(nb)), nb, nl.body_blocks, nl.body_start, [&](std::int64_t a, auto&& push) {
     const int c = cell[a];
     if (c < 0) return;
@@ -251,7 +263,7 @@ void find_body_partners(const Model& model, const State& s, const Grid& g, Neigh
           for (std::int32_t q = r.first + r.count - 1; q >= r.first; --q) {
             const std::int32_t b = in_cell[q];
             if (b <= a) break;
-            const double reach = (ra + bound[b]) * wider;
+            const double reach = (ra + bound[b]) * kBoundWider;
             push.keep(b, (centre[b] - p).squaredNorm() < reach * reach);
           }
         }
@@ -315,41 +327,29 @@ void rebuild_neighbours(const Model& model, State& s) {
     return (e[axis[0]] * nv + e[axis[1]]) * nw + e[axis[2]];
   };
 
-  // the live spheres by cell, in sphere order within a cell; only occupied cells are touched
-  if (nl.cell_range.size() != cells || nl.cell_stamp == std::numeric_limits<std::uint32_t>::max()) {
-    nl.cell_range.assign(cells, {});
-    nl.cell_stamp = 0;
-  }
-  const std::uint32_t stamp = ++nl.cell_stamp;
-  NeighbourList::CellRange* const range = nl.cell_range.data();
-  nl.occupied_cells.clear();
-  nl.sphere_cell.resize(n);
   // Every body a single sphere, each sphere's cell no lower than the one before and dead
   // spheres only after the live ones (a ball's sphere sits at its body's centre, so sorted
   // balls always are): a cell's spheres are then one run of indices, and so are three cells
   // in a row along w.
   bool in_runs = s.n_spheres() == s.n_bodies();
   if (in_runs) {
-    bool dead_seen = false;
+    nl.sphere_cell.resize(n);
     team_for(std::size_t(n), [&](std::int64_t i) { nl.sphere_cell[i] = s.alive[s.sphere_body[i]] ? cell_of(s.sphere_position[i]) : -1; });
-    for (std::int32_t i = 0, last = -1; i < n; ++i) {
+    bool dead_seen = false;
+    for (std::int32_t i = 0, last = -1; i < n && in_runs; ++i) {
       const int c = nl.sphere_cell[i];
       if (c < 0) {
         dead_seen = true;
         continue;
       }
-      in_runs = in_runs && !dead_seen && last <= c;
+      in_runs = !dead_seen && last <= c;
       last = c;
-      if (range[c].stamp != stamp) range[c] = {stamp, 0, 0}, nl.occupied_cells.push_back(c);
-      ++range[c].count;
     }
   }
+  std::uint32_t stamp = 0;
   if (in_runs) {
-    std::int32_t placed = 0;
-    for (const std::int32_t c : nl.occupied_cells) range[c].first = placed, placed += range[c].count, range[c].count = 0;
-    nl.cell_sphere.resize(std::size_t(placed));
-    for (std::int32_t i = 0; i < n; ++i)
-      if (const int c = nl.sphere_cell[i]; c >= 0) nl.cell_sphere[std::size_t(range[c].first + range[c].count++)] = i;
+    // the live spheres by cell, in sphere order within a cell
+    stamp = bin_by_cell(nl.sphere_cell, cells, nl.cell_range, nl.cell_stamp, nl.occupied_cells, nl.cell_sphere);
   } else {
     // Bodies not all single spheres (or balls out of cell order): candidates from the body
     // pairs whose bounding spheres come within the skin. A clump's spheres overlap by half,
@@ -357,6 +357,7 @@ void rebuild_neighbours(const Model& model, State& s) {
     // candidates for its ~5 partners; its partner bodies hold a few dozen.
     find_body_partners(model, s, g, nl);
   }
+  const NeighbourList::CellRange* const range = nl.cell_range.data();
   const Vec3* const position = s.sphere_position.data();
   const double* const radius = s.sphere_radius.data();
   // candidate partners j > i within r_i + r_j + skin, other bodies only: the spheres of the
@@ -371,7 +372,7 @@ void rebuild_neighbours(const Model& model, State& s) {
     const double to_bound = ri + skin;
     for (std::int32_t q = nl.body_start[a]; q < nl.body_start[a + 1]; ++q) {
       const std::int32_t b = nl.body_partner[std::size_t(q)];
-      const double bound = (to_bound + nl.body_reach[b]) * (1 + 1e-9);
+      const double bound = (to_bound + nl.body_reach[b]) * kBoundWider;
       if ((s.position[b] - p).squaredNorm() >= bound * bound) continue;
       const std::int32_t lo = s.first_sphere[b], hi = s.first_sphere[b + 1];
       if (per_sphere) {

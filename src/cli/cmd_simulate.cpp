@@ -63,7 +63,9 @@ Action add_simulate(CLI::App& app) {
   cmd->footer("Examples:\n  segheap simulate assets/scenarios/validation/drop.toml --out out/drop\n"
               "  segheap simulate --resume out/drop        (after an interruption or a crash)\n"
               "Open OUT/vtk/spheres.pvd in ParaView (Glyph: Sphere, scale by radius, factor 2).\n"
-              "Ctrl-C (SIGINT) or SIGTERM writes OUT/checkpoint.bin and exits with code 1.");
+              "  segheap simulate --resume out/drop --duration 2   (a run that ended at its duration, taken on)\n"
+              "Ctrl-C (SIGINT) or SIGTERM writes OUT/checkpoint.bin and exits with code 1. A run that ends at its\n"
+              "duration keeps its checkpoint, to be extended; a settled one removes it.");
   cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, see ../shared/DESIGN.md)");
   cmd->add_option("--resume", a->resume, "continue the run whose output folder this is, from its checkpoint");
   cmd->add_option("--out", a->out, "output folder (default: the scenario's output.directory)");
@@ -118,6 +120,12 @@ Action add_simulate(CLI::App& app) {
         record.duration = a->duration;
       }
       model.duration = record.duration;
+      // a run that ended at its duration keeps its last checkpoint, to be extended; resumed as
+      // it is, it writes its outputs again and nothing else (what a crash between the end's
+      // checkpoint and its summary needs)
+      if (!cmd->count("--duration") && state.steps >= std::llround(model.duration / model.time_step))
+        std::cerr << "segheap: the run in " << out.string() << " is at its end (t = " << state.time
+                  << " s): its outputs are written again; --duration LATER extends it\n";
       // every index read from the file, checked before a step reads it
       if (const std::string bad = dem::check_state(model, state); !bad.empty())
         throw core::InputError((out / "checkpoint.bin").string(), "does not match its scenario: " + bad);
@@ -212,7 +220,8 @@ Action add_simulate(CLI::App& app) {
     core::write_file_atomic(out / "final.csv", snapshot::final_csv(model, state));
     std::size_t inserted = model.bodies.size();
     for (const auto& f : state.factories) inserted += std::size_t(f.inserted);
-    const std::optional<double> whole_wall = wall_before ? std::optional<double>(*wall_before + summary.wall_s) : std::nullopt;
+    const bool whole_known = wall_before.has_value();  // (not from a checkpoint of an older format)
+    const double whole_wall = wall_before.value_or(0.0) + summary.wall_s;
     const double fastest = dem::max_body_speed(state);  // m/s: what the settled stop's max_speed tests
     nlohmann::json j = {{"tool", "segheap simulate"},
                         {"version", SEGHEAP_VERSION},
@@ -226,7 +235,7 @@ Action add_simulate(CLI::App& app) {
                         {"stop_reason", summary.stop_reason},
                         {"resumed", resumed},
                         {"wall_seconds", summary.wall_s},
-                        {"wall_seconds_whole_run", whole_wall ? nlohmann::json(*whole_wall) : nlohmann::json(nullptr)},
+                        {"wall_seconds_whole_run", whole_known ? nlohmann::json(whole_wall) : nlohmann::json(nullptr)},
                         {"threads", summary.threads},
                         {"mean_threads", summary.mean_threads},
                         {"thread_changes", summary.thread_changes},
@@ -244,8 +253,16 @@ Action add_simulate(CLI::App& app) {
     // the angle of repose, when the bodies form a heap with a flank to fit
     const auto repose = analysis::snapshot_repose(analysis::snapshot_bodies(final_snap));
     if (repose.repose.left || repose.repose.right) j["angle_of_repose"] = repose_json(repose);
+    // a run stopped by its duration can be extended (--resume OUT --duration LATER): its last
+    // checkpoint is kept, and named in the summary so that a study tells it from one written
+    // later by an extension cut short. A settled heap is complete: its checkpoint goes.
+    const bool extendable = summary.stop_reason == "duration";
+    if (extendable) {
+      checkpoint(state);
+      if (const auto sum = snapshot::checkpoint_checksum(out / "checkpoint.bin")) j["checkpoint_checksum"] = *sum;
+    }
     core::write_file_atomic(out / "summary.json", j.dump(2) + "\n");
-    std::filesystem::remove(out / "checkpoint.bin", ec);  // the run is complete
+    if (!extendable) std::filesystem::remove(out / "checkpoint.bin", ec);
     if (!a->quiet) {
       std::printf("segheap simulate  %s\n  %lld steps of %.3g s (%.1f %% of the Rayleigh time), %zu bodies, %zu spheres, stopped by %s\n",
                   record.scenario_path.c_str(), static_cast<long long>(state.steps), summary.time_step,
@@ -255,8 +272,8 @@ Action add_simulate(CLI::App& app) {
       std::printf("  %.2f s wall on %s, %.3g sphere-steps/s (a sphere's listed pairs %.2f, contacts %.2f); %lld bodies left the domain\n",
                   summary.wall_s, threads_text(summary).c_str(), summary.sphere_steps_per_s, summary.listed_pairs_per_sphere,
                   summary.contacts_per_sphere, static_cast<long long>(summary.bodies_lost));
-      if (resumed && whole_wall)
-        std::printf("  %.2f s wall over the whole run, every stretch resumed from a checkpoint included\n", *whole_wall);
+      if (resumed && whole_known)
+        std::printf("  %.2f s wall over the whole run, every stretch resumed from a checkpoint included\n", whole_wall);
       else if (resumed)
         std::printf("  the whole run's wall time is not known (resumed from a checkpoint of an older format)\n");
       auto flank = [](const auto& f) {
@@ -269,6 +286,8 @@ Action add_simulate(CLI::App& app) {
         std::printf("  repose       left %s, right %s (segheap repose %s/final.snap)\n", flank(repose.repose.left).c_str(),
                     flank(repose.repose.right).c_str(), out.string().c_str());
       std::printf("  results      %s/ (final.csv, summary.json, final.snap, snapshots/, vtk/spheres.pvd)\n", out.string().c_str());
+      if (extendable)
+        std::printf("  to go on     segheap simulate --resume %s --duration LATER (its checkpoint is kept)\n", out.string().c_str());
     }
     return 0;
   };

@@ -1,7 +1,9 @@
 #include "snapshot/checkpoint.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <type_traits>
 
 #include "core/atomic_file.hpp"
@@ -109,6 +111,18 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& rec, c
   fields(o, const_cast<dem::State&>(state), kCheckpointVersion);
   o.put<std::uint64_t>(core::file_checksum(kCheckpointVersion, o.out.data(), o.out.size()));
   core::write_file_atomic(file, o.out);
+}
+
+std::optional<std::string> checkpoint_checksum(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char head[8];
+  if (!in.read(head, 8) || std::memcmp(head, kMagic, 8) != 0) return std::nullopt;
+  in.seekg(-8, std::ios::end);
+  std::uint64_t sum;
+  if (in.tellg() < 16 || !in.read(reinterpret_cast<char*>(&sum), 8)) return std::nullopt;
+  char hex[24];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(sum));
+  return std::string(hex);
 }
 
 std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& file) {

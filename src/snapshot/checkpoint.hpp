@@ -39,4 +39,10 @@ void write_checkpoint(const std::filesystem::path& file, const RunRecord& record
 // Throws core::InputError naming the file when it is missing, foreign, truncated or corrupt.
 std::pair<RunRecord, dem::State> read_checkpoint(const std::filesystem::path& file);
 
+// The checksum a checkpoint ends with (its last 8 bytes) as 16 hex digits, read without reading
+// the file whole: what names one checkpoint among those a folder held (a run that ended at its
+// duration keeps its last one, and its summary.json says which). Nothing when there is no
+// checkpoint there, or the file is too short or foreign to be one; not a check of its contents.
+std::optional<std::string> checkpoint_checksum(const std::filesystem::path& file);
+
 }  // namespace snapshot

@@ -15,6 +15,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/process.hpp"
+#include "snapshot/checkpoint.hpp"
 #include "study/heap_angle.hpp"
 
 namespace study {
@@ -25,12 +26,6 @@ std::string read_text(const std::filesystem::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-
-bool finished(const std::filesystem::path& dir) {
-  return std::filesystem::exists(dir / "summary.json") && std::filesystem::exists(dir / "final.snap") &&
-         !std::filesystem::exists(dir / "checkpoint.bin");
 }
 
 double wall_of(const std::filesystem::path& dir) {
@@ -68,6 +63,21 @@ struct Active {
 };
 }  // namespace
 
+// A checkpoint left by an extension cut short (its checksum not the one the summary names) is a
+// run to resume.
+bool run_finished(const std::filesystem::path& dir) {
+  if (!std::filesystem::exists(dir / "summary.json") || !std::filesystem::exists(dir / "final.snap")) return false;
+  const auto left = snapshot::checkpoint_checksum(dir / "checkpoint.bin");
+  if (!left) return !std::filesystem::exists(dir / "checkpoint.bin");
+  try {
+    std::ifstream in(dir / "summary.json");
+    const auto j = nlohmann::json::parse(in);
+    return j.value("checkpoint_checksum", std::string()) == *left;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 std::string last_line_of(const std::filesystem::path& p) {
   const std::string s = read_text(p);
   std::size_t end = s.find_last_not_of("\r\n ");
@@ -103,7 +113,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
       std::filesystem::remove_all(r.dir);
       continue;
     }
-    if (finished(r.dir)) {
+    if (run_finished(r.dir)) {
       todo[i] = false;
       out[i].status = RunOutcome::Status::already_done;
       out[i].wall_s = wall_of(r.dir);
@@ -163,7 +173,7 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
       }
       const auto& r = runs[active[k].index];
       auto& o = out[active[k].index];
-      if (res.ok() && finished(r.dir)) {
+      if (res.ok() && run_finished(r.dir)) {
         o.status = RunOutcome::Status::finished;
         o.wall_s = wall_of(r.dir);
         char b[64];

@@ -49,6 +49,10 @@ std::vector<RunOutcome> run_all(const std::vector<PlannedRun>& runs, const RunSe
 // failed: for callers that need every run finished to go on.
 std::vector<RunOutcome> run_all_finished(const std::vector<PlannedRun>& runs, const RunSetOptions& options);
 
+// Whether the run in `dir` is finished: its summary and final snapshot written, and no
+// checkpoint left but the end's own (a run that stopped at its duration keeps it).
+bool run_finished(const std::filesystem::path& dir);
+
 // The last non-blank line of a log (a run's progress.log, a child's output): "" if none.
 std::string last_line_of(const std::filesystem::path& log);
 

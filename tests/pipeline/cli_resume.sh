@@ -2,7 +2,7 @@
 # Runs that last: a run killed with -9 and resumed from its last periodic checkpoint, and a
 # run stopped by SIGINT and resumed, both end with a final.csv identical to an uninterrupted
 # run, and one killed again and again while it writes checkpoints; --duration on a resume moves
-# the end; a corrupt checkpoint, or a scenario or one of its includes edited since, is refused.
+# the end, and takes a run that ended at its duration further; a corrupt checkpoint, or a scenario or one of its includes edited since, is refused.
 set -u
 segheap=$1
 root=$2
@@ -52,7 +52,16 @@ grep -q "checkpoint written" "$work/err" || fail "$(cat "$work/err")"
 cp -r "$work/int" "$work/longer"
 "$segheap" simulate --resume "$work/int" --quiet --threads 2 || fail "resume after SIGINT exited $?"
 cmp -s "$work/whole/final.csv" "$work/int/final.csv" || fail "final.csv after SIGINT and resume differs"
-[[ ! -e $work/int/checkpoint.bin ]] || fail "a finished run should remove its checkpoint"
+# a run that ends at its duration keeps its last checkpoint, to be extended, named in its summary
+python3 - "$work/int" <<'PY' || fail "the end's checkpoint is not the one summary.json names"
+import json, sys
+d = sys.argv[1]
+s = json.load(open(d + "/summary.json"))
+assert s["stop_reason"] == "duration", s
+with open(d + "/checkpoint.bin", "rb") as f:
+    f.seek(-8, 2)
+    assert s["checkpoint_checksum"] == "%016x" % int.from_bytes(f.read(8), "little"), s
+PY
 # the summaries' wall times: a run in one go gives its own for the whole run; a resumed one
 # its last stretch and, beside it, the whole run's, the interrupted stretch included
 python3 - "$work/whole/summary.json" "$work/int/summary.json" <<'PY' || fail "wall_seconds_whole_run"
@@ -70,6 +79,14 @@ PY
 "$segheap" simulate --resume "$work/longer" --duration 0.12 --quiet --threads 2 || fail "resume with --duration exited $?"
 python3 -c "import json,sys; s=json.load(open('$work/longer/summary.json')); sys.exit(not 0 <= s['simulated_s']-0.12 < s['time_step'])" ||
   fail "resume with --duration 0.12 ended at $(grep simulated_s "$work/longer/summary.json")"
+# a run that ended at its duration, taken on to a later one, ends as the one resumed to it from
+# an interruption; resumed as it is, it writes the same outputs again, with a note
+cp -r "$work/whole" "$work/extended"
+"$segheap" simulate --resume "$work/extended" --quiet --threads 2 2>"$work/err" || fail "resume at the end exited $?"
+grep -q "is at its end.*--duration LATER extends it" "$work/err" || fail "resume at the end: $(cat "$work/err")"
+cmp -s "$work/whole/final.csv" "$work/extended/final.csv" || fail "a resume at the end changed final.csv"
+"$segheap" simulate --resume "$work/extended" --duration 0.12 --quiet --threads 2 || fail "extending an ended run exited $?"
+cmp -s "$work/longer/final.csv" "$work/extended/final.csv" || fail "an ended run extended to 0.12 s differs from one resumed to it"
 
 # a corrupt checkpoint is refused with exit 2
 "$segheap" simulate "$scenario" --out "$work/bad" --quiet --threads 2 2>/dev/null &

@@ -2,9 +2,12 @@
 // and flat, non-monotone or out-of-range responses reported, never extrapolated.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include "core/error.hpp"
 #include "study/fit.hpp"
 #include "study/run_set.hpp"
+#include "support/paths.hpp"
 
 using study::TargetSolution;
 
@@ -78,4 +81,32 @@ TEST(StudyRuns, ParallelismSharesTheCoresAmongTheRuns) {
   EXPECT_EQ(study::choose_parallelism(4, 16, 0, 0).threads, 4);
   EXPECT_EQ(study::choose_parallelism(4, 2, 1, 0).threads, 2);
   EXPECT_EQ(study::choose_parallelism(4, 2, 0, 3).threads, 3);
+}
+
+namespace {
+void write(const std::filesystem::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+}  // namespace
+
+// A run is finished with its summary and final snapshot written and no checkpoint left but the
+// end's own: the one its summary names by the checksum a checkpoint ends with (its last 8
+// bytes, little-endian), as a run that stopped at its duration leaves it.
+TEST(StudyRuns, ARunIsFinishedWithNoCheckpointLeftButTheOneItsSummaryNames) {
+  const auto dir = testing_support::scratch("run-finished");
+  EXPECT_FALSE(study::run_finished(dir));
+  write(dir / "final.snap", "snap");
+  write(dir / "summary.json", R"({"stop_reason": "settled"})");
+  EXPECT_TRUE(study::run_finished(dir));  // settled: its checkpoint removed
+  // an interrupted extension's checkpoint (or any a summary does not name)
+  const std::string end = std::string("SEGHEAPC") + std::string(16, '\0') + "\x08\x07\x06\x05\x04\x03\x02\x01";
+  write(dir / "checkpoint.bin", end);
+  EXPECT_FALSE(study::run_finished(dir));
+  write(dir / "summary.json", R"({"stop_reason": "duration", "checkpoint_checksum": "0102030405060708"})");
+  EXPECT_TRUE(study::run_finished(dir));
+  write(dir / "checkpoint.bin", end.substr(0, end.size() - 1) + "\x02");  // written since
+  EXPECT_FALSE(study::run_finished(dir));
+  write(dir / "checkpoint.bin", "not a checkpoint, whatever its length");
+  EXPECT_FALSE(study::run_finished(dir));
+  std::filesystem::remove(dir / "final.snap");
+  write(dir / "checkpoint.bin", end);
+  EXPECT_FALSE(study::run_finished(dir));  // the end's checkpoint, but no final snapshot
 }

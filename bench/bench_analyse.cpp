@@ -64,11 +64,13 @@ void BM_DecodeThenRectify(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(analysis::calibrate(analysis::load_colour_image(p.image), r));
 }
 
-// The same, rectified band by band behind the decoder (what analyse does)
+// The same, rectified band by band behind the decoder (what analyse does); argument 1: the
+// colour upsampled guided by the brightness (--jpeg-colour guided)
 void BM_RectifyWhileDecoding(benchmark::State& state) {
   const auto& p = photo();
+  const auto colour = state.range(0) ? analysis::JpegColourUpsampling::guided : analysis::JpegColourUpsampling::libjpeg;
   for (auto _ : state) {
-    analysis::IncomingImage in(p.image);
+    analysis::IncomingImage in(p.image, colour);
     analysis::CalibrationRequest r;
     r.corners = p.corners;
     r.box_mm = p.box_mm;
@@ -82,6 +84,7 @@ void BM_RectifyWhileDecoding(benchmark::State& state) {
 void BM_AnalyseEndToEnd(benchmark::State& state) {
   const auto& p = photo();
   analysis::AnalyseOptions o;
+  o.jpeg_colour = state.range(0) ? analysis::JpegColourUpsampling::guided : analysis::JpegColourUpsampling::libjpeg;
   o.image = p.image;
   o.profile = p.profile.string();
   o.calibration.corners = p.corners;
@@ -96,6 +99,6 @@ void BM_AnalyseEndToEnd(benchmark::State& state) {
 
 BENCHMARK(BM_Imread)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 BENCHMARK(BM_DecodeThenRectify)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_RectifyWhileDecoding)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
-BENCHMARK(BM_AnalyseEndToEnd)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4.0);
+BENCHMARK(BM_RectifyWhileDecoding)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+BENCHMARK(BM_AnalyseEndToEnd)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(4.0);
 BENCHMARK_MAIN();

@@ -27,6 +27,7 @@ segheap_test(unit_analysis unit
   unit/test_repose.cpp
   unit/test_lighting.cpp
   unit/test_jpeg_decode.cpp
+  unit/test_guided_colour.cpp
   unit/test_jpeg_colour.cpp
   unit/test_png_decode.cpp
   unit/test_atomic_file.cpp

@@ -5,6 +5,7 @@ add_library(segheap_analysis
   lighting.cpp
   image_io.cpp
   jpeg_decode.cpp
+  guided_colour.cpp
   png_decode.cpp
   tiff_decode.cpp
   calibration.cpp

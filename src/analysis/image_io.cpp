@@ -147,7 +147,7 @@ struct IncomingImage::State {
   std::exception_ptr error;
 };
 
-IncomingImage::IncomingImage(const std::filesystem::path& file) : state_(std::make_shared<State>()) {
+IncomingImage::IncomingImage(const std::filesystem::path& file, JpegColourUpsampling colour) : state_(std::make_shared<State>()) {
   State& st = *state_;
   st.bytes = read_checked(file);
   st.file = file;
@@ -157,7 +157,7 @@ IncomingImage::IncomingImage(const std::filesystem::path& file) : state_(std::ma
     st.rows = st.image.rows;
     return;
   }
-  st.decoder = std::thread([&st] {
+  st.decoder = std::thread([&st, colour] {
     std::exception_ptr error;
     try {
       const bool plain = decode_jpeg_rows(
@@ -171,7 +171,8 @@ IncomingImage::IncomingImage(const std::filesystem::path& file) : state_(std::ma
             std::lock_guard<std::mutex> lock(st.mutex);
             st.rows = n;
             st.changed.notify_all();
-          });
+          },
+          colour);
       if (!plain) {
         cv::Mat3b whole = decode(st.bytes, st.file, false);
         std::lock_guard<std::mutex> lock(st.mutex);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "analysis/jpeg_decode.hpp"
+
 namespace analysis {
 
 // Reads a colour image (8-bit BGR). Throws core::InputError naming the file when it is
@@ -29,10 +31,11 @@ cv::Mat3b decode_colour_preview(const std::vector<unsigned char>& bytes, const s
 // (not CMYK, upright) is decoded on a thread of its own while the caller uses the rows
 // decoded so far: analyse rectifies a photo in bands behind the decoder. Any other image is
 // decoded whole by the constructor. A file that cannot be read, or whose header is damaged,
-// throws from the constructor; damage further in throws from finish().
+// throws from the constructor; damage further in throws from finish(). `colour` says how a
+// plain JPEG's half-resolution colour is brought to every pixel (jpeg_decode.hpp).
 class IncomingImage {
  public:
-  explicit IncomingImage(const std::filesystem::path& file);
+  explicit IncomingImage(const std::filesystem::path& file, JpegColourUpsampling colour = JpegColourUpsampling::libjpeg);
   ~IncomingImage();  // waits for the decoding thread
   IncomingImage(const IncomingImage&) = delete;
   IncomingImage& operator=(const IncomingImage&) = delete;

@@ -56,14 +56,16 @@ std::optional<JpegColour> read_jpeg_colour(const std::filesystem::path& file) {
   return c;
 }
 
-std::string see_through_jpeg_warning(const std::string& name, const JpegColour& c) {
+std::string see_through_jpeg_warning(const std::string& name, const JpegColour& c, JpegColourUpsampling how) {
   const bool half = c.across * c.down > 1, low = c.quality > 0 && c.quality < 95;
   if (!half && !low) return "";
   std::string what = half ? "its colour at reduced resolution (" + c.sampling() + ")" : "its colour";
   if (c.quality > 0) what += std::string(half ? " and" : "") + " at quality " + std::to_string(c.quality);
-  return "the photo is a JPEG with " + what + ": " + name +
-         "'s share of each pixel blurs across particle edges, and its CoV reads high (10-36 % on the test renders, against 5-12 % "
-         "from PNG, TIFF or JPEG 4:4:4 at quality 95 or more)";
+  // (bench/transparent_split.sh: TAED at opacity 0.3 and 0.6, quality 92)
+  const bool guided = half && how == JpegColourUpsampling::guided;
+  return "the photo is a JPEG with " + what + ": " + name + "'s share of each pixel blurs across particle edges" +
+         (guided ? " (less with its colour upsampled guided by the brightness, as here)" : "") + ", and its CoV reads high (" +
+         (guided ? "4-23 %" : "7-36 %") + " on the test renders, against 1-10 % from PNG, TIFF or JPEG 4:4:4 at quality 95 or more)";
 }
 
 }  // namespace analysis

@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include "analysis/jpeg_decode.hpp"
+
 namespace analysis {
 
 struct JpegColour {
@@ -21,7 +23,8 @@ struct JpegColour {
 std::optional<JpegColour> read_jpeg_colour(const std::filesystem::path& file);
 
 // The warning `analyse --transparent` gives for a JPEG whose colour is at reduced resolution
-// or quality (empty when it is at full resolution and quality 95 or more).
-std::string see_through_jpeg_warning(const std::string& name, const JpegColour& c);
+// or quality (empty when it is at full resolution and quality 95 or more), with what the test
+// renders read with the colour brought to every pixel as `how` did it.
+std::string see_through_jpeg_warning(const std::string& name, const JpegColour& c, JpegColourUpsampling how);
 
 }  // namespace analysis

@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "analysis/guided_colour.hpp"
 #include "core/error.hpp"
 
 namespace analysis {
@@ -87,22 +88,72 @@ void apply_orientation(cv::Mat& m, int orientation) {
   }
 }
 
+// A YCbCr JPEG whose colour is sampled at half resolution across, down or both (4:2:0, 4:2:2,
+// 4:4:0), both colour planes alike: what guided_colour.hpp upsamples
+bool colour_halved(const jpeg_decompress_struct& info) {
+  if (info.num_components != 3 || info.jpeg_color_space != JCS_YCbCr) return false;
+  const auto& c = info.comp_info;
+  if (c[1].h_samp_factor != 1 || c[1].v_samp_factor != 1 || c[2].h_samp_factor != 1 || c[2].v_samp_factor != 1) return false;
+  return c[0].h_samp_factor <= 2 && c[0].v_samp_factor <= 2 && c[0].h_samp_factor * c[0].v_samp_factor > 1;
+}
+
 }  // namespace
 
 bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
-                      const std::function<void()>& sized, const std::function<void(int)>& rows_done) {
+                      const std::function<void()>& sized, const std::function<void(int)>& rows_done, JpegColourUpsampling colour) {
   if (exif_orientation(bytes) != 1) return false;
   jpeg_decompress_struct info{};
   ErrorManager err;
   attach(info, err);
   volatile bool plain = false;  // (set between setjmp and a longjmp back to it)
   unsigned char* rows[16];
+  // the guided path's planes and row pointers: declared out here, as a longjmp from libjpeg
+  // must not leave a C++ object of its own frame behind
+  JpegPlanes planes;
+  std::vector<JSAMPROW> to_y, to_cb, to_cr;
   if (setjmp(err.jump) == 0) {
     jpeg_create_decompress(&info);
     jpeg_mem_src(&info, bytes.data(), static_cast<unsigned long>(bytes.size()));
     jpeg_read_header(&info, TRUE);
     plain = info.jpeg_color_space != JCS_CMYK && info.jpeg_color_space != JCS_YCCK;
-    if (plain) {
+    if (plain && colour == JpegColourUpsampling::guided && colour_halved(info)) {
+      // the planes as stored, a row of MCUs at a time, and the rows whose colour samples are
+      // all read brought to full resolution behind them
+      info.raw_data_out = TRUE;
+      info.out_color_space = JCS_YCbCr;
+      jpeg_start_decompress(&info);
+      const jpeg_component_info* c = info.comp_info;
+      const int h = c[0].h_samp_factor, v = c[0].v_samp_factor, band = v * DCTSIZE;
+      const int imcu_rows = int(info.total_iMCU_rows);
+      // (an MCU holds one block of each colour plane; libjpeg may write a whole MCU past the
+      // picture's edge, so each plane gets one more)
+      const int mcus_across = int(c[1].width_in_blocks);
+      planes.width = int(info.output_width), planes.height = int(info.output_height);
+      planes.across = h, planes.down = v;
+      planes.y.create(imcu_rows * band, (mcus_across + 1) * h * DCTSIZE);
+      planes.cb.create(imcu_rows * DCTSIZE, (mcus_across + 1) * DCTSIZE);
+      planes.cr.create(imcu_rows * DCTSIZE, (mcus_across + 1) * DCTSIZE);
+      to_y.resize(std::size_t(band)), to_cb.resize(DCTSIZE), to_cr.resize(DCTSIZE);
+      image.create(planes.height, planes.width);
+      sized();
+      int done = 0;
+      for (int k = 0; k < imcu_rows; ++k) {
+        for (int r = 0; r < band; ++r) to_y[std::size_t(r)] = planes.y.ptr<unsigned char>(k * band + r);
+        for (int r = 0; r < DCTSIZE; ++r)
+          to_cb[std::size_t(r)] = planes.cb.ptr<unsigned char>(k * DCTSIZE + r), to_cr[std::size_t(r)] = planes.cr.ptr<unsigned char>(k * DCTSIZE + r);
+        JSAMPARRAY three[3] = {to_y.data(), to_cb.data(), to_cr.data()};
+        if (jpeg_read_raw_data(&info, three, JDIMENSION(band)) == 0) break;  // (a suspended source: not with memory)
+        const bool last = k + 1 == imcu_rows;
+        int upto = std::min(planes.height, (k + 1) * band);
+        while (!last && upto > done && colour_rows_needed(planes, upto) > (k + 1) * DCTSIZE) --upto;
+        if (upto > done) {
+          guided_colour_rows(planes, done, upto, image);
+          done = upto;
+          rows_done(done);
+        }
+      }
+      jpeg_finish_decompress(&info);
+    } else if (plain) {
       info.out_color_space = JCS_EXT_BGR;
       jpeg_start_decompress(&info);
       image.create(int(info.output_height), int(info.output_width));

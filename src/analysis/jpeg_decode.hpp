@@ -19,13 +19,19 @@ namespace analysis {
 // smallest DCT scale (1/2, 1/4, 1/8) whose upright width is still at least min_width px.
 cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width = 0);
 
+// How a JPEG's colour, kept at half resolution (4:2:0, 4:2:2), is brought to every pixel:
+// libjpeg's triangle weights, or those weighted by the likeness of each pixel's brightness to
+// the samples' (guided_colour.hpp). A JPEG with colour at every pixel reads the same either way.
+enum class JpegColourUpsampling { libjpeg, guided };
+
 // Decodes a plain JPEG (not CMYK, upright: EXIF orientation 1) into `image`, 8-bit BGR, a group
 // of rows at a time, so that another thread can use the rows decoded so far: `sized` is
 // called once `image` is allocated, then rows_done(n) each time rows [0, n) are whole. Returns
 // false, decoding nothing, for any other JPEG (decode_jpeg reads those). Throws as decode_jpeg;
 // the rows not yet decoded are then left as they were.
 bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
-                      const std::function<void()>& sized, const std::function<void(int)>& rows_done);
+                      const std::function<void()>& sized, const std::function<void(int)>& rows_done,
+                      JpegColourUpsampling colour = JpegColourUpsampling::libjpeg);
 
 // A JPEG's frame as its header gives it: each component's sampling factors and quantisation
 // table, and those tables' steps in natural (row by row) order.

@@ -212,7 +212,9 @@ AnalysisResult analyse(AnalyseOptions o) {
                            " % of the image's pixels are fully transparent and were analysed by their colour (exclude them with --roi)");
   };
   if (o.species_masks.empty()) {
-    incoming.emplace(o.image);
+    r.jpeg_upsampling = o.jpeg_colour.value_or(o.transparent ? JpegColourUpsampling::guided : JpegColourUpsampling::libjpeg);
+    if (const auto jpeg = read_jpeg_colour(o.image); jpeg && jpeg->across * jpeg->down > 1) r.jpeg_colour = jpeg;
+    incoming.emplace(o.image, r.jpeg_upsampling);
     input = incoming->image();
     if (o.calibration.corners && !o.calibration.auto_corners)
       o.calibration.await_rows = [&incoming](int n) { return incoming->await_rows(n); };
@@ -319,7 +321,8 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (o.transparent) {
     r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
     if (const auto jpeg = read_jpeg_colour(o.image))
-      if (std::string w = see_through_jpeg_warning(o.transparent->species, *jpeg); !w.empty()) r.warnings.push_back(std::move(w));
+      if (std::string w = see_through_jpeg_warning(o.transparent->species, *jpeg, r.jpeg_upsampling); !w.empty())
+        r.warnings.push_back(std::move(w));
   }
   if (o.species_masks.empty() && differ_in_brightness_only(r.profile)) {
     const GreyThreshold how = o.grey_threshold.value_or(GreyThreshold{});

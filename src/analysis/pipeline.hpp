@@ -15,6 +15,8 @@
 #include "analysis/transparent_split.hpp"
 #include "analysis/grey_levels.hpp"
 #include "analysis/grid_offsets.hpp"
+#include "analysis/jpeg_colour.hpp"
+#include "analysis/jpeg_decode.hpp"
 #include "analysis/random_mixture.hpp"
 #include "analysis/repose.hpp"
 #include "analysis/segmentation.hpp"
@@ -43,6 +45,9 @@ struct AnalyseOptions {
   UnmixMode unmix = UnmixMode::Off;  // boundary pixels split by colour shares (colour_unmix.hpp)
   std::optional<TransparentOption> transparent;  // a see-through species (transparent_split.hpp); implies unmix
   bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
+  // how a JPEG's half-resolution colour is brought to every pixel (jpeg_decode.hpp); none:
+  // guided by the brightness for a see-through species, libjpeg's otherwise
+  std::optional<JpegColourUpsampling> jpeg_colour;
   // two species that differ in brightness only: where their split comes from (grey_levels.hpp);
   // unset: the photo's own threshold for such a profile, nothing for others
   std::optional<GreyThreshold> grey_threshold;
@@ -64,6 +69,10 @@ struct AnalysisResult {
   cv::Size input_size;
   Calibration calibration;
   std::optional<FoundBox> found_box;   // the corners --corners auto found
+  // a JPEG input with its colour at half resolution: its sampling and quality, and how its
+  // colour was brought to every pixel
+  std::optional<JpegColour> jpeg_colour;
+  JpegColourUpsampling jpeg_upsampling = JpegColourUpsampling::libjpeg;
   cv::Mat3b input_preview;             // with found_box: the input, downscaled by input_preview_scale
   double input_preview_scale = 1;
   ColourProfile profile;

@@ -23,6 +23,7 @@ struct AnalyseArgs {
   std::string mask_foreground = "white";
   std::string grey_threshold;
   std::string transparent;
+  std::string jpeg_colour;
 };
 
 analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
@@ -65,6 +66,8 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   if (cmd.count("--unmix")) o.unmix = a.unmix.empty() ? analysis::UnmixMode::Labels : analysis::unmix_mode_from(a.unmix, "--unmix");
   if (!a.transparent.empty()) o.transparent = analysis::TransparentOption::parse(a.transparent);
   o.deglare = a.deglare;
+  if (!a.jpeg_colour.empty())
+    o.jpeg_colour = a.jpeg_colour == "guided" ? analysis::JpegColourUpsampling::guided : analysis::JpegColourUpsampling::libjpeg;
   if (cmd.count("--grey-threshold")) o.grey_threshold = analysis::GreyThreshold::parse(a.grey_threshold);
   if (a.flat_field == "auto") o.flat_field = analysis::FlatField::Auto;
   else if (!a.flat_field.empty()) o.flat_field = analysis::FlatField::Reference, o.flat_field_image = a.flat_field;
@@ -112,6 +115,11 @@ Action add_analyse(CLI::App& app) {
                   "NAME or NAME=SHARE: two species, NAME see-through: a pixel showing at least SHARE of NAME's colour "
                   "(default: the valley of the heap's shares, found in the photo) is NAME (unmixes as --unmix labels "
                   "unless --unmix shares is given)");
+  cmd->add_option("--jpeg-colour", args->jpeg_colour,
+                  "a JPEG whose colour is kept at half resolution (4:2:0, as cameras write): guided brings it to every "
+                  "pixel weighted by the likeness of the pixels' brightness (a colour edge stays sharp where it shows in "
+                  "brightness; slower), libjpeg by libjpeg's fixed weights (default: guided with --transparent, else libjpeg)")
+      ->check(CLI::IsMember({"guided", "libjpeg"}));
   cmd->add_flag("--deglare", args->deglare,
                 "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
   cmd->add_option("--grey-threshold", args->grey_threshold,

@@ -76,6 +76,18 @@ std::string result_json(const analysis::AnalysisResult& r) {
                                          {"fill", r.found_box->fill},
                                          {"order", "bottom-left, bottom-right, top-right, top-left"}};
   }
+  if (r.jpeg_colour) {
+    const bool guided = r.jpeg_upsampling == analysis::JpegColourUpsampling::guided;
+    j["jpeg_colour"] = {{"sampling", r.jpeg_colour->sampling()},
+                        {"quality", r.jpeg_colour->quality},
+                        {"upsampling", guided ? "guided" : "libjpeg"},
+                        {"method", guided ? "each pixel's colour from its nearest colour samples with libjpeg's triangle weights, each "
+                                            "multiplied by exp(-d^2 / (2 x 8^2)), d the gap in grey levels between the pixel's "
+                                            "brightness and the mean brightness of the pixels the sample covers (joint bilateral "
+                                            "upsampling, Kopf et al., ACM Trans. Graph. 26 (2007) 96)"
+                                          : "libjpeg's upsampling: each pixel's colour from its nearest colour samples with fixed "
+                                            "triangle weights (3/4, 1/4 across and down)"}};
+  }
   j["profile"] = {{"source", r.profile_source}, {"name", r.profile.name},
                   {"rejection_distance", r.profile.rejection_distance}};
   const auto& lc = r.label_counts;

@@ -37,15 +37,20 @@ TEST(JpegColour, SamplingAndQualityOfFilesWrittenAtKnownSettings) {
 }
 
 TEST(JpegColour, WarnsForASeeThroughSpeciesOnlyWhereTheColourIsReduced) {
+  using analysis::JpegColourUpsampling;
   analysis::JpegColour c;
   c.quality = 98;
-  EXPECT_EQ(analysis::see_through_jpeg_warning("TAED", c), "");
+  EXPECT_EQ(analysis::see_through_jpeg_warning("TAED", c, JpegColourUpsampling::guided), "");
   c.quality = 92;
-  EXPECT_NE(analysis::see_through_jpeg_warning("TAED", c).find("at quality 92"), std::string::npos);
+  EXPECT_NE(analysis::see_through_jpeg_warning("TAED", c, JpegColourUpsampling::guided).find("at quality 92"), std::string::npos);
   c.quality = 98, c.across = c.down = 2;
-  const std::string w = analysis::see_through_jpeg_warning("TAED", c);
+  const std::string w = analysis::see_through_jpeg_warning("TAED", c, JpegColourUpsampling::libjpeg);
   EXPECT_NE(w.find("(4:2:0)"), std::string::npos) << w;
   EXPECT_NE(w.find("TAED's share"), std::string::npos) << w;
+  EXPECT_EQ(w.find("guided"), std::string::npos) << w;
+  // with the colour upsampled guided by the brightness, the warning says so
+  const std::string g = analysis::see_through_jpeg_warning("TAED", c, JpegColourUpsampling::guided);
+  EXPECT_NE(g.find("guided by the brightness"), std::string::npos) << g;
 }
 
 TEST(JpegColour, NotAColourJpegGivesNothing) {

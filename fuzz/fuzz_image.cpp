@@ -1,9 +1,13 @@
 // Image decode and analysis: the bytes as a photo (PNG or JPEG by their signature, anything
 // else as given), analysed as `segheap analyse IMAGE --mm-per-px 0.5 --bin-mm 5` with the
 // shipped profile and 5 random-mixture realisations (each input fast); a JPEG's header is also
-// read for its colour's sampling and quality, as `analyse --transparent` reads it.
+// read for its colour's sampling and quality, as `analyse --transparent` reads it, and decoded
+// with its colour upsampled guided by the brightness.
 #include <cstdlib>
+#include <vector>
+
 #include "analysis/jpeg_colour.hpp"
+#include "analysis/jpeg_decode.hpp"
 #include "analysis/pipeline.hpp"
 #include "fuzz_support.hpp"
 
@@ -19,6 +23,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (jpeg) {
     const auto colour = analysis::read_jpeg_colour(file);  // never throws: nullopt for a header it cannot read
     if (colour && (colour->across < 1 || colour->down < 1 || colour->quality < 0 || colour->quality > 100)) std::abort();
+    // the colour upsampled guided by the brightness (analyse --transparent, --jpeg-colour guided)
+    fuzz::expect_clean_errors([&] {
+      const std::vector<unsigned char> bytes(data, data + size);
+      analysis::decode_jpeg(bytes, false, file.string(), 0, analysis::JpegColourUpsampling::guided);
+    });
   }
   fuzz::expect_clean_errors([&] {
     analysis::AnalyseOptions o;

@@ -100,10 +100,9 @@ std::vector<unsigned char> read_checked(const std::filesystem::path& file) {
   return bytes;
 }
 
-cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, bool grey) {
-  if (is_jpeg(bytes)) {
-    return decode_jpeg(bytes, grey, file.string());
-  }
+cv::Mat decode(const std::vector<unsigned char>& bytes, const std::filesystem::path& file, bool grey,
+               JpegColourUpsampling colour = JpegColourUpsampling::libjpeg) {
+  if (is_jpeg(bytes)) return decode_jpeg(bytes, grey, file.string(), 0, colour);
   if (is_png(bytes)) return decode_png(bytes, grey, file.string()).image;
   if (is_tiff(bytes)) return decode_tiff(bytes, grey, file.string());
   throw core::InputError(file.string(), "not an image segheap reads (PNG, JPEG or TIFF)");
@@ -174,7 +173,7 @@ IncomingImage::IncomingImage(const std::filesystem::path& file, JpegColourUpsamp
           },
           colour);
       if (!plain) {
-        cv::Mat3b whole = decode(st.bytes, st.file, false);
+        cv::Mat3b whole = decode(st.bytes, st.file, false, colour);
         std::lock_guard<std::mutex> lock(st.mutex);
         st.image = whole;
         st.sized = true;

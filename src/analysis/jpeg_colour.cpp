@@ -65,7 +65,7 @@ std::string see_through_jpeg_warning(const std::string& name, const JpegColour& 
   const bool guided = half && how == JpegColourUpsampling::guided;
   return "the photo is a JPEG with " + what + ": " + name + "'s share of each pixel blurs across particle edges" +
          (guided ? " (less with its colour upsampled guided by the brightness, as here)" : "") + ", and its CoV reads high (" +
-         (guided ? "4-23 %" : "7-36 %") + " on the test renders, against 1-10 % from PNG, TIFF or JPEG 4:4:4 at quality 95 or more)";
+         (guided ? "4-23 %" : "7-36 %") + " on the test renders, against 0-12 % from PNG, TIFF or JPEG 4:4:4 at quality 95 or more)";
 }
 
 }  // namespace analysis

@@ -99,9 +99,10 @@ bool colour_halved(const jpeg_decompress_struct& info) {
 
 }  // namespace
 
-bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
-                      const std::function<void()>& sized, const std::function<void(int)>& rows_done, JpegColourUpsampling colour) {
-  if (exif_orientation(bytes) != 1) return false;
+namespace {
+// decode_jpeg_rows as stored, whatever its EXIF orientation
+bool decode_stored_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
+                        const std::function<void()>& sized, const std::function<void(int)>& rows_done, JpegColourUpsampling colour) {
   jpeg_decompress_struct info{};
   ErrorManager err;
   attach(info, err);
@@ -173,6 +174,13 @@ bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string
   if (err.failed) throw core::InputError(where, std::string("damaged JPEG (") + err.message + ")");
   return plain;
 }
+}  // namespace
+
+bool decode_jpeg_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
+                      const std::function<void()>& sized, const std::function<void(int)>& rows_done, JpegColourUpsampling colour) {
+  if (exif_orientation(bytes) != 1) return false;
+  return decode_stored_rows(bytes, where, image, sized, rows_done, colour);
+}
 
 std::optional<JpegHeader> read_jpeg_header(const std::filesystem::path& file) {
   std::FILE* f = std::fopen(file.c_str(), "rb");
@@ -202,8 +210,17 @@ std::optional<JpegHeader> read_jpeg_header(const std::filesystem::path& file) {
   return header;
 }
 
-cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width) {
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width,
+                    JpegColourUpsampling colour) {
   const int orientation = exif_orientation(bytes);
+  if (colour == JpegColourUpsampling::guided && !grey && min_width <= 0) {
+    cv::Mat3b stored;
+    if (decode_stored_rows(bytes, where, stored, [] {}, [](int) {}, colour)) {
+      cv::Mat upright = stored;
+      apply_orientation(upright, orientation);
+      return upright;
+    }
+  }
   jpeg_decompress_struct info{};
   ErrorManager err;
   attach(info, err);

@@ -12,17 +12,19 @@
 
 namespace analysis {
 
+// How a JPEG's colour, kept at half resolution (4:2:0, 4:2:2), is brought to every pixel:
+// libjpeg's triangle weights, or those weighted by the likeness of each pixel's brightness to
+// the samples' (guided_colour.hpp). A JPEG with colour at every pixel reads the same either way.
+enum class JpegColourUpsampling { libjpeg, guided };
+
 // Decodes a whole JPEG into 8-bit BGR (grey = false) or one channel (grey = true), turned
 // upright by its EXIF orientation as OpenCV's reader does. Any libjpeg warning or error throws
 // core::InputError(where, libjpeg's message); libjpeg prints nothing. A CMYK or YCCK JPEG is
 // read as Adobe writes it (inverted CMYK). With min_width > 0 the picture is decoded at the
 // smallest DCT scale (1/2, 1/4, 1/8) whose upright width is still at least min_width px.
-cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width = 0);
-
-// How a JPEG's colour, kept at half resolution (4:2:0, 4:2:2), is brought to every pixel:
-// libjpeg's triangle weights, or those weighted by the likeness of each pixel's brightness to
-// the samples' (guided_colour.hpp). A JPEG with colour at every pixel reads the same either way.
-enum class JpegColourUpsampling { libjpeg, guided };
+// `colour` guided applies to a colour picture at full scale (libjpeg's otherwise).
+cv::Mat decode_jpeg(const std::vector<unsigned char>& bytes, bool grey, const std::string& where, int min_width = 0,
+                    JpegColourUpsampling colour = JpegColourUpsampling::libjpeg);
 
 // Decodes a plain JPEG (not CMYK, upright: EXIF orientation 1) into `image`, 8-bit BGR, a group
 // of rows at a time, so that another thread can use the rows decoded so far: `sized` is

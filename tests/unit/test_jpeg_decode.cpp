@@ -85,6 +85,15 @@ TEST(JpegDecode, EveryExifOrientationTurnsThePixelsAsOpenCVDoes) {
     if (orientation >= 5) {
       EXPECT_EQ(ours.cols, cv::imdecode(plain, cv::IMREAD_COLOR).rows);  // turned a quarter
     }
+    // the colour upsampled guided by the brightness, turned the same way: the same pixels as
+    // the upright file's, moved (its differences from libjpeg's sum the same over the picture)
+    const cv::Mat guided = analysis::decode_jpeg(b, false, "exif.jpg", 0, analysis::JpegColourUpsampling::guided);
+    ASSERT_EQ(guided.size(), theirs.size()) << int(orientation);
+    const cv::Mat upright_guided = analysis::decode_jpeg(plain, false, "plain.jpg", 0, analysis::JpegColourUpsampling::guided);
+    const cv::Mat upright = analysis::decode_jpeg(plain, false, "plain.jpg");
+    const double moved = cv::norm(guided, ours, cv::NORM_L1), stored = cv::norm(upright_guided, upright, cv::NORM_L1);
+    EXPECT_GT(stored, 0);
+    EXPECT_EQ(moved, stored) << int(orientation);
   }
 }
 

@@ -4,10 +4,8 @@
 // read for its colour's sampling and quality, as `analyse --transparent` reads it, and decoded
 // with its colour upsampled guided by the brightness.
 #include <cstdlib>
-#include <vector>
-
+#include "analysis/image_io.hpp"
 #include "analysis/jpeg_colour.hpp"
-#include "analysis/jpeg_decode.hpp"
 #include "analysis/pipeline.hpp"
 #include "fuzz_support.hpp"
 
@@ -24,10 +22,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto colour = analysis::read_jpeg_colour(file);  // never throws: nullopt for a header it cannot read
     if (colour && (colour->across < 1 || colour->down < 1 || colour->quality < 0 || colour->quality > 100)) std::abort();
     // the colour upsampled guided by the brightness (analyse --transparent, --jpeg-colour guided)
-    fuzz::expect_clean_errors([&] {
-      const std::vector<unsigned char> bytes(data, data + size);
-      analysis::decode_jpeg(bytes, false, file.string(), 0, analysis::JpegColourUpsampling::guided);
-    });
+    // (through the reader's checks, the pixel limit among them)
+    fuzz::expect_clean_errors([&] { analysis::IncomingImage(file, analysis::JpegColourUpsampling::guided).finish(); });
   }
   fuzz::expect_clean_errors([&] {
     analysis::AnalyseOptions o;

@@ -300,6 +300,8 @@ StudyResult run_study(const StudyOptions& o) {
     if (e.deglare) args.push_back("--deglare");
     if (!e.profile.empty()) args.insert(args.end(), {"--profile", e.profile.string()});
     if (!e.grey_threshold.empty()) args.insert(args.end(), {"--grey-threshold", e.grey_threshold});
+    if (!e.transparent.empty()) args.insert(args.end(), {"--transparent", e.transparent});
+    if (!e.jpeg_colour.empty()) args.insert(args.end(), {"--jpeg-colour", e.jpeg_colour});
     segheap(args, out / "logs" / "experiment.log", "experiment analyse");
     const json r = read_json(out / "experiment" / "result.json");
     experiment = aggregate({r});

@@ -7,6 +7,7 @@
 #include <toml++/toml.h>
 
 #include "analysis/grey_levels.hpp"
+#include "analysis/transparent_split.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
 #include "scenario/scenario_files.hpp"
@@ -198,7 +199,8 @@ StudySpec read_study(const std::filesystem::path& file) {
   if (const toml::node* ex = root.get("experiment")) {
     const auto* t = ex->as_table();
     if (!t) throw core::InputError(at(ex, "experiment"), "expected an [experiment] table");
-    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "profile", "grey_threshold"}, at, "experiment.");
+    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "profile", "grey_threshold", "transparent", "jpeg_colour"}, at,
+                   "experiment.");
     StudyExperiment e;
     const std::string photo = text(*t, "photo", at, "experiment.");
     e.photo = scenario::resolve_path(photo, file.parent_path());
@@ -236,6 +238,19 @@ StudySpec read_study(const std::filesystem::path& file) {
       } catch (const core::InputError& bad) {
         throw core::InputError(where, std::string(bad.what()).substr(bad.where().size() + 2));
       }
+    }
+    if (t->get("transparent")) {
+      e.transparent = text(*t, "transparent", at, "experiment.");
+      try {
+        analysis::TransparentOption::parse(e.transparent);
+      } catch (const core::InputError& bad) {
+        throw core::InputError(at(t->get("transparent"), "experiment.transparent"), std::string(bad.what()).substr(bad.where().size() + 2));
+      }
+    }
+    if (t->get("jpeg_colour")) {
+      e.jpeg_colour = text(*t, "jpeg_colour", at, "experiment.");
+      if (e.jpeg_colour != "guided" && e.jpeg_colour != "libjpeg")
+        throw core::InputError(at(t->get("jpeg_colour"), "experiment.jpeg_colour"), "expected \"guided\" or \"libjpeg\"");
     }
     s.experiment = e;
   }

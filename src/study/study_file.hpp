@@ -43,6 +43,8 @@ struct StudyExperiment {
   bool deglare = false;                     // analyse --deglare
   std::filesystem::path profile;            // analyse --profile (empty: analyse's default)
   std::string grey_threshold;               // analyse --grey-threshold (empty: its default)
+  std::string transparent;                  // analyse --transparent NAME[=SHARE] (empty: none)
+  std::string jpeg_colour;                  // analyse --jpeg-colour: guided, libjpeg (empty: its default)
 };
 
 struct StudySpec {

@@ -2,8 +2,8 @@
 # `segheap study` end to end on the shipped tiny study (assets/studies/tiny.toml): two models,
 # the rolling one calibrated to the clumped heap's angle, views, layers, baselines, compare,
 # maps and findings; a re-run resumes without running a heap; a changed study is refused;
-# heaps given as snapshots, an experiment photo analysed with --unmix and a grey one with a
-# grey-level profile; bad study files are one-line errors with nothing run.
+# heaps given as snapshots, an experiment photo analysed with --unmix, a grey one with a
+# grey-level profile and a JPEG of a see-through species with --transparent; bad study files are one-line errors with nothing run.
 set -u
 segheap=$1 root=$2
 here=$(cd "$(dirname "$0")" && pwd)
@@ -68,6 +68,16 @@ check "study with an experiment photo: exit 0, analysed with --unmix shares, in 
 check "study with a grey experiment photo: its profile, split at the photo's own grey level" \
   '[[ $? -eq 0 ]] && [[ $(json sg/experiment/result.json "d[\"grey_split\"][\"light\"] == \"BP\" and \"grey\" in d[\"profile\"][\"name\"].lower()") == True ]] || { tail -20 log4; false; }'
 
+# a see-through species photographed as a camera's JPEG: split as analyse --transparent splits it,
+# the photo's colour upsampled guided by its brightness
+"$segheap" render st/runs/CLUMPED/final.snap --style photo --px-per-mm 20 --transparent TAED=0.3 --out lab-see.jpg --quiet
+see_corners=$(json lab-see.truth.json "';'.join('%g,%g' % tuple(c) for c in d['corners_px'])")
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab-see.jpg"\ncorners = "%s"\nbox_mm = [%s]\nunmix = "shares"\ntransparent = "TAED"\n' \
+    "$see_corners" "$box"; } >exp-see.toml
+"$segheap" study exp-see.toml --out sv >log5 2>&1
+check "study with a see-through species in a JPEG: split, its colour upsampled guided" \
+  '[[ $? -eq 0 ]] && [[ $(json sv/experiment/result.json "d[\"transparent\"][\"species\"] == \"TAED\" and d[\"jpeg_colour\"][\"upsampling\"] == \"guided\"") == True ]] || { tail -20 log5; false; }'
+
 source "$here/expect_refusal.sh"
 cp "$root"/assets/studies/tiny-*.toml .
 study() { printf 'name = "t"\n%s\n[[model]]\nname = "A"\nscenario = "tiny-clumped.toml"\n[[model]]\nname = "B"\nscenario = "%s"\n%s\n' "$1" "$2" "$3" >"$4"; }
@@ -93,6 +103,10 @@ expect_refusal study-bad-unmix 'experiment.unmix: expected true, false, "labels"
 { cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\nprofile = "none.toml"\n'; } >badprofile.toml
 expect_refusal study-bad-grey "experiment.grey_threshold: expected auto, profile or a grey level 0-254, got '300'" "$work/o16" study badgrey.toml
 expect_refusal study-bad-profile "experiment.profile: no such profile 'none.toml'" "$work/o17" study badprofile.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\ntransparent = "TAED=1.5"\n'; } >badsee.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\njpeg_colour = "fancy"\n'; } >badjpeg.toml
+expect_refusal study-bad-transparent "experiment.transparent: the share in NAME=SHARE must lie between 0 and 1, got 'TAED=1.5'" "$work/o18" study badsee.toml
+expect_refusal study-bad-jpeg-colour 'experiment.jpeg_colour: expected "guided" or "libjpeg"' "$work/o19" study badjpeg.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml
 expect_refusal study-missing-scenario "no such scenario file 'nope.toml'" "$work/o3" study missing.toml

@@ -5,10 +5,12 @@ segheap=$1
 root=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$segheap" --help | grep -q "analyse"
-"$segheap" analyse --help | grep -q -- "--corners"
-"$segheap" sample heap --help | grep -q -- "--preset"
-"$segheap" --version | grep -q "0\."
+# (the pages read whole first: grep -q stops at its first match, and a page written in two
+# pieces would then die of SIGPIPE, failing the pipeline under pipefail)
+[[ $("$segheap" --help) == *analyse* ]]
+[[ $("$segheap" analyse --help) == *--corners* ]]
+[[ $("$segheap" sample heap --help) == *--preset* ]]
+[[ $("$segheap" --version) == *0.* ]]
 # README example: analyse a shipped sample with its corners
 corners=$(python3 - "$root/sample_images/heap-uneven-light.truth.json" <<'PY'
 import json, sys

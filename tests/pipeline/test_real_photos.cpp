@@ -114,6 +114,32 @@ TEST(RealPhotos, DrumUnmixedKeepsTheDiscsAndTheOrder) {
   }
 }
 
+// The camera JPEGs' colour upsampled guided by their brightness (analyse --jpeg-colour guided):
+// the same discs, the same area shares, CoVs within a few per cent of libjpeg's (it moves
+// colour at edges only) and the segregated frame still the more segregated
+TEST(RealPhotos, DrumWithItsColourUpsampledGuidedKeepsTheDiscsAndTheOrder) {
+  REQUIRE_SHARED();
+  std::vector<double> cov;
+  for (const std::string frame : {"f0002", "f0097"}) {
+    AnalyseOptions o = drum(frame);
+    o.unmix = UnmixMode::Shares;
+    const auto plain = analyse(o);
+    o.jpeg_colour = analysis::JpegColourUpsampling::guided;
+    const auto r = analyse(o);
+    ASSERT_TRUE(r.jpeg_colour) << frame;  // a 4:2:0 camera JPEG
+    EXPECT_EQ(r.jpeg_upsampling, analysis::JpegColourUpsampling::guided);
+    const auto blue = static_cast<std::uint8_t>(species_index(r, "blue"));
+    int boxes = 0;
+    EXPECT_GE(labelled_share(r, photos() / "labels" / ("drum_blue_white_" + frame + "_BLUE_yolo.txt"), blue, &boxes), 0.9) << frame;
+    EXPECT_NEAR(r.main.stats.species[blue].fraction, 0.5, 0.08) << frame;
+    const double before = plain.main.stats.species[static_cast<std::uint8_t>(species_index(plain, "blue"))].cov;
+    EXPECT_NEAR(r.main.stats.species[blue].cov, before, 0.05 * before) << frame;
+    std::printf("drum %s, --unmix shares: blue CoV %.4f guided, %.4f libjpeg\n", frame.c_str(), r.main.stats.species[blue].cov, before);
+    cov.push_back(r.main.stats.species[blue].cov);
+  }
+  EXPECT_GT(cov[0], 1.3 * cov[1]);
+}
+
 TEST(RealPhotos, OatsRaisinsMasksGiveThePublishedAreaFraction) {
   REQUIRE_SHARED();
   AnalyseOptions o;

@@ -62,8 +62,8 @@ Action add_simulate(CLI::App& app) {
   auto* cmd = app.add_subcommand("simulate", "Run a DEM scenario (TOML): final.csv, summary.json, snapshots, VTK series");
   cmd->footer("Examples:\n  segheap simulate assets/scenarios/validation/drop.toml --out out/drop\n"
               "  segheap simulate --resume out/drop        (after an interruption or a crash)\n"
-              "Open OUT/vtk/spheres.pvd in ParaView (Glyph: Sphere, scale by radius, factor 2).\n"
               "  segheap simulate --resume out/drop --duration 2   (a run that ended at its duration, taken on)\n"
+              "Open OUT/vtk/spheres.pvd in ParaView (Glyph: Sphere, scale by radius, factor 2).\n"
               "Ctrl-C (SIGINT) or SIGTERM writes OUT/checkpoint.bin and exits with code 1. A run that ends at its\n"
               "duration keeps its checkpoint, to be extended; a settled one removes it.");
   cmd->add_option("SCENARIO", a->scenario, "scenario file (TOML, see ../shared/DESIGN.md)");

@@ -97,9 +97,6 @@ bool colour_halved(const jpeg_decompress_struct& info) {
   return c[0].h_samp_factor <= 2 && c[0].v_samp_factor <= 2 && c[0].h_samp_factor * c[0].v_samp_factor > 1;
 }
 
-}  // namespace
-
-namespace {
 // decode_jpeg_rows as stored, whatever its EXIF orientation
 bool decode_stored_rows(const std::vector<unsigned char>& bytes, const std::string& where, cv::Mat3b& image,
                         const std::function<void()>& sized, const std::function<void(int)>& rows_done, JpegColourUpsampling colour) {

@@ -202,6 +202,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   cv::Mat1b mask_labels;
   // a photo rectified through its corners is warped band by band behind its decoder
   std::optional<IncomingImage> incoming;
+  std::optional<JpegColour> jpeg;  // a JPEG photo's colour sampling and quality, from its header
   auto finish_input = [&] {
     if (!incoming) return;
     double transparent = 0;
@@ -213,7 +214,8 @@ AnalysisResult analyse(AnalyseOptions o) {
   };
   if (o.species_masks.empty()) {
     r.jpeg_upsampling = o.jpeg_colour.value_or(o.transparent ? JpegColourUpsampling::guided : JpegColourUpsampling::libjpeg);
-    if (const auto jpeg = read_jpeg_colour(o.image); jpeg && jpeg->across * jpeg->down > 1) r.jpeg_colour = jpeg;
+    jpeg = read_jpeg_colour(o.image);
+    if (jpeg && jpeg->across * jpeg->down > 1) r.jpeg_colour = jpeg;
     incoming.emplace(o.image, r.jpeg_upsampling);
     input = incoming->image();
     if (o.calibration.corners && !o.calibration.auto_corners)
@@ -320,7 +322,7 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (o.transparent || o.unmix != UnmixMode::Off) r.unmix = unmix_two_species(r.image, r.labels, r.heap, r.profile, shares);
   if (o.transparent) {
     r.transparent = split_transparent(r.image, r.labels, r.heap, r.profile, *o.transparent, shares);
-    if (const auto jpeg = read_jpeg_colour(o.image))
+    if (jpeg)
       if (std::string w = see_through_jpeg_warning(o.transparent->species, *jpeg, r.jpeg_upsampling); !w.empty())
         r.warnings.push_back(std::move(w));
   }
@@ -345,7 +347,7 @@ AnalysisResult analyse(AnalyseOptions o) {
     } catch (const core::InputError& e) {
       // the sweep's own sizes are at fault, not --bin-mm
       if (e.where() != "--bin-mm") throw;
-      throw core::InputError("--bin-sweep", std::string(e.what()).substr(e.where().size() + 2));
+      throw core::InputError("--bin-sweep", e.message());
     }
   }
   if (o.grid_offset_steps > 0) {

@@ -64,7 +64,7 @@ void check_transparent(const ColourProfile& profile, const TransparentOption& op
   try {
     check_unmixable(profile);
   } catch (const core::InputError& e) {
-    throw core::InputError("--transparent", std::string(e.what()).substr(e.where().size() + 2));
+    throw core::InputError("--transparent", e.message());
   }
   if (std::none_of(profile.species.begin(), profile.species.end(), [&](const SpeciesColours& s) { return s.name == option.species; }))
     throw core::InputError("--transparent", "no species '" + option.species + "' in the profile (" + profile.name + ": " +

@@ -3,6 +3,6 @@
 namespace core {
 
 InputError::InputError(const std::string& where, const std::string& what)
-    : std::runtime_error(where.empty() ? what : where + ": " + what), where_(where) {}
+    : std::runtime_error(where.empty() ? what : where + ": " + what), where_(where), message_(what) {}
 
 }  // namespace core

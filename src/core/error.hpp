@@ -12,9 +12,11 @@ class InputError : public std::runtime_error {
  public:
   InputError(const std::string& where, const std::string& what);
   const std::string& where() const { return where_; }
+  // what is wrong, without the name in front: to say it again of another name
+  const std::string& message() const { return message_; }
 
  private:
-  std::string where_;
+  std::string where_, message_;
 };
 
 // A run that started but could not produce a trustworthy answer.

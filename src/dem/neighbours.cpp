@@ -360,10 +360,27 @@ void rebuild_neighbours(const Model& model, State& s) {
   const NeighbourList::CellRange* const range = nl.cell_range.data();
   const Vec3* const position = s.sphere_position.data();
   const double* const radius = s.sphere_radius.data();
+  // the candidates j in [lo, hi) of a sphere at p of radius ri (half skin h_i with per-sphere
+  // skins) within ri + r_j + skin (or ri + r_j + h_i + h_j) of it, handed to emit: one test,
+  // in the same operations, for both searches below, so their lists are the same to the bit
+  auto scan_run = [&](const Vec3& p, double ri, double h_i, std::int32_t lo, std::int32_t hi, auto&& emit) {
+    if (per_sphere) {
+      emit.run(lo, hi, [&](std::int32_t j) {
+        const double reach = ri + radius[j] + (h_i + half_skin[j]);
+        return (position[j] - p).squaredNorm() < reach * reach;
+      });
+      return;
+    }
+    const double skin = model.skin;
+    emit.run(lo, hi, [&](std::int32_t j) {
+      const double reach = ri + radius[j] + skin;
+      return (position[j] - p).squaredNorm() < reach * reach;
+    });
+  };
   // candidate partners j > i within r_i + r_j + skin, other bodies only: the spheres of the
-  // bodies b > i's body listed with it whose bounding sphere i comes within reach of (the
-  // reach and distance in the same operations as the runs' search below). A body's spheres
-  // follow it in index order, so every sphere of a later body has a higher index.
+  // bodies b > i's body listed with it whose bounding sphere i comes within reach of, each
+  // body's spheres one run for scan_run. A body's spheres follow it in index order, so every
+  // sphere of a later body has a higher index.
   auto for_each_partner = [&](std::int32_t i, auto&& emit) {
     const std::int32_t a = s.sphere_body[i];
     if (!s.alive[a]) return;
@@ -374,18 +391,7 @@ void rebuild_neighbours(const Model& model, State& s) {
       const std::int32_t b = nl.body_partner[std::size_t(q)];
       const double bound = (to_bound + nl.body_reach[b]) * kBoundWider;
       if ((s.position[b] - p).squaredNorm() >= bound * bound) continue;
-      const std::int32_t lo = s.first_sphere[b], hi = s.first_sphere[b + 1];
-      if (per_sphere) {
-        emit.run(lo, hi, [&](std::int32_t j) {
-          const double reach = ri + radius[j] + (h_i + half_skin[j]);  // as the runs' search, to the bit
-          return (position[j] - p).squaredNorm() < reach * reach;
-        });
-      } else {
-        emit.run(lo, hi, [&](std::int32_t j) {
-          const double reach = ri + radius[j] + skin;
-          return (position[j] - p).squaredNorm() < reach * reach;
-        });
-      }
+      scan_run(p, ri, h_i, s.first_sphere[b], s.first_sphere[b + 1], emit);
     }
   };
   // The same in runs (in_runs): the partners j > i lie in five runs of indices, the rest of
@@ -410,21 +416,8 @@ void rebuild_neighbours(const Model& model, State& s) {
     if (c < 0) return;
     const int u = c / (nv * nw), v = (c / nw) % nv, w = c % nw;
     const Vec3 p = position[i];
-    const double ri = radius[i], skin = model.skin;
-    auto scan = [&](std::int32_t lo, std::int32_t hi) {
-      if (per_sphere) {
-        const double h_i = half_skin[i];
-        emit.run(lo, hi, [&](std::int32_t j) {
-          const double reach = ri + radius[j] + (h_i + half_skin[j]);  // as for_each_partner, to the bit
-          return (position[j] - p).squaredNorm() < reach * reach;
-        });
-        return;
-      }
-      emit.run(lo, hi, [&](std::int32_t j) {
-        const double reach = ri + radius[j] + skin;  // as for_each_partner, to the bit
-        return (position[j] - p).squaredNorm() < reach * reach;
-      });
-    };
+    const double ri = radius[i], h_i = per_sphere ? half_skin[i] : 0.0;
+    auto scan = [&](std::int32_t lo, std::int32_t hi) { scan_run(p, ri, h_i, lo, hi, emit); };
     const int w0 = std::max(w - 1, 0), w1 = std::min(w + 1, nw - 1);
     scan(i + 1, run_of(u, v, w, w1).second);
     if (v + 1 < nv) {

@@ -236,7 +236,7 @@ StudySpec read_study(const std::filesystem::path& file) {
       try {
         analysis::GreyThreshold::parse(e.grey_threshold);
       } catch (const core::InputError& bad) {
-        throw core::InputError(where, std::string(bad.what()).substr(bad.where().size() + 2));
+        throw core::InputError(where, bad.message());
       }
     }
     if (t->get("transparent")) {
@@ -244,7 +244,7 @@ StudySpec read_study(const std::filesystem::path& file) {
       try {
         analysis::TransparentOption::parse(e.transparent);
       } catch (const core::InputError& bad) {
-        throw core::InputError(at(t->get("transparent"), "experiment.transparent"), std::string(bad.what()).substr(bad.where().size() + 2));
+        throw core::InputError(at(t->get("transparent"), "experiment.transparent"), bad.message());
       }
     }
     if (t->get("jpeg_colour")) {

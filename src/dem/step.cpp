@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <omp.h>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "dem/contact_law.hpp"
 #include "dem/factory.hpp"
 #include "dem/mesh_contacts.hpp"
+#include "dem/ball_drift.hpp"
 #include "dem/ball_rotation.hpp"
 #include "dem/clump_rotation.hpp"
 #include "dem/free_rotor.hpp"
@@ -149,6 +151,37 @@ bool has_balls(const Model& model) {
   return std::any_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return sh.ball; });
 }
 
+bool only_balls(const Model& model) {
+  return std::all_of(model.shapes.begin(), model.shapes.end(), [](const Shape& sh) { return sh.ball; });
+}
+
+// Whether the bodies [b0, b1) of a model of balls only are all in the domain and numbered as
+// their spheres (so that a body's columns and its sphere's are the same doubles).
+bool simple_ball_run(const State& s, std::int64_t b0, std::int64_t b1) {
+  return s.first_sphere[std::size_t(b0)] == b0 && s.first_sphere[std::size_t(b1)] == b1 &&
+         std::memchr(s.alive.data() + b0, 0, std::size_t(b1 - b0)) == nullptr;
+}
+
+void fill_gravity(BallRun& run, const double* g) {
+  for (int b = 0; b < BallRun::kBalls; ++b) run.gravity[3 * b] = g[0], run.gravity[3 * b + 1] = g[1], run.gravity[3 * b + 2] = g[2];
+}
+
+// The run's factors per double for the balls [b0, b1): the shape's 1 / m and the inverse
+// moment, and (mass not null) the body's mass.
+void fill_factors(BallRun& run, const Shape* shapes, const int* body_shape, const double* mass, std::int64_t b0,
+                  std::int64_t b1) {
+  run.n = 3 * std::size_t(b1 - b0);
+  for (std::int64_t b = b0; b < b1; ++b) {
+    const Shape& sh = shapes[body_shape[b]];
+    const std::size_t o = 3 * std::size_t(b - b0);
+    const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
+    for (int k = 0; k < 3; ++k) {
+      run.inv_mass[o + k] = inv_m, run.inv_inertia[o + k] = inv_i;
+      if (mass) run.mass[o + k] = mass[b];
+    }
+  }
+}
+
 // The first half kick and the drift of the live bodies [begin, end): the balls here, the
 // others in drift_body; then the balls' rotations, in a loop of their own.
 DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
@@ -167,67 +200,99 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   // (accumulated without a branch: a store to notes and a test of it on every ball kept each
   // iteration waiting for the last one's comparison)
   bool moved_far = false, leaving = false;
-  for (std::int64_t b = begin; b < end; ++b) {
-    if (!alive[b]) continue;
-    const Shape& sh = shapes[body_shape[b]];
-    if (!sh.ball) {
-      others = true;
-      continue;
-    }
-    balls = true;
-    // the general path's arithmetic, component by component
-    const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
-    const std::int32_t sphere = c.first_sphere[b];
-    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(sphere);
-    double x[3];
-    for (int k = 0; k < 3; ++k) {
-      const double v = c.velocity[o + k] + (c.force[o + k] * inv_m + g[k]) * half;
-      const double l = c.momentum[o + k] + c.torque[o + k] * half;
-      x[k] = c.position[o + k] + v * dt;
-      c.velocity[o + k] = v;
-      c.position[o + k] = x[k];
-      c.momentum[o + k] = l;
-      c.omega[o + k] = l * inv_i;
-      c.sphere_position[os + k] = x[k];
-    }
+  // the list's reach and the domain, for ball b whose sphere's centre is x
+  auto check = [&](std::int32_t sphere, const double* x) {
     if (moved2 >= 0) {
+      const std::size_t os = 3 * std::size_t(sphere);
       const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
       const double h = half_skin ? half_skin[sphere] : 0;
       moved_far |= (dx * dx + dy * dy) + dz * dz > (half_skin ? h * h : moved2);
     }
     leaving |= !inside(x, lo, hi);
+  };
+  // the balls of [b0, b1) one at a time (the others noted for drift_clumps)
+  auto balls_one_by_one = [&](std::int64_t b0, std::int64_t b1) {
+    for (std::int64_t b = b0; b < b1; ++b) {
+      if (!alive[b]) continue;
+      const Shape& sh = shapes[body_shape[b]];
+      if (!sh.ball) {
+        others = true;
+        continue;
+      }
+      balls = true;
+      // the general path's arithmetic, component by component
+      const double inv_m = sh.inv_mass, inv_i = sh.inv_inertia.x();
+      const std::int32_t sphere = c.first_sphere[b];
+      const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(sphere);
+      double x[3];
+      for (int k = 0; k < 3; ++k) {
+        const double v = c.velocity[o + k] + (c.force[o + k] * inv_m + g[k]) * half;
+        const double l = c.momentum[o + k] + c.torque[o + k] * half;
+        x[k] = c.position[o + k] + v * dt;
+        c.velocity[o + k] = v;
+        c.position[o + k] = x[k];
+        c.momentum[o + k] = l;
+        c.omega[o + k] = l * inv_i;
+        c.sphere_position[os + k] = x[k];
+      }
+      check(sphere, x);
+    }
+  };
+  // the balls' rotations of [b0, b1), a block at a time in SIMD lanes (ball_rotation.hpp); a
+  // lane beyond the series' range is left to rotate_ball
+  auto rotate_blocks = [&](std::int64_t b0, std::int64_t b1) {
+    BallRotationBlock block;  // (on the stack: 4.6 KB)
+    auto rotate_block = [&] {
+      rotate_ball_block(block);
+      for (int k = 0; k < block.n; ++k) {
+        const std::int64_t b = block.body[k];
+        if (block.beyond[k] != 0) {
+          rotate_ball(c, b, dt);
+          continue;
+        }
+        double* const q = c.orientation + 4 * std::size_t(b);  // x, y, z, w
+        q[0] = block.qx[k], q[1] = block.qy[k], q[2] = block.qz[k], q[3] = block.qw[k];
+      }
+      block.n = 0;
+    };
+    block.n = 0;
+    for (std::int64_t b = b0; b < b1; ++b) {
+      if (!alive[b] || !shapes[body_shape[b]].ball) continue;
+      const int k = block.n++;
+      const std::size_t o = 3 * std::size_t(b);
+      const double* const q = c.orientation + 4 * std::size_t(b);
+      block.body[k] = b;
+      block.vx[k] = c.omega[o] * dt, block.vy[k] = c.omega[o + 1] * dt, block.vz[k] = c.omega[o + 2] * dt;
+      block.qx[k] = q[0], block.qy[k] = q[1], block.qz[k] = q[2], block.qw[k] = q[3];
+      if (block.n == BallRotationBlock::kSize) rotate_block();
+    }
+    rotate_block();
+  };
+  if (only_balls(model)) {
+    // runs of live balls numbered as their spheres in SIMD lanes (ball_drift.hpp), the same
+    // arithmetic; a run with a body not (yet, or any more) in the domain one by one
+    BallRun run;
+    fill_gravity(run, g);
+    for (std::int64_t b0 = begin; b0 < end; b0 += BallRun::kBalls) {
+      const std::int64_t b1 = std::min(end, b0 + BallRun::kBalls);
+      if (!simple_ball_run(s, b0, b1)) {
+        balls_one_by_one(b0, b1);
+        rotate_blocks(b0, b1);
+        continue;
+      }
+      fill_factors(run, shapes, body_shape, nullptr, b0, b1);
+      const std::size_t o = 3 * std::size_t(b0);
+      drift_ball_run(run, {c.force + o, c.torque + o, c.velocity + o, c.position + o, c.momentum + o, c.omega + o, c.sphere_position + o},
+                     dt, half);
+      for (std::int64_t b = b0; b < b1; ++b) check(std::int32_t(b), c.position + 3 * std::size_t(b));
+      rotate_blocks(b0, b1);
+    }
+  } else {
+    balls_one_by_one(begin, end);
+    if (balls) rotate_blocks(begin, end);
   }
   notes.moved_far = moved_far, notes.leaving = leaving;
   if (others) notes |= drift_clumps(model, s, begin, end, lim);
-  if (!balls) return notes;
-  // the balls' rotations, a block at a time in SIMD lanes (ball_rotation.hpp); a lane beyond
-  // the series' range is left to rotate_ball
-  BallRotationBlock block;  // (on the stack: 4.6 KB)
-  auto rotate_block = [&] {
-    rotate_ball_block(block);
-    for (int k = 0; k < block.n; ++k) {
-      const std::int64_t b = block.body[k];
-      if (block.beyond[k] != 0) {
-        rotate_ball(c, b, dt);
-        continue;
-      }
-      double* const q = c.orientation + 4 * std::size_t(b);  // x, y, z, w
-      q[0] = block.qx[k], q[1] = block.qy[k], q[2] = block.qz[k], q[3] = block.qw[k];
-    }
-    block.n = 0;
-  };
-  block.n = 0;
-  for (std::int64_t b = begin; b < end; ++b) {
-    if (!alive[b] || !shapes[body_shape[b]].ball) continue;
-    const int k = block.n++;
-    const std::size_t o = 3 * std::size_t(b);
-    const double* const q = c.orientation + 4 * std::size_t(b);
-    block.body[k] = b;
-    block.vx[k] = c.omega[o] * dt, block.vy[k] = c.omega[o + 1] * dt, block.vz[k] = c.omega[o + 2] * dt;
-    block.qx[k] = q[0], block.qy[k] = q[1], block.qz[k] = q[2], block.qw[k] = q[3];
-    if (block.n == BallRotationBlock::kSize) rotate_block();
-  }
-  rotate_block();
   return notes;
 }
 
@@ -271,25 +336,42 @@ void finish_bodies(const Model& model, State& s, std::int64_t begin, std::int64_
     for (std::int64_t b = begin; b < end; ++b) finish_body_here(model, s, b, kick);
     return;
   }
-  for (std::int64_t b = begin; b < end; ++b) {
-    const Shape& sh = shapes[body_shape[b]];
-    if (!sh.ball) {
-      finish_body(model, s, b, kick);
+  // a ball's sums and kick, the general path's arithmetic component by component
+  auto balls_one_by_one = [&](std::int64_t b0, std::int64_t b1) {
+    for (std::int64_t b = b0; b < b1; ++b) {
+      const Shape& sh = shapes[body_shape[b]];
+      if (!sh.ball) {
+        finish_body(model, s, b, kick);
+        continue;
+      }
+      const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(first[b]);
+      const bool kicked = kick > 0 && alive[b];
+      const double m = mass[b], inv_i = sh.inv_inertia.x();
+      for (int k = 0; k < 3; ++k) {
+        const double f = sf[os + k], t = st[os + k];
+        force[o + k] = f;
+        torque[o + k] = t;
+        if (!kicked) continue;
+        velocity[o + k] += (f / m + g[k]) * kick;
+        const double l = momentum[o + k] + t * kick;
+        momentum[o + k] = l;
+        omega[o + k] = l * inv_i;
+      }
+    }
+  };
+  if (!only_balls(model)) return balls_one_by_one(begin, end);
+  // runs in SIMD lanes (ball_drift.hpp), as in drift_share
+  BallRun run;
+  fill_gravity(run, g);
+  for (std::int64_t b0 = begin; b0 < end; b0 += BallRun::kBalls) {
+    const std::int64_t b1 = std::min(end, b0 + BallRun::kBalls);
+    if (!simple_ball_run(s, b0, b1)) {
+      balls_one_by_one(b0, b1);
       continue;
     }
-    const std::size_t o = 3 * std::size_t(b), os = 3 * std::size_t(first[b]);
-    const bool kicked = kick > 0 && alive[b];
-    const double m = mass[b], inv_i = sh.inv_inertia.x();
-    for (int k = 0; k < 3; ++k) {
-      const double f = sf[os + k], t = st[os + k];
-      force[o + k] = f;
-      torque[o + k] = t;
-      if (!kicked) continue;
-      velocity[o + k] += (f / m + g[k]) * kick;
-      const double l = momentum[o + k] + t * kick;
-      momentum[o + k] = l;
-      omega[o + k] = l * inv_i;
-    }
+    fill_factors(run, shapes, body_shape, mass, b0, b1);
+    const std::size_t o = 3 * std::size_t(b0);
+    kick_ball_run(run, {sf + o, st + o, force + o, torque + o, velocity + o, momentum + o, omega + o}, kick);
   }
 }
 

@@ -228,6 +228,58 @@ TEST(Engine, BodiesLeavingTheDomainAreRemovedAndCounted) {
   EXPECT_EQ(r.bodies, 1u);
 }
 
+// Balls in free flight, two sizes, spinning, in more than one of the drift's runs of balls
+// (ball_drift.hpp): each follows its parabola and keeps its spin, and the run that holds a
+// ball gone out of the domain (taken one ball at a time) does as the others.
+TEST(Engine, BallsInFlightFollowTheirParabolasAndKeepTheirSpin) {
+  std::string t = simulation(1e-5, 0, 0, -9.81, 0.1) + material("A", 1000, 10e6, 0.25) + interaction("A", "A", 0.3, 0.5) +
+                  sphere_shape("big", "A", 5e-4) + sphere_shape("small", "A", 3.5e-4);
+  struct Start {
+    Eigen::Vector3d x, v, w;
+  };
+  std::vector<Start> starts;
+  for (int i = 0; i < 27; ++i)
+    for (int j = 0; j < 27; ++j) {
+      const int k = int(starts.size());
+      Start st{{-0.039 + 0.003 * i, -0.039 + 0.003 * j, 0.0},
+               {0.01 * (k % 7) - 0.03, 0.02 * (k % 5) - 0.04, 0.1 * (k % 3)},
+               {100.0 * (k % 11) - 500, 37.0 * (k % 4), -60.0 * (k % 9)}};
+      if (k == 300) st.v.z() = 20;  // out of the domain (z = 0.1) after ~5 ms
+      starts.push_back(st);
+      t += particle(k % 2 ? "small" : "big", st.x.x(), st.x.y(), st.x.z(), st.v.x(), st.v.y(), st.v.z(), st.w.x(), st.w.y(),
+                    st.w.z());
+    }
+  const auto m = compile(t);
+  dem::State s = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = 0.01;
+  const auto r = dem::run(m, s, o);
+  EXPECT_EQ(r.bodies_lost, 1);
+  const double time = s.time;
+  const Eigen::Vector3d g(0, 0, -9.81);
+  int checked = 0;
+  for (std::size_t b = 0; b < s.n_bodies(); ++b) {
+    const std::int64_t k = s.body_id[b] - 1;  // ids from 1, in the file's order
+    ASSERT_GE(k, 0);
+    ASSERT_LT(k, std::int64_t(starts.size()));
+    if (k == 300) {
+      EXPECT_FALSE(s.alive[b]);
+      continue;
+    }
+    const Start& st = starts[std::size_t(k)];
+    const Eigen::Vector3d x = st.x + st.v * time + 0.5 * g * time * time, v = st.v + g * time;
+    EXPECT_LT((s.position[b] - x).norm(), 1e-12) << "ball " << k;
+    EXPECT_LT((s.velocity[b] - v).norm(), 1e-12) << "ball " << k;
+    EXPECT_LT((s.angular_velocity[b] - st.w).norm(), 1e-9 * (1 + st.w.norm())) << "ball " << k;
+    const double angle = st.w.norm() * time;
+    const Eigen::Quaterniond q =
+        angle > 0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, st.w.normalized())) : Eigen::Quaterniond::Identity();
+    EXPECT_LT(q.angularDistance(s.orientation[b]), 1e-9) << "ball " << k;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 27 * 27 - 1);
+}
+
 // The thread count may change between any two steps (the governor does so on a busy
 // machine): a run whose count changes every few steps ends bit for bit where a fixed one does.
 TEST(Engine, ChangingTheThreadCountBetweenStepsChangesNoResult) {

@@ -1,0 +1,57 @@
+#include "dem/ball_drift.hpp"
+
+// Compiled with -ffp-contract=off (CMakeLists.txt), as contact_batch.cpp: every lane's
+// arithmetic that of the scalar code.
+namespace dem {
+namespace {
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void drift_clone(
+    const BallRun& run, const double* __restrict force, const double* __restrict torque, double* __restrict velocity,
+    double* __restrict position, double* __restrict momentum, double* __restrict omega,
+    double* __restrict sphere_position, double dt, double half) {
+  const std::size_t n = run.n;
+  const double *const inv_m = run.inv_mass, *const inv_i = run.inv_inertia, *const g = run.gravity;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v = velocity[k] + (force[k] * inv_m[k] + g[k]) * half;
+    const double l = momentum[k] + torque[k] * half;
+    const double x = position[k] + v * dt;
+    velocity[k] = v;
+    position[k] = x;
+    momentum[k] = l;
+    omega[k] = l * inv_i[k];
+    sphere_position[k] = x;
+  }
+}
+
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) void kick_clone(
+    const BallRun& run, const double* __restrict sphere_force, const double* __restrict sphere_torque,
+    double* __restrict force, double* __restrict torque, double* __restrict velocity,
+    double* __restrict momentum, double* __restrict omega, double kick) {
+  const std::size_t n = run.n;
+  const double *const mass = run.mass, *const inv_i = run.inv_inertia, *const g = run.gravity;
+  if (!(kick > 0)) {
+    for (std::size_t k = 0; k < n; ++k) force[k] = sphere_force[k], torque[k] = sphere_torque[k];
+    return;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double f = sphere_force[k], t = sphere_torque[k];
+    force[k] = f;
+    torque[k] = t;
+    velocity[k] += (f / mass[k] + g[k]) * kick;
+    const double l = momentum[k] + t * kick;
+    momentum[k] = l;
+    omega[k] = l * inv_i[k];
+  }
+}
+
+}  // namespace
+
+void drift_ball_run(const BallRun& run, const BallDriftColumns& c, double dt, double half) {
+  drift_clone(run, c.force, c.torque, c.velocity, c.position, c.momentum, c.omega, c.sphere_position, dt, half);
+}
+
+void kick_ball_run(const BallRun& run, const BallKickColumns& c, double kick) {
+  kick_clone(run, c.sphere_force, c.sphere_torque, c.force, c.torque, c.velocity, c.momentum, c.omega, kick);
+}
+
+}  // namespace dem

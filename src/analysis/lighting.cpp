@@ -78,32 +78,66 @@ cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi) {
   return out;
 }
 
-cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
+namespace {
+
+// w = (v - floor) / (255 - floor), clamped to [0, 0.9], per pixel of the veil's level v
+cv::Mat1f veil_share(const cv::Mat1f& level, double floor) {
+  cv::Mat1f share(level.size());
+  const float f = static_cast<float>(floor);
+  for (int y = 0; y < level.rows; ++y) {
+    const float* v = level.ptr<float>(y);
+    float* w = share.ptr<float>(y);
+    // the veil lifts the floor f to f (1 - w) + 255 w
+    for (int x = 0; x < level.cols; ++x) w[x] = std::clamp((v[x] - f) / (255.0f - f), 0.0f, 0.9f);
+  }
+  return share;
+}
+
+cv::Mat1b darkest_channel(const cv::Mat3b& bgr) {
   cv::Mat1b dark(bgr.size());
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
     std::uint8_t* d = dark.ptr<std::uint8_t>(y);
     for (int x = 0; x < bgr.cols; ++x) d[x] = std::min({p[x][0], p[x][1], p[x][2]});
   }
-  const int k = std::max(3, 2 * static_cast<int>(std::lround(window_px / 2)) + 1);
-  cv::Mat1b lowest;
-  cv::erode(dark, lowest, cv::getStructuringElement(cv::MORPH_RECT, {k, k}), {-1, -1}, 1, cv::BORDER_REPLICATE);
-  cv::Mat1f veil;
-  lowest.convertTo(veil, CV_32F);
-  cv::GaussianBlur(veil, veil, cv::Size(), k / 2.0, 0, cv::BORDER_REPLICATE);
+  return dark;
+}
+
+}  // namespace
+
+cv::Mat3b remove_veil(const cv::Mat3b& bgr, const cv::Mat1f& share) {
   cv::Mat3b out(bgr.size());
-  const float f = static_cast<float>(floor);
   for (int y = 0; y < bgr.rows; ++y) {
     const cv::Vec3b* p = bgr.ptr<cv::Vec3b>(y);
-    const float* v = veil.ptr<float>(y);
+    const float* s = share.ptr<float>(y);
     cv::Vec3b* o = out.ptr<cv::Vec3b>(y);
     for (int x = 0; x < bgr.cols; ++x) {
-      // the veil lifts the floor f to f (1 - w) + 255 w
-      const float w = std::clamp((v[x] - f) / (255.0f - f), 0.0f, 0.9f);
+      const float w = s[x];
       for (int c = 0; c < 3; ++c) o[x][c] = cv::saturate_cast<std::uint8_t>((p[x][c] - 255.0f * w) / (1 - w));
     }
   }
   return out;
+}
+
+cv::Mat1f glare_veil(const cv::Mat3b& bgr, double window_px, double floor) {
+  const int k = std::max(3, 2 * static_cast<int>(std::lround(window_px / 2)) + 1);
+  cv::Mat1b lowest;
+  cv::erode(darkest_channel(bgr), lowest, cv::getStructuringElement(cv::MORPH_RECT, {k, k}), {-1, -1}, 1, cv::BORDER_REPLICATE);
+  cv::Mat1f veil;
+  lowest.convertTo(veil, CV_32F);
+  cv::GaussianBlur(veil, veil, cv::Size(), k / 2.0, 0, cv::BORDER_REPLICATE);
+  return veil_share(veil, floor);
+}
+
+cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
+  return remove_veil(bgr, glare_veil(bgr, window_px, floor));
+}
+
+cv::Mat1f glare_veil_from_reference(const cv::Mat3b& empty, double smooth_px, double floor) {
+  cv::Mat1f veil;
+  darkest_channel(empty).convertTo(veil, CV_32F);
+  if (smooth_px > 0) cv::GaussianBlur(veil, veil, cv::Size(), smooth_px, 0, cv::BORDER_REPLICATE);
+  return veil_share(veil, floor);
 }
 
 }  // namespace analysis

@@ -22,5 +22,18 @@ cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi);
 // a Gaussian of the same size; each pixel is then given u = (v - 255 w) / (1 - w). Needs a
 // dark pixel within every window (gaps between particles, or the backing).
 cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor);
+// remove_glare's veil: its share w per pixel, in [0, 0.9]
+cv::Mat1f glare_veil(const cv::Mat3b& bgr, double window_px, double floor);
+
+// The same veil read from a photo of the empty box under the same lamp, taken like the image
+// (same camera, same place; the glare is the wall's, whatever lies behind it): its darkest
+// channel, smoothed by a Gaussian of `smooth_px` against the sensor's noise, is the backing's
+// `floor` lifted to floor (1 - w) + 255 w. Returns w per pixel, in [0, 0.9]. Unlike
+// remove_glare it needs no dark pixel in the heap, so it also serves species that differ in
+// brightness only (a grey camera).
+cv::Mat1f glare_veil_from_reference(const cv::Mat3b& empty, double smooth_px, double floor);
+
+// Each pixel and channel given u = (v - 255 w) / (1 - w) for the veil's share w per pixel.
+cv::Mat3b remove_veil(const cv::Mat3b& bgr, const cv::Mat1f& share);
 
 }  // namespace analysis

@@ -188,6 +188,23 @@ double particle_mm(const ColourProfile& profile, const std::optional<double>& ov
   return known ? d_mm / known : 1.0;
 }
 
+// A photo of the empty box taken like the image (a flat field, a glare reference), brought
+// onto the analysed image: the same size as the input, then rectified as it was. Stretching
+// another size onto it would correct the wrong pixels.
+cv::Mat3b reference_photo(const std::filesystem::path& file, const std::string& what, cv::Size input_size, const Calibrated& c) {
+  cv::Mat3b photo = load_colour_image(file);
+  if (photo.size() != input_size)
+    throw core::InputError(file.string(), "is " + std::to_string(photo.cols) + " x " + std::to_string(photo.rows) + " px, the image " +
+                                              std::to_string(input_size.width) + " x " + std::to_string(input_size.height) +
+                                              " px: " + what + " must be the same size");
+  if (c.calibration.homography) {
+    cv::Mat3b warped;
+    cv::warpPerspective(photo, warped, cv::Mat(*c.calibration.homography), c.image.size());
+    return warped;
+  }
+  return photo;
+}
+
 }  // namespace
 
 AnalysisResult analyse(AnalyseOptions o) {
@@ -196,6 +213,10 @@ AnalysisResult analyse(AnalyseOptions o) {
   if (o.unmix != UnmixMode::Off && !o.species_masks.empty()) throw core::InputError("--unmix", "needs a photo's colours, not --species-masks");
   if (o.grey_threshold && !o.species_masks.empty())
     throw core::InputError("--grey-threshold", "needs a photo's grey levels, not --species-masks");
+  if (!o.glare_reference.empty()) {
+    if (!o.species_masks.empty()) throw core::InputError("--glare-reference", "needs a photo, not --species-masks");
+    o.deglare = true;
+  }
   if (o.deglare && !o.species_masks.empty()) throw core::InputError("--deglare", "needs a photo, not --species-masks");
   std::optional<Sidecar> sidecar;
   cv::Mat3b input;
@@ -248,34 +269,37 @@ AnalysisResult analyse(AnalyseOptions o) {
 
   if (o.species_masks.empty()) {
     if (o.flat_field == FlatField::Reference) {
-      cv::Mat3b flat = load_colour_image(o.flat_field_image);
-      // a flat field is a photo of the empty backing taken like the image: stretching another
-      // size onto it would shade the wrong pixels
-      if (flat.size() != input.size())
-        throw core::InputError(o.flat_field_image.string(), "is " + std::to_string(flat.cols) + " x " + std::to_string(flat.rows) +
-                                                               " px, the image " + std::to_string(input.cols) + " x " +
-                                                               std::to_string(input.rows) + ": a flat field must be the same size");
-      if (c.calibration.homography) {
-        cv::Mat3b warped;
-        cv::warpPerspective(flat, warped, cv::Mat(*c.calibration.homography), c.image.size());
-        flat = warped;
-      }
-      c.image = flat_field(c.image, flat);
+      c.image = flat_field(c.image, reference_photo(o.flat_field_image, "a flat field", input.size(), c));
     } else if (o.flat_field == FlatField::Auto) {
       c.image = flat_field_auto(c.image, c.roi);
     }
     if (o.white_balance) c.image = white_balance_grey_world(c.image, c.roi);
     r.profile = choose_profile(o, c, sidecar ? &*sidecar : nullptr, r.profile_source);
     if (o.deglare) {
-      if (differ_in_brightness_only(r.profile))
+      if (o.glare_reference.empty() && differ_in_brightness_only(r.profile))
         throw core::InputError("--deglare", "reads the veil from the darkest channel nearby, which in a photo of species that differ in "
                                             "brightness only (" + r.profile_source + ") is the dark species' shading, not the backing: "
-                                            "it would take a veil off the whole heap (leave --deglare out, and keep glare off the "
-                                            "heap when photographing, or --roi it out)");
-      // the veil is read over three particle diameters, against the background's darkest channel
+                                            "it would take a veil off the whole heap (photograph the empty box under the same lamp "
+                                            "and give it as --glare-reference, or keep glare off the heap, or --roi it out)");
+      // the veil is measured against the background's darkest channel
       double floor = r.profile.background.empty() ? 0 : 255;
       for (const Rgb& b : r.profile.background) floor = std::min<double>(floor, *std::min_element(b.begin(), b.end()));
-      c.image = remove_glare(c.image, 3 * particle_mm(r.profile, o.diameter_mm) / c.calibration.mm_per_px, floor);
+      const double particle_px = particle_mm(r.profile, o.diameter_mm) / c.calibration.mm_per_px;
+      GlareVeil veil;
+      cv::Mat1f share;
+      if (o.glare_reference.empty()) {
+        veil.source = "the darkest channel of the darkest pixels within 3 particle diameters";
+        share = glare_veil(c.image, 3 * particle_px, floor);
+      } else {
+        veil.source = "the empty box's photo " + o.glare_reference.string() + " (its darkest channel, smoothed over a particle diameter)";
+        share = glare_veil_from_reference(reference_photo(o.glare_reference, "a glare reference", input.size(), c), particle_px, floor);
+      }
+      double lo = 0, hi = 0;
+      cv::minMaxLoc(share, &lo, &hi, nullptr, nullptr, c.roi);
+      veil.max_share = hi;
+      veil.mean_share = cv::mean(share, c.roi)[0];
+      c.image = remove_veil(c.image, share);
+      r.glare = veil;
     }
     refuse_grey_image_for_colours(input, o.image, r.profile, r.profile_source);
     if (o.unmix != UnmixMode::Off) check_unmixable(r.profile);

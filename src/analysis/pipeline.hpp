@@ -45,6 +45,8 @@ struct AnalyseOptions {
   UnmixMode unmix = UnmixMode::Off;  // boundary pixels split by colour shares (colour_unmix.hpp)
   std::optional<TransparentOption> transparent;  // a see-through species (transparent_split.hpp); implies unmix
   bool deglare = false;            // a reflection on the wall removed as a white veil (lighting.hpp)
+  // the veil read from this photo of the empty box under the same lamp instead (implies deglare)
+  std::filesystem::path glare_reference;
   // how a JPEG's half-resolution colour is brought to every pixel (jpeg_decode.hpp); none:
   // guided by the brightness for a see-through species, libjpeg's otherwise
   std::optional<JpegColourUpsampling> jpeg_colour;
@@ -64,6 +66,13 @@ struct BinSizeResult {
   std::optional<Baseline> baseline;
 };
 
+// The white veil a reflection on the wall added (--deglare), as taken off.
+struct GlareVeil {
+  std::string source;       // what the veil was read from
+  double max_share = 0;     // the largest share w of white over the region of interest
+  double mean_share = 0;    // its mean there
+};
+
 struct AnalysisResult {
   std::string input;
   cv::Size input_size;
@@ -81,6 +90,7 @@ struct AnalysisResult {
   std::optional<UnmixStats> unmix;     // when --unmix ran
   std::optional<TransparentSplit> transparent;  // when --transparent split a see-through species
   std::optional<GreySplit> grey_split;  // when two species of one hue were split by grey level
+  std::optional<GlareVeil> glare;       // when --deglare took a veil off
   std::int64_t heap_px = 0;
   std::string baseline_note;           // why there is no baseline, when there is none
   // what the numbers cannot say (a species absent from every bin has no CoV to speak of)

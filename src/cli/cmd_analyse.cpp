@@ -24,6 +24,7 @@ struct AnalyseArgs {
   std::string grey_threshold;
   std::string transparent;
   std::string jpeg_colour;
+  std::string glare_reference;
 };
 
 analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
@@ -66,6 +67,7 @@ analysis::AnalyseOptions to_options(const AnalyseArgs& a, const CLI::App& cmd) {
   if (cmd.count("--unmix")) o.unmix = a.unmix.empty() ? analysis::UnmixMode::Labels : analysis::unmix_mode_from(a.unmix, "--unmix");
   if (!a.transparent.empty()) o.transparent = analysis::TransparentOption::parse(a.transparent);
   o.deglare = a.deglare;
+  o.glare_reference = a.glare_reference;
   if (!a.jpeg_colour.empty())
     o.jpeg_colour = a.jpeg_colour == "guided" ? analysis::JpegColourUpsampling::guided : analysis::JpegColourUpsampling::libjpeg;
   if (cmd.count("--grey-threshold")) o.grey_threshold = analysis::GreyThreshold::parse(a.grey_threshold);
@@ -122,6 +124,9 @@ Action add_analyse(CLI::App& app) {
       ->check(CLI::IsMember({"guided", "libjpeg"}));
   cmd->add_flag("--deglare", args->deglare,
                 "remove a reflection on the wall as a white veil, read from the darkest pixels within 3 particle diameters");
+  cmd->add_option("--glare-reference", args->glare_reference,
+                  "FILE: a photo of the empty box under the same lamp, taken like the image: the veil is read from it "
+                  "(implies --deglare; also for species that differ in brightness only)");
   cmd->add_option("--grey-threshold", args->grey_threshold,
                   "two species that differ in brightness only (a grey camera): the grey level that splits them: auto "
                   "(the photo's own minimum-error threshold, the default for such a profile), profile (the profile's "

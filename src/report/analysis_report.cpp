@@ -137,6 +137,12 @@ std::string result_json(const analysis::AnalysisResult& r) {
                        {"relabelled_px", g.relabelled_px}};
     if (g.gain > 0) j["grey_split"]["two_group_gain"] = g.gain;
   }
+  if (r.glare)
+    j["glare"] = {{"veil_from", r.glare->source},
+                  {"max_share", r.glare->max_share},
+                  {"mean_share", r.glare->mean_share},
+                  {"method", "a reflection on the wall as a white veil v = (1 - w) u + 255 w, w the share read where the backing "
+                             "shows, against the background's darkest channel; each pixel given u = (v - 255 w) / (1 - w)"}};
   j["bin_mm"] = r.main.bin_mm;
   j["min_coverage"] = r.main.stats.min_coverage;
   j["bins_used"] = r.main.stats.used.size();

@@ -298,6 +298,7 @@ StudyResult run_study(const StudyOptions& o) {
                                   "--realisations", real, "--seed", seed, "--out", (out / "experiment").string()};
     if (!e.unmix.empty()) args.insert(args.end(), {"--unmix", e.unmix});
     if (e.deglare) args.push_back("--deglare");
+    if (!e.glare_reference.empty()) args.insert(args.end(), {"--glare-reference", e.glare_reference.string()});
     if (!e.profile.empty()) args.insert(args.end(), {"--profile", e.profile.string()});
     if (!e.grey_threshold.empty()) args.insert(args.end(), {"--grey-threshold", e.grey_threshold});
     if (!e.transparent.empty()) args.insert(args.end(), {"--transparent", e.transparent});

@@ -199,7 +199,9 @@ StudySpec read_study(const std::filesystem::path& file) {
   if (const toml::node* ex = root.get("experiment")) {
     const auto* t = ex->as_table();
     if (!t) throw core::InputError(at(ex, "experiment"), "expected an [experiment] table");
-    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "profile", "grey_threshold", "transparent", "jpeg_colour"}, at,
+    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "glare_reference", "profile", "grey_threshold", "transparent",
+                       "jpeg_colour"},
+                   at,
                    "experiment.");
     StudyExperiment e;
     const std::string photo = text(*t, "photo", at, "experiment.");
@@ -221,6 +223,12 @@ StudySpec read_study(const std::filesystem::path& file) {
     if (const toml::node* n = t->get("deglare")) {
       if (!n->is_boolean()) throw core::InputError(at(n, "experiment.deglare"), "expected true or false");
       e.deglare = n->as_boolean()->get();
+    }
+    if (t->get("glare_reference")) {
+      const std::string reference = text(*t, "glare_reference", at, "experiment.");
+      e.glare_reference = scenario::resolve_path(reference, file.parent_path());
+      if (!std::filesystem::is_regular_file(e.glare_reference))
+        throw core::InputError(at(t->get("glare_reference"), "experiment.glare_reference"), "no such image '" + reference + "'");
     }
     if (t->get("profile")) {
       const std::string profile = text(*t, "profile", at, "experiment.");

@@ -41,6 +41,7 @@ struct StudyExperiment {
   double box_w_mm = 0, box_h_mm = 0;
   std::string unmix;                        // analyse --unmix MODE: labels, shares, or empty (off)
   bool deglare = false;                     // analyse --deglare
+  std::filesystem::path glare_reference;    // analyse --glare-reference (empty: none)
   std::filesystem::path profile;            // analyse --profile (empty: analyse's default)
   std::string grey_threshold;               // analyse --grey-threshold (empty: its default)
   std::string transparent;                  // analyse --transparent NAME[=SHARE] (empty: none)

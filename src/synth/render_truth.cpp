@@ -52,9 +52,12 @@ std::string render_truth_json(const render::RenderRequest& request, const render
   std::vector<std::string> names;
   for (const auto& s : frame.species) names.push_back(s.name);
   const auto counts = analysis::count_bins(labels, heap, grid, names.size());
+  // an empty box (no particle in view: a reference photo for --flat-field or --glare-reference)
+  // has its corners and no bins
+  const bool empty_box = cv::countNonZero(heap) == 0;
   analysis::BinStatistics stats;
   try {
-    stats = analysis::bin_statistics(counts, names, min_coverage);
+    if (!empty_box) stats = analysis::bin_statistics(counts, names, min_coverage);
   } catch (const core::InputError&) {
     std::ostringstream m;
     m << "no " << bin_mm << " mm bin of the heap is covered to " << min_coverage << "; use smaller truth bins";
@@ -79,12 +82,15 @@ std::string render_truth_json(const render::RenderRequest& request, const render
   if (!request.photo.transparent.empty())
     j["photo"]["transparent"] = {{"species", request.photo.transparent}, {"opacity", request.photo.opacity}};
   j["background"] = {frame.background[0], frame.background[1], frame.background[2]};
+  j["empty_box"] = empty_box;
   j["species"] = nlohmann::json::array();
   for (std::size_t i = 0; i < names.size(); ++i) {
     const auto& c = frame.species[i].colour;
-    j["species"].push_back({{"name", names[i]}, {"colour", {c[0], c[1], c[2]}}, {"diameter_mm", frame.species[i].diameter_mm},
-                            {"fraction", stats.species[i].fraction}, {"mean", stats.species[i].mean},
-                            {"std", stats.species[i].std}, {"cov", stats.species[i].cov}});
+    nlohmann::json sp = {{"name", names[i]}, {"colour", {c[0], c[1], c[2]}}, {"diameter_mm", frame.species[i].diameter_mm}};
+    if (!empty_box)
+      sp.update({{"fraction", stats.species[i].fraction}, {"mean", stats.species[i].mean}, {"std", stats.species[i].std},
+                 {"cov", stats.species[i].cov}});
+    j["species"].push_back(sp);
   }
   j["bin_mm"] = bin_mm;
   j["min_coverage"] = min_coverage;

@@ -96,6 +96,7 @@ expect unmix-mode  "--unmix: soft not in {labels,shares}" "$work/good.png" --mm-
 expect unmix-grey-shares "--unmix: the two species' first colours (A, B) differ in brightness only" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --unmix shares
 expect unmix-masks "--unmix: needs a photo's colours, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --unmix
 expect deglare-masks "--deglare: needs a photo, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --deglare
+expect glare-reference-masks "--glare-reference: needs a photo, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --glare-reference "$work/good.png"
 expect grey-masks "--grey-threshold: needs a photo's grey levels, not --species-masks" --species-masks "A=$work/good.png" --mm-per-px 0.33 --grey-threshold 100
 expect grey-level  "--grey-threshold: expected auto, profile or a grey level 0-254, got 'dark'" "$work/good.png" --mm-per-px 0.33 --profile "$work/greylevels.toml" --grey-threshold dark
 expect corners     "--corners"             "$work/good.png" --corners "0,10;10,10;10,0;-5,0" --box-mm 10,10

@@ -10,7 +10,8 @@
 # see-through TAED (0.3) in a JPEG 4:4:4 at quality 95 within 12 % (4:2:0 at 92: warned); a grey camera's
 # photo is grey and refused by a colour profile, and read with a grey-level profile within
 # 10 % (by the profile's nearest level: a BP fraction of 0.24, true 0.52); glare brightens
-# its band, and --deglare, which would lift the whole heap, is refused for it; bad values are refused.
+# its band, and --deglare, which would lift the whole heap, is refused for it, while a photo of the
+# empty box under the same lamp (--glare-reference) takes the glare off within 10 %; bad values are refused.
 set -u
 segheap=$1
 make_heap=$2
@@ -113,6 +114,38 @@ if [[ $? -eq 2 ]] && grep -q "error: --grey-threshold: expected auto, profile or
 "$segheap" analyse "$work/colour.png" --mm-per-px 0.5 --grey-threshold 100 --out "$work/an-bad" 2>"$work/err"
 if [[ $? -eq 2 ]] && grep -q "grey-threshold: splits two species that differ in brightness only" "$work/err"; then
   echo "ok   --grey-threshold with a colour profile refused"; else echo "FAIL --grey-threshold, colour: $(cat "$work/err")"; fail=1; fi
+# glare over a grey camera's heap, taken off with a photo of the empty box under the same lamp
+# (--glare-reference): within 10 % of the truth (measured +5 % / +6 %; the glare-free grey
+# photo +4 % / +3 %), where without it the heap's levels show no two groups
+"$make_heap" "$work/empty.snap" 0 1 >/dev/null || { echo "FAIL make_heap_snapshot (empty)"; fail=1; }
+"$segheap" render "$work/heap.snap" --style photo --seed 4 --grey --glare 0.6 --out "$work/grey-glare.png" --quiet &&
+  "$segheap" render "$work/empty.snap" --style photo --seed 5 --grey --glare 0.6 --out "$work/empty-glare.png" --quiet ||
+  { echo "FAIL render grey glare"; fail=1; }
+"$segheap" analyse "$work/grey-glare.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" \
+  --glare-reference "$work/empty-glare.png" --grid-offsets 0 --realisations 10 --out "$work/an-grey-glare" >/dev/null ||
+  { echo "FAIL analyse grey glare with its reference"; fail=1; }
+python3 - "$work/grey4.truth.json" "$work/an-grey-glare/result.json" "$work/empty-glare.truth.json" <<'PY' || fail=1
+import json, sys
+truth = {s["name"]: s["cov"] for s in json.load(open(sys.argv[1]))["species"]}
+r = json.load(open(sys.argv[2]))
+got = {s["name"]: s["cov"] for s in r["species"]}
+g = r.get("glare", {})
+empty = json.load(open(sys.argv[3]))
+bad = [n for n in truth if abs(got[n] / truth[n] - 1) > 0.10] or ["veil"] * (not 0.5 < g.get("max_share", 0) < 0.7) or \
+      ["source"] * ("empty-glare.png" not in g.get("veil_from", "")) or ["empty truth"] * (empty.get("empty_box") is not True)
+print(("FAIL " if bad else "ok   ") + "grey photo with glare, --glare-reference: " +
+      ", ".join("%s CoV %.4f (truth %.4f)" % (n, got[n], truth[n]) for n in truth) + "; veil up to %.2f" % g.get("max_share", 0))
+sys.exit(1 if bad else 0)
+PY
+"$segheap" analyse "$work/grey-glare.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" --deglare \
+  --out "$work/an-bad" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "give it as --glare-reference" "$work/err" && [[ ! -e "$work/an-bad" ]]; then
+  echo "ok   --deglare on a grey photo points to --glare-reference"; else echo "FAIL --deglare, grey glare: $(cat "$work/err")"; fail=1; fi
+"$segheap" analyse "$work/grey-glare.png" --corners "$corners" --box-mm 191,200 --profile "$grey_profile" \
+  --glare-reference "$work/colour.png" --out "$work/an-bad" 2>"$work/err"
+if [[ $? -eq 2 ]] && grep -q "colour.png: is .* px, the image 2150 x 2240 px: a glare reference must be the same size" "$work/err" &&
+  [[ ! -e "$work/an-bad" ]]; then
+  echo "ok   a glare reference of another size refused"; else echo "FAIL glare reference size: $(cat "$work/err")"; fail=1; fi
 
 # glare: the band's middle (a fifth of the interior's height above the floor, across the
 # middle of its width) is brighter than the same pixel without it; the image's corners are not

@@ -68,6 +68,14 @@ check "study with an experiment photo: exit 0, analysed with --unmix shares, in 
 check "study with a grey experiment photo: its profile, split at the photo's own grey level" \
   '[[ $? -eq 0 ]] && [[ $(json sg/experiment/result.json "d[\"grey_split\"][\"light\"] == \"BP\" and \"grey\" in d[\"profile\"][\"name\"].lower()") == True ]] || { tail -20 log4; false; }'
 
+# the experiment's glare reference reaches analyse (the grey photo stands in for its own empty
+# box here: this checks the key's way through, not the veil, which cli_photo_faults tests)
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab-grey.png"\ncorners = "%s"\nbox_mm = [%s]\nprofile = "%s"\ngrey_threshold = 128\nglare_reference = "lab-grey.png"\n' \
+    "$corners" "$box" "$root/assets/profiles/bp-taed-grey.toml"; } >exp-glare.toml
+"$segheap" study exp-glare.toml --out sgl >log6 2>&1
+check "study with an experiment's glare reference: analyse reads the veil from it" \
+  '[[ $? -eq 0 ]] && [[ $(json sgl/experiment/result.json "\"lab-grey.png\" in d[\"glare\"][\"veil_from\"]") == True ]] || { tail -20 log6; false; }'
+
 # a see-through species photographed as a camera's JPEG: split as analyse --transparent splits it,
 # the photo's colour upsampled guided by its brightness
 "$segheap" render st/runs/CLUMPED/final.snap --style photo --px-per-mm 20 --transparent TAED=0.3 --out lab-see.jpg --quiet
@@ -106,6 +114,8 @@ expect_refusal study-bad-profile "experiment.profile: no such profile 'none.toml
 { cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\ntransparent = "TAED=1.5"\n'; } >badsee.toml
 { cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\njpeg_colour = "fancy"\n'; } >badjpeg.toml
 expect_refusal study-bad-transparent "experiment.transparent: the share in NAME=SHARE must lie between 0 and 1, got 'TAED=1.5'" "$work/o18" study badsee.toml
+{ cat heaps.toml; printf '\n[experiment]\nphoto = "lab.png"\ncorners = "0,10;10,10;10,0;0,0"\nbox_mm = [10, 10]\nglare_reference = "none.png"\n'; } >badglare.toml
+expect_refusal study-bad-glare-reference "experiment.glare_reference: no such image 'none.png'" "$work/o20" study badglare.toml
 expect_refusal study-bad-jpeg-colour 'experiment.jpeg_colour: expected "guided" or "libjpeg"' "$work/o19" study badjpeg.toml
 expect_refusal study-unknown-target "names no model" "$work/o1" study bad-target.toml
 expect_refusal study-self-target "is itself" "$work/o2" study self-target.toml

@@ -71,3 +71,37 @@ TEST(Lighting, RemoveGlareTakesOffAWhiteVeil) {
   EXPECT_GT(before, 100);
   EXPECT_EQ(cv::norm(remove_glare(clean, 20, 20), clean, cv::NORM_INF), 0);
 }
+
+// Two grey levels of particles (a grey camera: no dark channel to read a veil from) under a
+// veil whose share rises from 0 at the left to 0.6 at the right, and the same veil over the
+// empty backing (level 20, with sensor noise) as its reference: the share is read from the
+// reference within 0.01 and taken off, so each level comes back within a few levels; a
+// veil-free reference changes nothing.
+TEST(Lighting, GlareVeilFromAReferencePhotoOfTheEmptyBox) {
+  cv::Mat3b clean(120, 240), veiled(120, 240), empty(120, 240), dark_empty(120, 240);
+  cv::RNG rng(3);
+  for (int y = 0; y < clean.rows; ++y)
+    for (int x = 0; x < clean.cols; ++x) {
+      const cv::Vec3b c = cv::Vec3b::all((x / 10 + y / 10) % 2 ? 110 : 200);
+      clean(y, x) = c;
+      const double w = 0.6 * x / (clean.cols - 1.0);
+      const double noise = rng.gaussian(4);
+      for (int k = 0; k < 3; ++k) {
+        veiled(y, x)[k] = cv::saturate_cast<uchar>((1 - w) * c[k] + w * 255);
+        empty(y, x)[k] = cv::saturate_cast<uchar>((1 - w) * 20 + w * 255 + noise);
+        dark_empty(y, x)[k] = cv::saturate_cast<uchar>(20 + std::abs(noise));
+      }
+    }
+  const cv::Mat1f share = glare_veil_from_reference(empty, 5, 20);
+  double worst_share = 0, worst = 0;
+  for (int y = 10; y < 110; ++y)
+    for (int x = 10; x < 230; ++x) worst_share = std::max(worst_share, std::abs(share(y, x) - 0.6 * x / 239.0));
+  EXPECT_LT(worst_share, 0.01);
+  const cv::Mat3b back = remove_veil(veiled, share);
+  for (int y = 10; y < 110; ++y)
+    for (int x = 10; x < 230; ++x) worst = std::max(worst, std::abs(double(back(y, x)[0]) - clean(y, x)[0]));
+  EXPECT_LT(worst, 8) << "largest difference from the veil-free image";
+  EXPECT_GT(cv::norm(veiled(cv::Rect(200, 20, 20, 80)), clean(cv::Rect(200, 20, 20, 80)), cv::NORM_INF), 60);
+  // a reference with no veil: its share is its noise above the floor, a few levels at most
+  EXPECT_LE(cv::norm(remove_veil(clean, glare_veil_from_reference(dark_empty, 5, 20)), clean, cv::NORM_INF), 4);
+}

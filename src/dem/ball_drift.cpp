@@ -44,7 +44,37 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   }
 }
 
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) BallCheckNotes check_clone(
+    std::size_t balls, const double* __restrict x, const BallChecks& c) {
+  int moved = 0, out = 0;
+  const double* const at = c.at_build;
+  if (at && c.half_skin) {
+    const double* const h = c.half_skin;
+    for (std::size_t b = 0; b < balls; ++b) {
+      const double dx = x[3 * b] - at[3 * b], dy = x[3 * b + 1] - at[3 * b + 1], dz = x[3 * b + 2] - at[3 * b + 2];
+      moved |= int((dx * dx + dy * dy) + dz * dz > h[b] * h[b]);
+    }
+  } else if (at) {
+    const double moved2 = c.moved2;
+    for (std::size_t b = 0; b < balls; ++b) {
+      const double dx = x[3 * b] - at[3 * b], dy = x[3 * b + 1] - at[3 * b + 1], dz = x[3 * b + 2] - at[3 * b + 2];
+      moved |= int((dx * dx + dy * dy) + dz * dz > moved2);
+    }
+  }
+  // (each comparison evaluated, no branch: a NaN fails them all, so it counts as outside)
+  const double lx = c.lo[0], ly = c.lo[1], lz = c.lo[2], hx = c.hi[0], hy = c.hi[1], hz = c.hi[2];
+  for (std::size_t b = 0; b < balls; ++b) {
+    const double px = x[3 * b], py = x[3 * b + 1], pz = x[3 * b + 2];
+    out |= 1 - (int(px >= lx) & int(px <= hx) & int(py >= ly) & int(py <= hy) & int(pz >= lz) & int(pz <= hz));
+  }
+  return {moved != 0, out != 0};
+}
+
 }  // namespace
+
+BallCheckNotes check_ball_run(std::size_t balls, const double* position, const BallChecks& checks) {
+  return check_clone(balls, position, checks);
+}
 
 void drift_ball_run(const BallRun& run, const BallDriftColumns& c, double dt, double half) {
   drift_clone(run, c.force, c.torque, c.velocity, c.position, c.momentum, c.omega, c.sphere_position, dt, half);

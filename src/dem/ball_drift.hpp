@@ -28,6 +28,21 @@ struct BallDriftColumns {
 // v += (F inv_m + g) half; L += T half; x += v dt; ω = L inv_i; the sphere's centre = x.
 void drift_ball_run(const BallRun& run, const BallDriftColumns& c, double dt, double half);
 
+// What the drift checks on a run's balls at their new centres (x, y, z a ball): whether one
+// has moved from where the list was built (at_build, not null) by more than sqrt(moved2), or
+// with per-sphere skins (half_skin not null) its own half skin, and whether one is outside
+// the domain [lo, hi] (or not finite).
+struct BallChecks {
+  const double* at_build = nullptr;
+  const double* half_skin = nullptr;
+  double moved2 = 0;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+};
+struct BallCheckNotes {
+  bool moved_far = false, leaving = false;
+};
+BallCheckNotes check_ball_run(std::size_t balls, const double* position, const BallChecks& checks);
+
 struct BallKickColumns {
   const double *sphere_force, *sphere_torque;
   double *force, *torque, *velocity, *momentum, *omega;

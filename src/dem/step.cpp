@@ -240,7 +240,8 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   };
   // the balls' rotations of [b0, b1), a block at a time in SIMD lanes (ball_rotation.hpp); a
   // lane beyond the series' range is left to rotate_ball
-  auto rotate_blocks = [&](std::int64_t b0, std::int64_t b1) {
+  // (live_balls: every body of [b0, b1) is a live ball, nothing to test)
+  auto rotate_blocks = [&](std::int64_t b0, std::int64_t b1, bool live_balls) {
     BallRotationBlock block;  // (on the stack: 4.6 KB)
     auto rotate_block = [&] {
       rotate_ball_block(block);
@@ -257,7 +258,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     };
     block.n = 0;
     for (std::int64_t b = b0; b < b1; ++b) {
-      if (!alive[b] || !shapes[body_shape[b]].ball) continue;
+      if (!live_balls && (!alive[b] || !shapes[body_shape[b]].ball)) continue;
       const int k = block.n++;
       const std::size_t o = 3 * std::size_t(b);
       const double* const q = c.orientation + 4 * std::size_t(b);
@@ -273,23 +274,38 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     // arithmetic; a run with a body not (yet, or any more) in the domain one by one
     BallRun run;
     fill_gravity(run, g);
+    // the checks of a run from ball b0 (its first double o)
+    struct {
+      BallChecks base;
+      BallChecks at(std::size_t o, std::int64_t b0) const {
+        BallChecks c = base;
+        if (c.at_build) c.at_build += o;
+        if (c.half_skin) c.half_skin += b0;
+        return c;
+      }
+    } ball_checks;
+    ball_checks.base.at_build = moved2 >= 0 ? c.at_build : nullptr;
+    ball_checks.base.half_skin = moved2 >= 0 ? half_skin : nullptr;
+    ball_checks.base.moved2 = moved2;
+    for (int k = 0; k < 3; ++k) ball_checks.base.lo[k] = lo[k], ball_checks.base.hi[k] = hi[k];
     for (std::int64_t b0 = begin; b0 < end; b0 += BallRun::kBalls) {
       const std::int64_t b1 = std::min(end, b0 + BallRun::kBalls);
       if (!simple_ball_run(s, b0, b1)) {
         balls_one_by_one(b0, b1);
-        rotate_blocks(b0, b1);
+        rotate_blocks(b0, b1, false);
         continue;
       }
       fill_factors(run, shapes, body_shape, nullptr, b0, b1);
       const std::size_t o = 3 * std::size_t(b0);
       drift_ball_run(run, {c.force + o, c.torque + o, c.velocity + o, c.position + o, c.momentum + o, c.omega + o, c.sphere_position + o},
                      dt, half);
-      for (std::int64_t b = b0; b < b1; ++b) check(std::int32_t(b), c.position + 3 * std::size_t(b));
-      rotate_blocks(b0, b1);
+      const BallCheckNotes n = check_ball_run(std::size_t(b1 - b0), c.position + o, ball_checks.at(o, b0));
+      moved_far |= n.moved_far, leaving |= n.leaving;
+      rotate_blocks(b0, b1, true);
     }
   } else {
     balls_one_by_one(begin, end);
-    if (balls) rotate_blocks(begin, end);
+    if (balls) rotate_blocks(begin, end, false);
   }
   notes.moved_far = moved_far, notes.leaving = leaving;
   if (others) notes |= drift_clumps(model, s, begin, end, lim);

@@ -14,6 +14,11 @@ namespace dem {
 struct BallRun {
   static constexpr int kBalls = 256;
   std::size_t n = 0;  // doubles: 3 per ball
+  // what the factors hold (step.cpp, fill_factors): one shape's (and mass's) for `filled`
+  // doubles, or (uniform_shape -1) a mix
+  int uniform_shape = -1;
+  double uniform_mass = 0;
+  std::size_t filled = 0;
   alignas(64) double inv_mass[3 * kBalls];  // the drift's (the shape's 1 / m)
   alignas(64) double mass[3 * kBalls];      // the second kick's (the body's m)
   alignas(64) double inv_inertia[3 * kBalls];

@@ -167,10 +167,16 @@ void fill_gravity(BallRun& run, const double* g) {
 }
 
 // The run's factors per double for the balls [b0, b1): the shape's 1 / m and the inverse
-// moment, and (mass not null) the body's mass.
+// moment, and (mass not null) the body's mass. A run of one shape (and mass) finds them
+// already there when the run before it was of the same (a one-species bed: every run).
 void fill_factors(BallRun& run, const Shape* shapes, const int* body_shape, const double* mass, std::int64_t b0,
                   std::int64_t b1) {
   run.n = 3 * std::size_t(b1 - b0);
+  const int shape = body_shape[b0];
+  const double m = mass ? mass[b0] : 0.0;
+  bool uniform = true;
+  for (std::int64_t b = b0; b < b1; ++b) uniform &= body_shape[b] == shape && (!mass || mass[b] == m);
+  if (uniform && run.uniform_shape == shape && run.uniform_mass == m && run.filled >= run.n) return;
   for (std::int64_t b = b0; b < b1; ++b) {
     const Shape& sh = shapes[body_shape[b]];
     const std::size_t o = 3 * std::size_t(b - b0);
@@ -180,6 +186,9 @@ void fill_factors(BallRun& run, const Shape* shapes, const int* body_shape, cons
       if (mass) run.mass[o + k] = mass[b];
     }
   }
+  run.uniform_shape = uniform ? shape : -1;
+  run.uniform_mass = m;
+  run.filled = run.n;
 }
 
 // The first half kick and the drift of the live bodies [begin, end): the balls here, the
@@ -679,7 +688,7 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       // the walls touching it go to the batch, whose flush adds them in wall order
       if (!alive || !n_walls) return;
       const double r = s.sphere_radius[i];
-      auto wall = [&](std::size_t w) {
+      auto wall = [&](std::size_t w) __attribute__((always_inline)) {
         const std::size_t slot = std::size_t(i) * n_walls + w;
         Vec3 normal;
         double overlap;

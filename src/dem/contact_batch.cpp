@@ -70,7 +70,18 @@ __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) vo
   evaluate<true>(b, dt);
 }
 
+__attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default"))) bool worse_clone(const ContactBatch& b, double worst) {
+  int any = 0;
+  for (int k = 0; k < b.n; ++k) {
+    const double radius = b.ri[k] < b.rj[k] ? b.ri[k] : b.rj[k];  // (std::min's choice for equal radii alike)
+    any |= int(!(b.overlap[k] < worst * radius * (1 - 1e-9)));
+  }
+  return any != 0;
+}
+
 }  // namespace
+
+bool may_hold_worse_overlap(const ContactBatch& b, double worst) { return worse_clone(b, worst); }
 
 void evaluate_contacts(ContactBatch& b, double dt) {
   if (b.epsd)

@@ -49,4 +49,9 @@ struct ContactBatch {
 // so a contact's result does not depend on where in a batch it falls or on the CPU.
 void evaluate_contacts(ContactBatch& b, double dt);
 
+// Whether some lane of [0, b.n) may hold a worse overlap than `worst` (overlap / the smaller
+// radius): one whose overlap is not below worst * min(ri, rj) * (1 - 1e-9) (a NaN is not),
+// the test with which the step's tally of the worst overlap passes a lane by.
+bool may_hold_worse_overlap(const ContactBatch& b, double worst);
+
 }  // namespace dem

@@ -537,6 +537,10 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       const char* const on_boundary = nl.boundary.data();
       const int n = b.n;
       const bool epsd = b.epsd;
+      // the worst overlap, lane by lane in lane order, where some lane may beat it (in a bed
+      // whose worst is known, few batches have one)
+      if (may_hold_worse_overlap(b, my_worst))
+        for (int k = 0; k < n; ++k) note_overlap(b.overlap[k], std::min(b.ri[k], b.rj[k]), b.sphere_i[k]);
       std::int32_t current = -1;
       Vec3 f_sum = Vec3::Zero(), t_sum = Vec3::Zero();
       for (int k = 0; k < n; ++k) {
@@ -551,7 +555,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
         }
         f_sum += f;
         t_sum += Vec3(b.tix[k], b.tiy[k], b.tiz[k]);
-        note_overlap(b.overlap[k], std::min(b.ri[k], b.rj[k]), i);
         if (j < 0) continue;  // a wall
         const Vec3 t_j(b.tjx[k], b.tjy[k], b.tjz[k]);
         if (on_boundary[j]) {

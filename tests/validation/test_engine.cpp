@@ -216,6 +216,39 @@ TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {
   }
 }
 
+// The overlap guard (max_overlap): a pair driven into each other far too fast, among balls at
+// rest apart, stops the run naming one of the two and the overlap beyond the limit; a ball
+// driven into a wall the same, naming it.
+TEST(Engine, AnOverlapBeyondTheLimitStopsTheRunNamingTheBody) {
+  auto overlap_stop = [](const std::string& bodies) -> std::string {
+    std::string t = simulation(1e-6, 0, 0, 0, 0.05) + material("A", 1000, 10e6, 0.25) + interaction("A", "A", 0.3, 0.5) +
+                    sphere_shape("big", "A", 1e-3) + sphere_shape("small", "A", 5e-4) + bodies;
+    t.insert(t.find("duration"), "max_overlap = 0.05\n");
+    const auto m = compile(t);
+    dem::State s = dem::initial_state(m);
+    dem::RunOptions o;
+    o.duration = 0.002;
+    try {
+      dem::run(m, s, o);
+    } catch (const core::RunError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string rest;  // small balls at rest, 4 mm apart, far from the rest of the scene
+  for (int k = 0; k < 10; ++k) rest += particle("small", -0.02 + 0.004 * k, 0.02, 0.01);
+  // ids 1 and 2: a big and a small ball 1 mm apart at 20 m/s towards each other
+  const std::string pair = particle("big", 0.0, 0.0, 0.01, 10, 0, 0) + particle("small", 0.0025, 0.0, 0.01, -10, 0, 0);
+  const std::string e = overlap_stop(pair + rest);
+  EXPECT_NE(e.find("overlaps a neighbour or wall by"), std::string::npos) << e;
+  EXPECT_TRUE(e.rfind("body 1 ", 0) == 0 || e.rfind("body 2 ", 0) == 0) << e;
+  const double percent = std::atof(e.substr(e.find(" by ") + 4).c_str());
+  EXPECT_GT(percent, 5) << e;
+  // ids 1-10 at rest above a floor, 11 a small ball at 30 m/s into it
+  const std::string w = overlap_stop(plane(0, 0, 1, "A") + rest + particle("small", 0.0, -0.02, 0.0006, 0, 0, -30));
+  EXPECT_EQ(w.rfind("body 11 overlaps a neighbour or wall by", 0), 0u) << w;
+}
+
 TEST(Engine, BodiesLeavingTheDomainAreRemovedAndCounted) {
   const auto m = compile(simulation(1e-5, 0, 0, 0, 0.01) + material("A", 1000, 10e6, 0.25) +
                          interaction("A", "A", 0.3, 0.5) + sphere_shape("ball", "A", 5e-4) +

@@ -7,7 +7,9 @@
 #include <string>
 #include <utility>
 
+#include "core/error.hpp"
 #include "dem/model.hpp"
+#include "dem/simulation.hpp"
 #include "dem/state.hpp"
 #include "dem/step.hpp"
 #include "scenario/scenario.hpp"
@@ -116,5 +118,19 @@ SpherePairs pairs_within(const dem::State& s, Pad&& pad) {
 }
 
 inline dem::Model compile(const std::string& text) { return scenario::compile_scenario_text(text, "test.toml"); }
+
+// What stops a run of `duration` s from the model's initial state: the RunError's message,
+// or "" when it runs to the end.
+inline std::string run_error(const dem::Model& m, double duration) {
+  dem::State s = dem::initial_state(m);
+  dem::RunOptions o;
+  o.duration = duration;
+  try {
+    dem::run(m, s, o);
+  } catch (const core::RunError& e) {
+    return e.what();
+  }
+  return "";
+}
 
 }  // namespace dem_cases

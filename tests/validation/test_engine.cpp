@@ -201,19 +201,11 @@ TEST(Engine, UnstableRunStopsNamingBodyTimeAndCause) {
   std::string t = pile();
   const auto p = t.find("time_step = ");
   t.replace(p, t.find('\n', p) - p, "time_step = 5e-4");
-  const auto m = compile(t);
-  dem::State s = dem::initial_state(m);
-  dem::RunOptions o;
-  o.duration = 0.2;
-  try {
-    dem::run(m, s, o);
-    FAIL() << "an unstable run went on";
-  } catch (const core::RunError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find("body "), std::string::npos) << msg;
-    EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
-    EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
-  }
+  const std::string msg = run_error(compile(t), 0.2);
+  ASSERT_FALSE(msg.empty()) << "an unstable run went on";
+  EXPECT_NE(msg.find("body "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("t = "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("time step"), std::string::npos) << msg;
 }
 
 // The overlap guard (max_overlap): a pair driven into each other far too fast, among balls at
@@ -224,16 +216,7 @@ TEST(Engine, AnOverlapBeyondTheLimitStopsTheRunNamingTheBody) {
     std::string t = simulation(1e-6, 0, 0, 0, 0.05) + material("A", 1000, 10e6, 0.25) + interaction("A", "A", 0.3, 0.5) +
                     sphere_shape("big", "A", 1e-3) + sphere_shape("small", "A", 5e-4) + bodies;
     t.insert(t.find("duration"), "max_overlap = 0.05\n");
-    const auto m = compile(t);
-    dem::State s = dem::initial_state(m);
-    dem::RunOptions o;
-    o.duration = 0.002;
-    try {
-      dem::run(m, s, o);
-    } catch (const core::RunError& e) {
-      return e.what();
-    }
-    return "";
+    return run_error(compile(t), 0.002);
   };
   std::string rest;  // small balls at rest, 4 mm apart, far from the rest of the scene
   for (int k = 0; k < 10; ++k) rest += particle("small", -0.02 + 0.004 * k, 0.02, 0.01);

@@ -113,16 +113,8 @@ TEST(Factories, BlockedRateFactoryGivesUpWithAReason) {
                                          "give_up_after = 0.01\nmax_attempts = 20\n",
                                          "{ type = \"box\", min = [0.01, 0.005, 0.01], max = [0.013, 0.008, 0.013] }");
   text.replace(text.find("velocity = [0.0, 0.0, -0.5]"), 27, "velocity = [0.0, 0.0, 0.0]");
-  const auto m = compile(text);
-  dem::State s = dem::initial_state(m);
-  dem::RunOptions o;
-  o.duration = 0.5;
-  try {
-    dem::run(m, s, o);
-    FAIL();
-  } catch (const core::RunError& e) {
-    EXPECT_NE(std::string(e.what()).find("could not place a body"), std::string::npos) << e.what();
-  }
+  const std::string e = run_error(compile(text), 0.5);
+  EXPECT_NE(e.find("could not place a body"), std::string::npos) << e;
 }
 
 TEST(Factories, SettledStopEndsThePourEarly) {

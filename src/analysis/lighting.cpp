@@ -129,10 +129,6 @@ cv::Mat1f glare_veil(const cv::Mat3b& bgr, double window_px, double floor) {
   return veil_share(veil, floor);
 }
 
-cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor) {
-  return remove_veil(bgr, glare_veil(bgr, window_px, floor));
-}
-
 cv::Mat1f glare_veil_from_reference(const cv::Mat3b& empty, double smooth_px, double floor) {
   cv::Mat1f veil;
   darkest_channel(empty).convertTo(veil, CV_32F);

@@ -15,21 +15,19 @@ cv::Mat3b flat_field(const cv::Mat3b& bgr, const cv::Mat3b& flat);
 // keeping each pixel's chroma.
 cv::Mat3b flat_field_auto(const cv::Mat3b& bgr, const cv::Mat1b& roi);
 
-// Glare (a lamp reflected on the front wall) removed as an added white veil: in
-// v = (1 - w) u + w 255 the veil's share w is read from the darkest channel of the darkest
-// pixels nearby (a dark backing or the gaps between particles, which without glare sit at
-// the background's darkest channel `floor`): the minimum over a window of `window_px`, then
-// a Gaussian of the same size; each pixel is then given u = (v - 255 w) / (1 - w). Needs a
-// dark pixel within every window (gaps between particles, or the backing).
-cv::Mat3b remove_glare(const cv::Mat3b& bgr, double window_px, double floor);
-// remove_glare's veil: its share w per pixel, in [0, 0.9]
+// Glare (a lamp reflected on the front wall) as an added white veil: in v = (1 - w) u + w 255
+// the veil's share w is read from the darkest channel of the darkest pixels nearby (a dark
+// backing or the gaps between particles, which without glare sit at the background's darkest
+// channel `floor`): the minimum over a window of `window_px`, then a Gaussian of the same
+// size. Returns w per pixel, in [0, 0.9], for remove_veil. Needs a dark pixel within every
+// window (gaps between particles, or the backing).
 cv::Mat1f glare_veil(const cv::Mat3b& bgr, double window_px, double floor);
 
 // The same veil read from a photo of the empty box under the same lamp, taken like the image
 // (same camera, same place; the glare is the wall's, whatever lies behind it): its darkest
 // channel, smoothed by a Gaussian of `smooth_px` against the sensor's noise, is the backing's
 // `floor` lifted to floor (1 - w) + 255 w. Returns w per pixel, in [0, 0.9]. Unlike
-// remove_glare it needs no dark pixel in the heap, so it also serves species that differ in
+// glare_veil it needs no dark pixel in the heap, so it also serves species that differ in
 // brightness only (a grey camera).
 cv::Mat1f glare_veil_from_reference(const cv::Mat3b& empty, double smooth_px, double floor);
 

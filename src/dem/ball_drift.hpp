@@ -1,6 +1,6 @@
 // The step's per-ball arithmetic on runs of balls whose sphere is numbered as its body (a
 // model of balls only), on the flat x, y, z columns, in SIMD lanes: the first half kick and
-// the move, and the second half kick. Each element's operations are the scalar loop's, in
+// the move, the neighbour-list and domain checks, and the second half kick. Each element's operations are the scalar loop's, in
 // the same order and without fused multiply-add, so the result is the same to the bit in
 // every instruction set. The scalar loops (step.cpp) did them one ball and one component at
 // a time, with the per-ball factors loaded for each (a fifth of the bench pour's step).

@@ -191,8 +191,9 @@ void fill_factors(BallRun& run, const Shape* shapes, const int* body_shape, cons
   run.filled = run.n;
 }
 
-// The first half kick and the drift of the live bodies [begin, end): the balls here, the
-// others in drift_body; then the balls' rotations, in a loop of their own.
+// The first half kick and the drift of the live bodies [begin, end): the balls here (in a
+// model of balls only, runs of them in SIMD lanes, ball_drift.hpp), the others in
+// drift_clumps; the balls' rotations a block at a time.
 DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::int64_t end, const DriftLimits& lim) {
   const double dt = model.time_step, half = dt / 2;
   const BallColumns c(s);
@@ -209,16 +210,6 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
   // (accumulated without a branch: a store to notes and a test of it on every ball kept each
   // iteration waiting for the last one's comparison)
   bool moved_far = false, leaving = false;
-  // the list's reach and the domain, for ball b whose sphere's centre is x
-  auto check = [&](std::int32_t sphere, const double* x) {
-    if (moved2 >= 0) {
-      const std::size_t os = 3 * std::size_t(sphere);
-      const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
-      const double h = half_skin ? half_skin[sphere] : 0;
-      moved_far |= (dx * dx + dy * dy) + dz * dz > (half_skin ? h * h : moved2);
-    }
-    leaving |= !inside(x, lo, hi);
-  };
   // the balls of [b0, b1) one at a time (the others noted for drift_clumps)
   auto balls_one_by_one = [&](std::int64_t b0, std::int64_t b1) {
     for (std::int64_t b = b0; b < b1; ++b) {
@@ -244,7 +235,13 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
         c.omega[o + k] = l * inv_i;
         c.sphere_position[os + k] = x[k];
       }
-      check(sphere, x);
+      // the list's reach and the domain
+      if (moved2 >= 0) {
+        const double dx = x[0] - c.at_build[os], dy = x[1] - c.at_build[os + 1], dz = x[2] - c.at_build[os + 2];
+        const double h = half_skin ? half_skin[sphere] : 0;
+        moved_far |= (dx * dx + dy * dy) + dz * dz > (half_skin ? h * h : moved2);
+      }
+      leaving |= !inside(x, lo, hi);
     }
   };
   // the balls' rotations of [b0, b1), a block at a time in SIMD lanes (ball_rotation.hpp); a
@@ -283,20 +280,14 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
     // arithmetic; a run with a body not (yet, or any more) in the domain one by one
     BallRun run;
     fill_gravity(run, g);
-    // the checks of a run from ball b0 (its first double o)
-    struct {
-      BallChecks base;
-      BallChecks at(std::size_t o, std::int64_t b0) const {
-        BallChecks c = base;
-        if (c.at_build) c.at_build += o;
-        if (c.half_skin) c.half_skin += b0;
-        return c;
-      }
-    } ball_checks;
-    ball_checks.base.at_build = moved2 >= 0 ? c.at_build : nullptr;
-    ball_checks.base.half_skin = moved2 >= 0 ? half_skin : nullptr;
-    ball_checks.base.moved2 = moved2;
-    for (int k = 0; k < 3; ++k) ball_checks.base.lo[k] = lo[k], ball_checks.base.hi[k] = hi[k];
+    // the checks of the run from ball b0
+    auto checks_from = [&](std::int64_t b0) {
+      BallChecks k;
+      if (moved2 >= 0) k.at_build = c.at_build + 3 * std::size_t(b0), k.half_skin = half_skin ? half_skin + b0 : nullptr;
+      k.moved2 = moved2;
+      for (int d = 0; d < 3; ++d) k.lo[d] = lo[d], k.hi[d] = hi[d];
+      return k;
+    };
     for (std::int64_t b0 = begin; b0 < end; b0 += BallRun::kBalls) {
       const std::int64_t b1 = std::min(end, b0 + BallRun::kBalls);
       if (!simple_ball_run(s, b0, b1)) {
@@ -308,7 +299,7 @@ DriftNotes drift_share(const Model& model, State& s, std::int64_t begin, std::in
       const std::size_t o = 3 * std::size_t(b0);
       drift_ball_run(run, {c.force + o, c.torque + o, c.velocity + o, c.position + o, c.momentum + o, c.omega + o, c.sphere_position + o},
                      dt, half);
-      const BallCheckNotes n = check_ball_run(std::size_t(b1 - b0), c.position + o, ball_checks.at(o, b0));
+      const BallCheckNotes n = check_ball_run(std::size_t(b1 - b0), c.position + o, checks_from(b0));
       moved_far |= n.moved_far, leaving |= n.leaving;
       rotate_blocks(b0, b1, true);
     }
@@ -499,7 +490,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     std::int64_t my_sphere = -1;
     int my_contacts = 0;
     // overlap / radius beyond the worst so far (NaN counts as the worst of all); the first
-    // test multiplies, with a margin, so that the common case divides nothing
+    // test multiplies, with a margin, so that the common case divides nothing (the test that
+    // may_hold_worse_overlap makes of a whole batch, contact_batch.hpp: keep the two alike)
     auto note_overlap = [&](double overlap, double radius, std::int64_t i) {
       if (overlap < my_worst * radius * (1 - 1e-9)) return;
       const double ratio = std::isnan(overlap) ? 1e9 : overlap / radius;

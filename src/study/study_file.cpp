@@ -199,10 +199,10 @@ StudySpec read_study(const std::filesystem::path& file) {
   if (const toml::node* ex = root.get("experiment")) {
     const auto* t = ex->as_table();
     if (!t) throw core::InputError(at(ex, "experiment"), "expected an [experiment] table");
-    reject_unknown(*t, {"photo", "corners", "box_mm", "unmix", "deglare", "glare_reference", "profile", "grey_threshold", "transparent",
-                       "jpeg_colour"},
-                   at,
-                   "experiment.");
+    reject_unknown(*t,
+                   {"photo", "corners", "box_mm", "unmix", "deglare", "glare_reference", "profile", "grey_threshold",
+                    "transparent", "jpeg_colour"},
+                   at, "experiment.");
     StudyExperiment e;
     const std::string photo = text(*t, "photo", at, "experiment.");
     e.photo = scenario::resolve_path(photo, file.parent_path());

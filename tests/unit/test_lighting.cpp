@@ -51,7 +51,7 @@ TEST(Lighting, GreyWorldEqualisesChannelMeans) {
 // share rises smoothly from 0 at the left to 0.5 at the right: the veil is read from the gaps
 // and taken off, so each colour comes back within a few levels where the veil is smooth over
 // the window, and a veil-free image is left as it was.
-TEST(Lighting, RemoveGlareTakesOffAWhiteVeil) {
+TEST(Lighting, GlareVeilReadFromTheGapsIsTakenOff) {
   cv::Mat3b clean(120, 240), veiled(120, 240);
   for (int y = 0; y < clean.rows; ++y)
     for (int x = 0; x < clean.cols; ++x) {
@@ -61,7 +61,7 @@ TEST(Lighting, RemoveGlareTakesOffAWhiteVeil) {
       const double w = 0.5 * x / (clean.cols - 1.0);
       for (int k = 0; k < 3; ++k) veiled(y, x)[k] = cv::saturate_cast<uchar>((1 - w) * c[k] + w * 255);
     }
-  const cv::Mat3b back = remove_glare(veiled, 20, 20);
+  const cv::Mat3b back = remove_veil(veiled, glare_veil(veiled, 20, 20));
   double worst = 0;
   for (int y = 20; y < 100; ++y)
     for (int x = 20; x < 220; ++x)
@@ -69,7 +69,7 @@ TEST(Lighting, RemoveGlareTakesOffAWhiteVeil) {
   EXPECT_LT(worst, 12) << "largest difference from the veil-free image";
   const double before = cv::norm(veiled(cv::Rect(200, 20, 20, 80)), clean(cv::Rect(200, 20, 20, 80)), cv::NORM_INF);
   EXPECT_GT(before, 100);
-  EXPECT_EQ(cv::norm(remove_glare(clean, 20, 20), clean, cv::NORM_INF), 0);
+  EXPECT_EQ(cv::norm(remove_veil(clean, glare_veil(clean, 20, 20)), clean, cv::NORM_INF), 0);
 }
 
 // Two grey levels of particles (a grey camera: no dark channel to read a veil from) under a

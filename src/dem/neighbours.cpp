@@ -632,8 +632,6 @@ void ensure_shares(State& s, int threads) {
   nl.boundary.assign(s.n_spheres(), 0);
   for (int t = 1; t < threads; ++t)
     std::fill(nl.boundary.begin() + s.first_sphere[nl.share_body[t]], nl.boundary.begin() + s.first_sphere[nl.share_inner_body[t]], 1);
-  nl.partner_force.resize(s.n_spheres(), Vec3::Zero());
-  nl.partner_torque.resize(s.n_spheres(), Vec3::Zero());
   nl.shares_at_build = nl.builds;
 }
 

@@ -107,7 +107,7 @@ std::size_t state_bytes(const State& s) {
   add(l.cell_sphere), add(l.sphere_cell), add(l.fill), add(l.next_start), add(l.next_partner), add(l.next_history.tangential);
   add(l.next_history.rolling);
   add(l.next_touching), add(l.old_sphere), add(l.share_body), add(l.share_inner_body), add(l.share_cross_sphere), add(l.share_crossed), add(l.share_fraction);
-  add(l.share_seconds), add(l.share_body_cost), add(l.share_far_partner), add(l.partner_force), add(l.partner_torque);
+  add(l.share_seconds), add(l.share_body_cost), add(l.share_far_partner);
   add(l.boundary), add(l.batches);
   return n;
 }

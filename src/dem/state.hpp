@@ -64,10 +64,8 @@ struct NeighbourList {
   std::vector<Vec3> torque_j;          // (n_pairs) on j, about its centre
   // reverse lists: for sphere j, the pairs p in which it is the partner
   std::vector<std::int32_t> gather_start, gather;
-  // a sphere in a share's interior (see neighbours.hpp) has its partner-side forces added
-  // straight into these by the pair loop, in its (backward) pair order, instead of through the per-pair
-  // slots and the gather; zero between steps (each sphere's finish clears its own)
-  std::vector<Vec3> partner_force, partner_torque;  // (n_spheres)
+  // (a sphere in a share's interior, see neighbours.hpp, has its partner-side forces taken
+  // off its own sums by the pair loop, in its backward pair order, with no slots)
   std::vector<char> boundary;                       // (n_spheres) 1: gathered from the slots
   // wall contacts: per sphere, one history slot per wall (few walls), kept every step
   HistoryColumns wall_history;               // (n_spheres x n_walls)

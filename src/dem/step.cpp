@@ -501,7 +501,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // may alias any memory, captured pointers included, which would be loaded again)
     const char* const boundary = nl.boundary.data();
     const std::size_t n_materials = model.materials.size();
-    const bool meshes = !model.mesh_triangles.empty();
+    // each sphere's triangles within reach at the last build (null: no mesh, or none listed)
+    const std::int32_t* const mesh_start =
+        !model.mesh_triangles.empty() && nl.mesh_start.size() == s.n_spheres() + 1 ? nl.mesh_start.data() : nullptr;
     ContactBatch& batch = nl.batches[std::size_t(me)];
     batch.n = 0;
     batch.laws.resize(model.pair_laws.size());
@@ -514,8 +516,9 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
     // the batch takes pairs or walls (one kind at a time; flushed in between)
     auto lanes_for = [&](bool walls) { std::fill(std::begin(batch.wall), std::end(batch.wall), walls ? 1.0 : 0.0); };
     // the batch's law, then its results added in batch order: sphere i's from zero (pairs)
-    // or onto its sum (walls), an interior partner's straight into its sums, a boundary
-    // partner's to the pair's slots for its gather
+    // or onto its sum (walls), an interior partner's straight onto its own sums (its row,
+    // later in the share, was summed in an earlier lane or flush), a boundary partner's to the
+    // pair's slots for its gather
     auto flush = [&] {
       ContactBatch& b = batch;
       evaluate_contacts(b, dt);
@@ -524,7 +527,6 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       Vec3 *const pair_tangential = nl.history.tangential.data(), *const pair_rolling = nl.history.rolling.data();
       Vec3 *const wall_tangential = nl.wall_history.tangential.data(), *const wall_rolling = nl.wall_history.rolling.data();
       Vec3 *const sf = s.sphere_force.data(), *const st = s.sphere_torque.data();
-      Vec3 *const pf = nl.partner_force.data(), *const pt = nl.partner_torque.data();
       Vec3 *const slot_f = nl.force.data(), *const slot_t = nl.torque_j.data();
       const char* const on_boundary = nl.boundary.data();
       const int n = b.n;
@@ -553,8 +555,8 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
           slot_f[p] = f;
           slot_t[p] = t_j;
         } else {
-          pf[j] -= f;
-          pt[j] += t_j;
+          sf[j] -= f;
+          st[j] += t_j;
         }
       }
       if (current >= 0) sf[current] = f_sum, st[current] = t_sum;
@@ -652,34 +654,33 @@ StepDiagnostics forces(const Model& model, State& s, double kick, bool rebuild) 
       my_contacts += contacts;
     };
     // the pairs in which sphere i is the partner, in a fixed order, and its walls
-    // (a boundary sphere sums its slots from zero in reverse pair order, as the backward pair
-    // loop sums an interior sphere's: the same operations, so the result is the same for any
-    // split)
+    // (a boundary sphere takes its slots off its own sums in reverse pair order, as the
+    // backward pair loop takes an interior sphere's: the same operations, so the result is the
+    // same for any split)
     auto gather_and_walls = [&](std::int64_t i) {
       // (the arrays in locals, as in pairs_of: every Eigen store below may alias any memory)
-      Vec3 *const partner_force = nl.partner_force.data(), *const partner_torque = nl.partner_torque.data();
-      Vec3 *const sphere_force = s.sphere_force.data(), *const sphere_torque = s.sphere_torque.data();
-      Vec3 fp = partner_force[i], tp = partner_torque[i];
-      if (boundary[i]) {
-        const std::int32_t *const gather_start = nl.gather_start.data(), *const gather = nl.gather.data();
-        const char* const touching = nl.touching.data();
-        const Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
-        for (std::int32_t g = gather_start[i + 1] - 1; g >= gather_start[i]; --g) {
-          const std::int32_t p = gather[g];
-          if (!touching[p]) continue;
-          fp -= slot_force[p];
-          tp += slot_torque[p];
-        }
-      } else {
-        partner_force[i].setZero();
-        partner_torque[i].setZero();
-      }
-      Vec3 f = sphere_force[i] + fp, t = sphere_torque[i] + tp;
       const std::int32_t b = s.sphere_body[i];
       const bool alive = s.alive[b] != 0;
-      if (alive && meshes) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
-      sphere_force[i] = f;
-      sphere_torque[i] = t;
+      // (an interior sphere's sums are complete already; most spheres have no triangle in reach)
+      const bool slots = boundary[i] != 0, mesh = alive && mesh_start && mesh_start[i] != mesh_start[i + 1];
+      if (slots || mesh) {
+        Vec3 *const sphere_force = s.sphere_force.data(), *const sphere_torque = s.sphere_torque.data();
+        Vec3 f = sphere_force[i], t = sphere_torque[i];
+        if (slots) {
+          const std::int32_t *const gather_start = nl.gather_start.data(), *const gather = nl.gather.data();
+          const char* const touching = nl.touching.data();
+          const Vec3 *const slot_force = nl.force.data(), *const slot_torque = nl.torque_j.data();
+          for (std::int32_t g = gather_start[i + 1] - 1; g >= gather_start[i]; --g) {
+            const std::int32_t p = gather[g];
+            if (!touching[p]) continue;
+            f -= slot_force[p];
+            t += slot_torque[p];
+          }
+        }
+        if (mesh) add_mesh_contacts(model, s, i, f, t, my_worst, my_sphere, my_contacts);
+        sphere_force[i] = f;
+        sphere_torque[i] = t;
+      }
       // the walls touching it go to the batch, whose flush adds them in wall order
       if (!alive || !n_walls) return;
       const double r = s.sphere_radius[i];

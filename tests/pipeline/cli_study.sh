@@ -28,7 +28,7 @@ cp st/study.json first.json
 
 "$segheap" study "$root/assets/studies/tiny.toml" --out st >log 2>&1
 check "re-run: no heap is run again, same figures" \
-  '[[ $? -eq 0 ]] && ! grep -q ": started in" log && (( $(grep -c "done before" log) == 5 )) && [[ "$(json st/study.json "d[\"findings\"]")" == "$(json first.json "d[\"findings\"]")" ]] || { cat log; false; }'
+  '[[ $? -eq 0 ]] && ! grep -q ": started in" log && (( $(grep -c "done before" log) == 6 )) && [[ "$(json st/study.json "d[\"findings\"]")" == "$(json first.json "d[\"findings\"]")" ]] || { cat log; false; }'
 
 # the same study at another scale changes every heap: refused, nothing rerun
 "$segheap" study "$root/assets/studies/tiny.toml" --out st --scale 0.9 --quiet >/dev/null 2>err

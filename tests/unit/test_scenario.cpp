@@ -204,7 +204,11 @@ TEST(Scenario, FastRollingHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
 TEST(Scenario, FastClumpedHeapChangesOnlyTheParticlesModulusAndTheTimeStep) {
   const auto dir = std::filesystem::path(SEGHEAP_SOURCE_DIR) / "assets/scenarios";
   const auto paper = scenario::load_scenario(dir / "paper-clumped.toml");
-  EXPECT_FALSE(paper.per_sphere_skin());  // both keep one skin
+  // both keep per-sphere skins: half the largest radius for a moving sphere, a quarter of that
+  // for a slow one
+  EXPECT_TRUE(paper.per_sphere_skin());
+  EXPECT_NEAR(paper.skin, 0.5 * 4.583047986e-4, 1e-6);
+  EXPECT_NEAR(paper.skin_min / paper.skin, 0.25, 1e-3);
   expect_fast_variant_of(paper, scenario::load_scenario(dir / "paper-clumped-fast.toml"));
 }
 

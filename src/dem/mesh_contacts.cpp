@@ -102,9 +102,6 @@ void build_mesh_candidates(const Model& model, State& s, const Vec3& origin, dou
 void add_mesh_contacts(const Model& model, State& s, std::int64_t i, Vec3& f, Vec3& t, double& worst,
                        std::int64_t& worst_sphere, int& contacts) {
   auto& nl = s.neighbours;
-  if (nl.mesh_start.size() != s.n_spheres() + 1) return;
-  // no triangle within reach (most spheres, every step): its slots were freed at the build
-  if (nl.mesh_start[i] == nl.mesh_start[i + 1]) return;
   const Vec3& x = s.sphere_position[i];
   const double r = s.sphere_radius[i];
   Candidate cand[kMaxCandidates];

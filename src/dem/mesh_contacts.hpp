@@ -13,7 +13,9 @@
 namespace dem {
 
 // Adds the mesh-wall forces on sphere i to f and t (torque about the sphere centre);
-// updates the worst-overlap diagnostics and the contact count.
+// updates the worst-overlap diagnostics and the contact count. Only for a sphere with a
+// triangle listed at the last build (mesh_start[i] < mesh_start[i + 1]): the step tests that
+// before the call, as most spheres have none (their slots were freed at the build).
 void add_mesh_contacts(const Model& model, State& state, std::int64_t i, Vec3& f, Vec3& t, double& worst,
                        std::int64_t& worst_sphere, int& contacts);
 
